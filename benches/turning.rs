@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use weatherly::maneuver::simulate::IntegratorChoice;
 use weatherly::maneuver::{trim, turning};
 use weatherly::physics::ship::{Controls, ShipModel};
-use weatherly::physics::state::MotionState;
+use weatherly::physics::state::{IX_SHAFT_RATE, MotionState};
 use weatherly::units::knots_to_mps;
 
 fn ship(file: &str) -> ShipModel {
@@ -49,9 +49,10 @@ fn derivative(c: &mut Criterion) {
         y[4] = -0.8;
         y[5] = 0.004;
         y[6] = 0.05;
+        y[IX_SHAFT_RATE] = 1.2;
         let controls = Controls {
             rudder_angle_rad: 0.3,
-            propeller_rate_rps: 1.2,
+            commanded_rate_rps: 1.2,
         };
         c.bench_function(&format!("derivative_{file}"), |b| {
             b.iter(|| black_box(&ship).derivative(black_box(&y), black_box(&controls)))

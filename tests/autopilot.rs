@@ -22,7 +22,15 @@ fn gains() -> AutopilotGains {
     }
 }
 
-fn run(weather: &Weather, target_deg: f64, speed_kn: f64, duration_s: f64) -> Trajectory {
+/// A run from `speed_kn` with the propeller at the calm-water self-propulsion rate of
+/// `rate_speed_kn`.
+fn run(
+    weather: &Weather,
+    target_deg: f64,
+    speed_kn: f64,
+    rate_speed_kn: f64,
+    duration_s: f64,
+) -> Trajectory {
     let ship = ship("kvlcc2.toml");
     let speed = knots_to_mps(speed_kn);
     let initial = MotionState::straight_ahead(speed, 0.0).to_vector();
@@ -31,7 +39,7 @@ fn run(weather: &Weather, target_deg: f64, speed_kn: f64, duration_s: f64) -> Tr
         &ship,
         weather,
         initial,
-        trim_rate(&ship, speed),
+        trim_rate(&ship, knots_to_mps(rate_speed_kn)),
         &mut pilot,
         IntegratorChoice::default(),
         duration_s,
@@ -40,7 +48,7 @@ fn run(weather: &Weather, target_deg: f64, speed_kn: f64, duration_s: f64) -> Tr
 
 #[test]
 fn course_change_settles_without_large_overshoot() {
-    let traj = run(&Weather::calm(), 30.0, 15.5, 2400.0);
+    let traj = run(&Weather::calm(), 30.0, 15.5, 15.5, 2400.0);
     let psi = |t: f64| traj.state_at(t)[IX_HEADING].to_degrees();
     let peak = traj
         .samples
@@ -70,13 +78,15 @@ fn course_change_settles_without_large_overshoot() {
 
 #[test]
 fn course_keeping_in_a_beam_storm() {
-    // Waves and wind from the west on a ship heading north. With the rudder amidships the
-    // ship is turned away; the autopilot holds the course with a standing rudder angle.
+    // Waves and wind from the west on a ship heading north, starting at 10 kn with the
+    // propeller at its calm-water 15.5-kn rate. With the rudder amidships the ship is turned
+    // away; the autopilot holds the course with a standing rudder angle (about 12° here; at the
+    // 10-kn rate the ship slows to 4 kn and the rudder saturates at 35°).
     let ship = ship("kvlcc2.toml");
     let env =
         weatherly::envfile::load(&repo_path("studies/environments/beam-sea-storm.toml")).unwrap();
     let weather = env.weather_for(&ship, 0, 1800.0).unwrap();
-    let held = run(&weather, 0.0, 10.0, 1800.0);
+    let held = run(&weather, 0.0, 10.0, 15.5, 1800.0);
     let mean_error = (0..600)
         .map(|k| held.state_at(1200.0 + k as f64)[IX_HEADING].to_degrees())
         .sum::<f64>()
@@ -86,15 +96,16 @@ fn course_keeping_in_a_beam_storm() {
         let spec = weatherly::maneuver::turning::TurningSpec {
             approach_speed_mps: speed,
             rudder_rad: 0.0,
-            propeller_rate_rps: trim_rate(&ship, speed),
+            propeller_rate_rps: trim_rate(&ship, knots_to_mps(15.5)),
             duration_s: 1800.0,
             integrator: IntegratorChoice::default(),
         };
         weatherly::maneuver::turning::run_in(&ship, &weather, &spec)
     };
     let drift_free = free.samples.last().unwrap().y[IX_HEADING].to_degrees();
-    // Measured: −0.14° mean over the last 10 minutes (the rudder carries the weather moment),
-    // against −104° after 30 minutes without a pilot.
+    eprintln!("mean heading error {mean_error:.3}°, free drift {drift_free:.1}°");
+    // Measured: −0.36° mean over the last 10 minutes (the rudder carries the weather moment),
+    // against −74.6° after 30 minutes without a pilot.
     assert!(
         mean_error.abs() < 1.0,
         "mean heading error {mean_error:.2}°"

@@ -142,8 +142,11 @@ fn zigzag_overshoots_against_the_mmg_calculation() {
 #[test]
 fn steady_turning_diameter_matches_the_force_balance() {
     // Independent check: the steady turn solved from u̇ = v̇ = ṙ = 0 (Newton) against the chord
-    // of the simulated trajectory between 360° and 540° heading change.
-    for ship in [ship("kvlcc2.toml"), kvlcc2_model_condition()] {
+    // of the simulated trajectory between 360° and 540° heading change, and against the end of
+    // the run. With the full-scale (Holtrop) resistance the turn is still decelerating in the
+    // 360–540° window (u 5 % above steady at 800 s), hence the wider chord bound: measured
+    // 0.71 % full scale, 0.18 % model condition; the end states agree to ~1e-6.
+    for (ship, chord_bound) in [(ship("kvlcc2.toml"), 0.01), (kvlcc2_model_condition(), 0.005)] {
         let speed = knots_to_mps(15.5);
         let rate = trim_rate(&ship, speed);
         let spec = turning::TurningSpec {
@@ -164,20 +167,22 @@ fn steady_turning_diameter_matches_the_force_balance() {
         };
         let controls = Controls {
             rudder_angle_rad: 35f64.to_radians(),
-            propeller_rate_rps: rate,
+            commanded_rate_rps: rate,
         };
         let balance = steady_turn(&ship, &controls, guess).expect("steady turn converges");
         let chord = r.steady_diameter_m.unwrap();
         assert!(
-            rel(chord, balance.diameter_m()) < 0.005,
+            rel(chord, balance.diameter_m()) < chord_bound,
             "chord {chord} vs {}",
             balance.diameter_m()
         );
+        assert!(rel(end[IX_SURGE], balance.surge_mps) < 1e-4);
+        assert!(rel(end[IX_YAW_RATE], balance.yaw_rate_rad_s) < 1e-4);
         assert!(
             rel(
                 r.steady_speed_mps,
                 balance.surge_mps.hypot(balance.sway_mps)
-            ) < 0.005
+            ) < chord_bound
         );
     }
 }
@@ -262,12 +267,14 @@ fn straight_line_equilibrium_at_the_self_propulsion_point() {
     ] {
         let speed = knots_to_mps(15.5);
         let rate = trim_rate(&ship, speed);
-        let y = MotionState::straight_ahead(speed, 0.0).to_vector();
+        let y = MotionState::straight_ahead(speed, 0.0)
+            .with_propeller_rate(rate)
+            .to_vector();
         let d = ship.derivative(
             &y,
             &Controls {
                 rudder_angle_rad: 0.0,
-                propeller_rate_rps: rate,
+                commanded_rate_rps: rate,
             },
         );
         // u̇ from the bisection residual: below 1e-9 m/s².
@@ -307,7 +314,7 @@ fn at_rest_with_the_propeller_stopped_nothing_accelerates() {
             &[0.0; STATE_DIM],
             &Controls {
                 rudder_angle_rad: 0.5,
-                propeller_rate_rps: 0.0,
+                commanded_rate_rps: 0.0,
             },
         );
         assert!(d.iter().all(|x| *x == 0.0), "{}: {d:?}", ship.name);

@@ -109,7 +109,7 @@ fn reference_along(traj: &Trajectory, until: f64) -> Vec<(f64, [f64; 8])> {
     let y0 = traj.samples[0].y;
     // container layout: [u v r x y ψ p φ]
     let mut x = [y0[IX_SURGE], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-    let n = traj.propeller_rate_rps;
+    let n = traj.commanded_rate_rps;
     let h = 0.05;
     let mut t = 0.0;
     let mut out = vec![(t, x)];

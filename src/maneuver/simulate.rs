@@ -4,7 +4,9 @@
 
 use crate::physics::integrator::{DormandPrince, Rk4, Step, hermite};
 use crate::physics::ship::{Controls, ShipModel};
-use crate::physics::state::{IX_HEADING, IX_SURGE, IX_YAW_RATE, STATE_DIM, StateVector};
+use crate::physics::state::{
+    IX_HEADING, IX_SHAFT_RATE, IX_SURGE, IX_YAW_RATE, STATE_DIM, StateVector,
+};
 use crate::physics::steering::SteeringGear;
 use crate::physics::weather::Weather;
 
@@ -80,8 +82,8 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// Steering gear state after each command, with the command time [s].
     pub steering: Vec<(f64, SteeringGear)>,
-    /// Propeller rate [rev/s].
-    pub propeller_rate_rps: f64,
+    /// Commanded propeller rate [rev/s] (the actual rate is the state entry `IX_SHAFT_RATE`).
+    pub commanded_rate_rps: f64,
     /// Outcome.
     pub status: RunStatus,
     /// Times [s] at which the pilot changed the rudder command: the executes of a manoeuvre, or
@@ -100,7 +102,7 @@ impl Trajectory {
     pub fn controls_at(&self, t: f64) -> Controls {
         Controls {
             rudder_angle_rad: self.gear_at(t).angle_at(t),
-            propeller_rate_rps: self.propeller_rate_rps,
+            commanded_rate_rps: self.commanded_rate_rps,
         }
     }
 
@@ -188,30 +190,41 @@ impl Stepper {
 }
 
 /// Atol scales per state component for a ship at `speed` (see [`IntegratorChoice::Adaptive`]).
-fn tolerance_scales(ship: &ShipModel, speed: f64) -> StateVector {
+fn tolerance_scales(ship: &ShipModel, speed: f64, rate_rps: f64) -> StateVector {
     let l = ship.lpp_m;
     let u = speed.max(0.5);
-    [l, l, 1.0, u, u, u / l, 1.0, u / l]
+    let n = ship
+        .machinery
+        .as_ref()
+        .map_or(rate_rps, |m| m.engine.rated_rps)
+        .max(0.1);
+    [l, l, 1.0, u, u, u / l, 1.0, u / l, n]
 }
 
-/// Simulates from `initial` in `weather` with propeller rate `rate_rps` until `duration_s` or
-/// until the pilot is finished, whichever comes first.
+/// Simulates from `initial` in `weather` with the commanded propeller rate `rate_rps` until
+/// `duration_s` or until the pilot is finished, whichever comes first. A ship with simulated
+/// machinery starts at the propeller rate of `initial` and its governor works towards
+/// `rate_rps`; without machinery the propeller turns at `rate_rps` throughout (the initial
+/// state's rate is overwritten).
 pub fn simulate(
     ship: &ShipModel,
     weather: &Weather,
-    initial: StateVector,
+    mut initial: StateVector,
     rate_rps: f64,
     pilot: &mut dyn Pilot,
     integrator: IntegratorChoice,
     duration_s: f64,
 ) -> Trajectory {
+    if ship.machinery.is_none() {
+        initial[IX_SHAFT_RATE] = rate_rps;
+    }
     let mut gear = ship.steering;
     gear.command(0.0, pilot.initial_command());
     let mut stepper = match integrator {
         IntegratorChoice::Rk4 { step_s } => Stepper::Rk4(Rk4 { step_s }),
         IntegratorChoice::Adaptive { rtol, max_step_s } => {
             let speed = initial[IX_SURGE].hypot(initial[IX_SURGE + 1]);
-            let atol = tolerance_scales(ship, speed).map(|s| rtol * s);
+            let atol = tolerance_scales(ship, speed, rate_rps).map(|s| rtol * s);
             Stepper::Adaptive(DormandPrince::new(
                 rtol,
                 atol,
@@ -222,7 +235,7 @@ pub fn simulate(
     };
     let controls = |gear: &SteeringGear, t: f64| Controls {
         rudder_angle_rad: gear.angle_at(t),
-        propeller_rate_rps: rate_rps,
+        commanded_rate_rps: rate_rps,
     };
     let mut traj = Trajectory {
         samples: vec![Sample {
@@ -231,7 +244,7 @@ pub fn simulate(
             dydt: ship.derivative_in(weather, 0.0, &initial, &controls(&gear, 0.0)),
         }],
         steering: vec![(0.0, gear)],
-        propeller_rate_rps: rate_rps,
+        commanded_rate_rps: rate_rps,
         status: RunStatus::Completed,
         executes: vec![0.0],
     };

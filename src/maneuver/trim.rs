@@ -12,13 +12,14 @@ pub const MAX_TRIM_RATE_RPS: f64 = 10.0;
 /// ahead with the rudder amidships, or `None` if no rate up to [`MAX_TRIM_RATE_RPS`] gives
 /// enough thrust. Found by bisection (the surge force increases with n for n > 0).
 pub fn self_propulsion_rate(ship: &ShipModel, speed_mps: f64) -> Option<f64> {
-    let y = MotionState::straight_ahead(speed_mps, 0.0).to_vector();
     let surge = |n: f64| {
         ship.evaluate(
-            &y,
+            &MotionState::straight_ahead(speed_mps, 0.0)
+                .with_propeller_rate(n)
+                .to_vector(),
             &Controls {
                 rudder_angle_rad: 0.0,
-                propeller_rate_rps: n,
+                commanded_rate_rps: n,
             },
         )
         .loads
@@ -43,7 +44,8 @@ pub fn self_propulsion_rate(ship: &ShipModel, speed_mps: f64) -> Option<f64> {
     Some(0.5 * (lo + hi))
 }
 
-/// A steady turn: u̇ = v̇ = ṙ = ṗ = 0 at fixed rudder and propeller rate.
+/// A steady turn: u̇ = v̇ = ṙ = ṗ = 0 at fixed rudder and propeller rate (the commanded rate,
+/// held: the shaft equation is not part of the balance).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyTurn {
     /// u [m/s].
@@ -75,6 +77,7 @@ pub fn steady_turn(ship: &ShipModel, controls: &Controls, guess: SteadyTurn) -> 
         y[IX_SWAY] = x[1];
         y[IX_YAW_RATE] = x[2];
         y[IX_HEEL] = x[3];
+        y[IX_SHAFT_RATE] = controls.commanded_rate_rps;
         y
     };
     // Residual: accelerations, scaled to comparable magnitudes.

@@ -86,7 +86,7 @@ pub fn columns(
             "propeller_rate_rps",
             "1/s",
             "propeller revolutions per second",
-            &|i| rows[i].1.propeller_rate_rps,
+            &state(IX_SHAFT_RATE),
         ),
         col("advance_ratio", "1", "propeller advance ratio J", &|i| {
             rows[i].2.propeller.advance_ratio
@@ -113,6 +113,33 @@ pub fn columns(
             "W",
             "delivered power 2 pi n Q",
             &|i| tp(i).1,
+        ));
+    }
+    if ship.machinery.is_some() {
+        let engine = |i: usize| rows[i].2.engine.unwrap_or_default();
+        out.push(col(
+            "commanded_rate_rps",
+            "1/s",
+            "governor set point n_c",
+            &|i| rows[i].1.commanded_rate_rps,
+        ));
+        out.push(col(
+            "engine_torque_nm",
+            "N*m",
+            "engine brake torque Q_E",
+            &|i| engine(i).torque_nm,
+        ));
+        out.push(col(
+            "engine_torque_limit_nm",
+            "N*m",
+            "engine envelope torque limit Q_max(n)",
+            &|i| engine(i).torque_limit_nm,
+        ));
+        out.push(col(
+            "brake_power_w",
+            "W",
+            "engine brake power 2 pi n Q_E",
+            &|i| engine(i).brake_power_w,
         ));
     }
     let models: [(&str, LoadPicker); 8] = [

@@ -88,12 +88,84 @@ impl Engine {
         power
     }
 
-    /// Maximum available torque Q_max = P_max/(2πn) [N·m] at `rate_rps`.
+    /// Maximum available torque Q_max = P_max/(2πn) [N·m] at `rate_rps`. At n = 0 it is the
+    /// constant-torque value of the lowest speeds, so that a stopped engine can start; the
+    /// engine is not reversible here, so nothing is available for n < 0.
     pub fn max_torque_nm(&self, rate_rps: f64) -> f64 {
-        if rate_rps.is_nan() || rate_rps <= 0.0 {
+        if rate_rps.is_nan() || rate_rps < 0.0 || self.rated_rps <= 0.0 {
             return 0.0;
         }
+        if rate_rps == 0.0 {
+            let (n0, p0) = self.points()[0];
+            let q_first = self.mcr_w * p0 / n0 / (2.0 * PI * self.rated_rps);
+            return match self.power_limit_fraction {
+                Some(_) => q_first.min(self.max_torque_nm(self.rated_rps * 1e-6)),
+                None => q_first,
+            };
+        }
         self.max_power_w(rate_rps) / (2.0 * PI * rate_rps)
+    }
+}
+
+/// The engine, its speed governor and the shaft: the propeller rate n becomes a state,
+///
+/// 2π I ṅ = η_S Q_E − Q_P,
+///
+/// with the propeller torque Q_P = ρn²D⁵K_Q(J) and the engine torque Q_E set by the governor
+/// and cut by the envelope: Q_E = clamp(Q_P/η_S + 2π I (n_c − n)/(η_S τ), 0, Q_max(n)).
+/// Unlimited, the governor cancels the load and brings n to the commanded n_c with the time
+/// constant τ; limited, the engine delivers Q_max(n) and n settles where η_S Q_max(n) = Q_P(n),
+/// the "torque-rich" heavy running of handbook propulsion.md §7.4 [M: general practice, not a
+/// specific governor manual]. The engine never delivers more than its envelope allows, by
+/// construction, nor less than zero (no braking; the engine is not reversed). Not modelled: the
+/// charge-air (scavenge) limiter, the overspeed trip, a minimum stable engine speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Machinery {
+    /// Engine rating and envelope.
+    pub engine: Engine,
+    /// Polar moment of inertia of engine, shafting and propeller with entrained water, about
+    /// the shaft [kg·m²].
+    pub shaft_inertia_kg_m2: f64,
+    /// Governor time constant τ [s].
+    pub governor_time_constant_s: f64,
+    /// Shaft (transmission) efficiency η_S [-].
+    pub shaft_efficiency: f64,
+}
+
+/// The engine's working point at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EngineOperatingPoint {
+    /// Engine (brake) torque Q_E [N·m].
+    pub torque_nm: f64,
+    /// Torque limit Q_max(n) of the envelope at the present speed [N·m].
+    pub torque_limit_nm: f64,
+    /// Brake power P_B = 2π n Q_E [W].
+    pub brake_power_w: f64,
+    /// Shaft acceleration ṅ [rev/s²].
+    pub shaft_acceleration_rps2: f64,
+}
+
+impl Machinery {
+    /// Engine torque, limit and shaft acceleration at rate `rate_rps` with commanded rate
+    /// `commanded_rps`, when the propeller absorbs `propeller_torque_nm`.
+    pub fn operating_point(
+        &self,
+        rate_rps: f64,
+        commanded_rps: f64,
+        propeller_torque_nm: f64,
+    ) -> EngineOperatingPoint {
+        let inertia = 2.0 * PI * self.shaft_inertia_kg_m2;
+        let eta = self.shaft_efficiency;
+        let limit = self.engine.max_torque_nm(rate_rps);
+        let demand = propeller_torque_nm / eta
+            + inertia * (commanded_rps - rate_rps) / (eta * self.governor_time_constant_s);
+        let torque = demand.clamp(0.0, limit);
+        EngineOperatingPoint {
+            torque_nm: torque,
+            torque_limit_nm: limit,
+            brake_power_w: 2.0 * PI * rate_rps.max(0.0) * torque,
+            shaft_acceleration_rps2: (eta * torque - propeller_torque_nm) / inertia,
+        }
     }
 }
 
@@ -147,6 +219,40 @@ mod tests {
         assert_eq!(e.max_power_w(e.rated_rps * 1.05), 0.0);
         assert_eq!(e.max_power_w(0.0), 0.0);
         assert_eq!(e.max_torque_nm(-1.0), 0.0);
+        // A stopped engine can start on the constant-torque line.
+        assert!((e.max_torque_nm(0.0) / q_mcr - 0.5).abs() < 1e-12);
+    }
+
+    fn machinery() -> Machinery {
+        Machinery {
+            engine: engine(),
+            shaft_inertia_kg_m2: 8.0e5,
+            governor_time_constant_s: 5.0,
+            shaft_efficiency: 0.99,
+        }
+    }
+
+    #[test]
+    fn governor_follows_the_command_within_the_envelope() {
+        let m = machinery();
+        let n = 0.8 * m.engine.rated_rps;
+        let q_mcr = m.engine.mcr_w / (2.0 * PI * m.engine.rated_rps);
+        // Light load: the governor cancels the load and closes the error with τ.
+        let load = 0.3 * q_mcr;
+        let op = m.operating_point(n, n + 0.01, load);
+        assert!((op.shaft_acceleration_rps2 - 0.01 / 5.0).abs() < 1e-12);
+        assert!(op.torque_nm < op.torque_limit_nm);
+        // At the commanded rate the engine just carries the load (through η_S).
+        let hold = m.operating_point(n, n, load);
+        assert!((0.99 * hold.torque_nm - load).abs() < 1e-6 && hold.shaft_acceleration_rps2.abs() < 1e-15);
+        // Heavy load: the torque is cut at the envelope and the shaft decelerates.
+        let heavy = m.operating_point(n, m.engine.rated_rps, 1.2 * q_mcr);
+        assert_eq!(heavy.torque_nm, heavy.torque_limit_nm);
+        assert!(heavy.shaft_acceleration_rps2 < 0.0);
+        assert!((heavy.brake_power_w - m.engine.max_power_w(n)).abs() < 1e-6 * m.engine.mcr_w);
+        // Commanded far below: no negative (braking) torque.
+        let cut = m.operating_point(n, 0.0, 0.1 * q_mcr);
+        assert_eq!(cut.torque_nm, 0.0);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! derivative that the integrators call.
 
 use super::drift::DriftData;
+use super::engine::{EngineOperatingPoint, Machinery};
 use super::equations::{self, MassProperties};
 use super::hull::{Hull, Matrix4};
 use super::hydrostatics::Hydrostatics;
@@ -14,13 +15,14 @@ use super::weather::Weather;
 use super::wind::WindLoadModel;
 use super::{ForceInput, ForceModel, Kinematics, Loads, Pose, PropellerOperatingPoint};
 
-/// Actuator positions at one instant.
+/// Actuator positions and commands at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controls {
     /// Actual rudder angle δ [rad].
     pub rudder_angle_rad: f64,
-    /// Propeller rate n [rev/s].
-    pub propeller_rate_rps: f64,
+    /// Commanded propeller rate n_c [rev/s]: the governor's set point. The actual rate is the
+    /// state entry [`IX_SHAFT_RATE`]; without an engine model it stays where it started.
+    pub commanded_rate_rps: f64,
 }
 
 /// Loads of each force model about O, for output and checks.
@@ -64,6 +66,8 @@ pub struct Evaluation {
     pub loads: LoadBreakdown,
     /// Propeller operating point.
     pub propeller: PropellerOperatingPoint,
+    /// Engine working point, if the engine and shaft are simulated.
+    pub engine: Option<EngineOperatingPoint>,
 }
 
 /// A ship ready to simulate. Built only by [`crate::shipfile`] resolution (or tests), which
@@ -104,6 +108,8 @@ pub struct ShipModel {
     pub wind: Option<WindLoadModel>,
     /// Regulatory particulars (ship type, deadweight) and engine rating, if given.
     pub rating: Rating,
+    /// Engine, governor and shaft, if simulated; `None` holds the propeller rate fixed.
+    pub machinery: Option<Machinery>,
 }
 
 /// What the IMO checks need beyond the physics.
@@ -145,7 +151,7 @@ impl ShipModel {
         c: &Controls,
     ) -> (LoadBreakdown, PropellerOperatingPoint) {
         let k = Self::kinematics(y);
-        let propeller = self.propeller.operating_point(&k, c.propeller_rate_rps);
+        let propeller = self.propeller.operating_point(&k, y[IX_SHAFT_RATE]);
         let input = ForceInput {
             time_s: t_s,
             pose: Pose {
@@ -208,10 +214,22 @@ impl ShipModel {
             d[IX_HEEL] = k.p;
             d[IX_ROLL_RATE] = acc.roll;
         }
+        let engine = self.machinery.as_ref().map(|m| {
+            // Resolution guarantees K_Q whenever the machinery is simulated.
+            let q_prop = self
+                .propeller
+                .torque_and_power(&propeller)
+                .map_or(0.0, |(q, _)| q);
+            m.operating_point(y[IX_SHAFT_RATE], c.commanded_rate_rps, q_prop)
+        });
+        if let Some(e) = &engine {
+            d[IX_SHAFT_RATE] = e.shaft_acceleration_rps2;
+        }
         Evaluation {
             derivative: d,
             loads,
             propeller,
+            engine,
         }
     }
 

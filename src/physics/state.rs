@@ -1,9 +1,9 @@
 //! The ship's motion state and its vector layout for the integrators.
 
 /// Number of entries in a [`StateVector`].
-pub const STATE_DIM: usize = 8;
+pub const STATE_DIM: usize = 9;
 
-/// The state as the integrators see it: `[x, y, ψ, u, v, r, φ, p]`, see [`MotionState`].
+/// The state as the integrators see it: `[x, y, ψ, u, v, r, φ, p, n]`, see [`MotionState`].
 pub type StateVector = [f64; STATE_DIM];
 
 /// Index of x₀ (north position of O) [m] in a [`StateVector`].
@@ -22,6 +22,10 @@ pub const IX_YAW_RATE: usize = 5;
 pub const IX_HEEL: usize = 6;
 /// Index of the roll rate p [rad/s].
 pub const IX_ROLL_RATE: usize = 7;
+/// Index of the propeller (shaft) rate n [rev/s]. It is a state because the engine, limited by
+/// its torque envelope, and the shaft inertia decide it; a ship without an engine model keeps
+/// it at the commanded rate (an ideal governor).
+pub const IX_SHAFT_RATE: usize = 8;
 
 /// Position, attitude and velocities of the body origin O (midship, centre plane, waterline).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -42,6 +46,8 @@ pub struct MotionState {
     pub heel_rad: f64,
     /// Roll rate p [rad/s].
     pub roll_rate_rad_s: f64,
+    /// Propeller rate n [rev/s].
+    pub propeller_rate_rps: f64,
 }
 
 impl MotionState {
@@ -51,6 +57,14 @@ impl MotionState {
             heading_rad,
             surge_mps: speed_mps,
             ..MotionState::default()
+        }
+    }
+
+    /// The same state with the propeller turning at `rate_rps` [rev/s].
+    pub fn with_propeller_rate(self, rate_rps: f64) -> Self {
+        MotionState {
+            propeller_rate_rps: rate_rps,
+            ..self
         }
     }
 
@@ -65,6 +79,7 @@ impl MotionState {
             self.yaw_rate_rad_s,
             self.heel_rad,
             self.roll_rate_rad_s,
+            self.propeller_rate_rps,
         ]
     }
 
@@ -79,6 +94,7 @@ impl MotionState {
             yaw_rate_rad_s: y[IX_YAW_RATE],
             heel_rad: y[IX_HEEL],
             roll_rate_rad_s: y[IX_ROLL_RATE],
+            propeller_rate_rps: y[IX_SHAFT_RATE],
         }
     }
 
@@ -103,8 +119,10 @@ mod tests {
             yaw_rate_rad_s: 6.0,
             heel_rad: 7.0,
             roll_rate_rad_s: 8.0,
+            propeller_rate_rps: 9.0,
         };
         assert_eq!(MotionState::from_vector(&s.to_vector()), s);
         assert_eq!(s.to_vector()[IX_ROLL_RATE], 8.0);
+        assert_eq!(s.to_vector()[IX_SHAFT_RATE], 9.0);
     }
 }

@@ -192,14 +192,18 @@ mod tests {
         );
     }
 
+    /// KVLCC2's text with its `[resistance]` section replaced by `section`.
+    fn with_resistance(section: &str) -> String {
+        let start = KVLCC2.find("\n[resistance]").unwrap() + 1;
+        let end = KVLCC2.find("\n[propeller]").unwrap() + 1;
+        format!("{}{section}\n\n{}", &KVLCC2[..start], &KVLCC2[end..])
+    }
+
     #[test]
     fn resistance_curve_must_increase() {
-        let text = KVLCC2.replace(
-            "model = \"mmg_r0\"\nr0_prime = 0.022",
-            "model = \"curve\"\nspeed_kn = [0.0, 10.0, 5.0]\nresistance_kn = [0.0, 500.0, 900.0]",
+        let text = with_resistance(
+            "[resistance]\nmodel = \"curve\"\nspeed_kn = [0.0, 10.0, 5.0]\nresistance_kn = [0.0, 500.0, 900.0]",
         );
-        let text = text[..text.find("[resistance.ittc1978]").unwrap()].to_string()
-            + &text[text.find("[propeller]").unwrap()..];
         let m = message(&text);
         assert!(
             m.contains("resistance.speed_kn[2]") && m.contains("increasing"),
@@ -209,29 +213,26 @@ mod tests {
 
     #[test]
     fn holtrop_resistance_from_the_ship_file() {
-        // KVLCC2 with a Holtrop (1984) estimate: SIMMAN L_WL 325.5 m, C_M 0.998, LCB +3.48 % of
-        // Lpp, S 27 194 m² (ships.md §1.1); C_WP 0.90 and no bulb data are assumptions.
-        let start = KVLCC2.find("[resistance]").unwrap();
-        let end = KVLCC2.find("[propeller]").unwrap();
-        let text = format!(
-            "{}[resistance]\nmodel = \"holtrop\"\nlength_wl_m = 325.5\nlcb_percent_l = 3.48\n\
-             midship_coefficient = 0.998\nwaterplane_coefficient = 0.90\nwetted_surface_m2 = 27194.0\n\n{}",
-            &KVLCC2[..start],
-            &KVLCC2[end..]
-        );
-        let ship = load_str(&text).unwrap();
+        // kvlcc2.toml carries a Holtrop (1984) estimate: SIMMAN L_WL 325.5 m, C_M 0.998, LCB
+        // +3.48 % of Lpp, S 27 194 m² (ships.md §1.1); C_WP 0.90 and no bulb are assumptions.
+        let ship = load_str(KVLCC2).unwrap();
         let crate::physics::resistance::Resistance::Holtrop(hull) = &ship.resistance else {
             panic!("holtrop")
         };
         let r = ship.resistance.straight_ahead_n(7.974);
         assert_eq!(r, crate::physics::holtrop::resistance(hull, 7.974).total_n);
         // Friction and form alone give 1.58–1.70 MN at 15.5 kn (lowspeed.md §2.3); Holtrop adds
-        // wave resistance and the correlation allowance.
+        // wave resistance, the rudder and the correlation allowance.
         assert!(r > 1.6e6 && r < 2.6e6, "{r}");
         assert_eq!(ship.resistance.straight_ahead_n(0.0), 0.0);
         assert!(crate::maneuver::trim::self_propulsion_rate(&ship, 7.974).is_some());
-        let m = message(&text.replace("midship_coefficient = 0.998", "midship_coefficient = 1.5"));
+        let m = message(&KVLCC2.replace("midship_coefficient = 0.998", "midship_coefficient = 1.5"));
         assert!(m.contains("resistance.midship_coefficient"), "{m}");
+        let mmg = with_resistance("[resistance]\nmodel = \"mmg_r0\"\nr0_prime = 0.022");
+        assert!(matches!(
+            load_str(&mmg).unwrap().resistance,
+            crate::physics::resistance::Resistance::MmgR0 { .. }
+        ));
     }
 
     #[test]

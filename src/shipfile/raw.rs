@@ -53,13 +53,31 @@ pub struct RawParticulars {
     pub deadweight_t: Option<f64>,
 }
 
-/// `[engine]`: the main engine rating (the operating envelope is separate work).
+/// `[engine]`: the main engine rating, its envelope and the shaft.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
+#[allow(missing_docs)] // keys documented in README.md, "Ship file format"
 pub struct RawEngine {
     pub mcr_kw: f64,
     pub rated_rpm: f64,
+    /// `continuous` (default) or `transient`.
+    pub envelope: Option<String>,
+    /// Engine/shaft power limitation (EPL/ShaPoLi) [kW].
+    pub power_limit_kw: Option<f64>,
+    /// Present: the engine, governor and shaft are simulated (needs K_Q).
+    pub shaft_inertia_kg_m2: Option<f64>,
+    #[serde(default = "default_governor_time_constant")]
+    pub governor_time_constant_s: f64,
+    #[serde(default = "default_shaft_efficiency")]
+    pub shaft_efficiency: f64,
+}
+
+fn default_governor_time_constant() -> f64 {
+    5.0
+}
+
+fn default_shaft_efficiency() -> f64 {
+    0.99
 }
 
 fn default_density() -> f64 {

@@ -180,6 +180,10 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         ),
         None => (None, None),
     };
+    let machinery = match &raw.engine {
+        Some(e) => resolve_machinery(&c, e, &propeller)?,
+        None => None,
+    };
     let rating = crate::physics::ship::Rating {
         ship_type: s.ship_type.clone(),
         deadweight_t,
@@ -211,6 +215,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         drift,
         wind,
         rating,
+        machinery,
     })
 }
 
@@ -724,4 +729,55 @@ fn resolve_rudder(
         lpp_m: lpp,
         density_kg_m3: rho,
     })
+}
+
+/// `[engine]` beyond the rating: the envelope, an EPL, and the shaft if it is to be simulated.
+fn resolve_machinery(
+    c: &Check,
+    e: &crate::shipfile::raw::RawEngine,
+    propeller: &crate::physics::propeller::Propeller,
+) -> Result<Option<crate::physics::engine::Machinery>, ShipFileError> {
+    use crate::physics::engine::{Engine, EnvelopeLine, Machinery};
+    let line = match e.envelope.as_deref() {
+        None | Some("continuous") => EnvelopeLine::Continuous,
+        Some("transient") => EnvelopeLine::Transient,
+        Some(other) => {
+            return Err(c.err(
+                "engine.envelope",
+                format!("\"{other}\""),
+                "must be \"continuous\" or \"transient\"",
+            ));
+        }
+    };
+    let power_limit_fraction = match e.power_limit_kw {
+        Some(p) => Some(c.range("engine.power_limit_kw", p, 1.0, e.mcr_kw)? / e.mcr_kw),
+        None => None,
+    };
+    let Some(inertia) = e.shaft_inertia_kg_m2 else {
+        return Ok(None);
+    };
+    let inertia = c.range("engine.shaft_inertia_kg_m2", inertia, 1.0, 1.0e9)?;
+    if propeller.open_water.kq_coefficients.is_none() {
+        return Err(c.err(
+            "engine.shaft_inertia_kg_m2",
+            format!("{inertia}"),
+            "needs the propeller torque: give [propeller.open_water] kq or use model = \"wageningen\"",
+        ));
+    }
+    Ok(Some(Machinery {
+        engine: Engine {
+            mcr_w: e.mcr_kw * 1e3,
+            rated_rps: e.rated_rpm / 60.0,
+            line,
+            power_limit_fraction,
+        },
+        shaft_inertia_kg_m2: inertia,
+        governor_time_constant_s: c.range(
+            "engine.governor_time_constant_s",
+            e.governor_time_constant_s,
+            0.1,
+            600.0,
+        )?,
+        shaft_efficiency: c.range("engine.shaft_efficiency", e.shaft_efficiency, 0.5, 1.0)?,
+    }))
 }

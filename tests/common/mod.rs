@@ -19,15 +19,20 @@ pub fn ship(file: &str) -> ShipModel {
 }
 
 /// KVLCC2 in the condition of the Yasukawa & Yoshimura (2015) simulations and the L7
-/// free-running tests: the model-scale R'_0 = 0.022 at face value (a Froude-scaled model run,
-/// ships.md §1.5), propeller at the self-propulsion point of that condition.
+/// free-running tests: the MMG set's model-scale R'_0 = 0.022 at face value (a Froude-scaled
+/// model run, ships.md §1.5) in place of the ship file's full-scale Holtrop resistance,
+/// propeller at the self-propulsion point of that condition.
 pub fn kvlcc2_model_condition() -> ShipModel {
     let mut s = ship("kvlcc2.toml");
-    if let Resistance::MmgR0 { law, .. } = &mut s.resistance {
-        *law = R0Law::Constant;
-    } else {
-        panic!("kvlcc2.toml should use the MMG R'_0 resistance");
-    }
+    s.resistance = Resistance::MmgR0 {
+        r0_prime: 0.022,
+        law: R0Law::Constant,
+        lpp_m: s.lpp_m,
+        draught_m: s.draught_m,
+        density_kg_m3: s.density_kg_m3,
+    };
+    // The free-running model tests hold the propeller rate (a Froude-scaled model run).
+    s.machinery = None;
     s
 }
 
