@@ -50,5 +50,6 @@ pub mod maneuver;
 pub mod output;
 pub mod physics;
 pub mod rules;
+pub mod scenario;
 pub mod shipfile;
 pub mod units;

@@ -516,7 +516,7 @@ fn imo_level1_json() {
         "--json",
     ]));
     assert!((v["required_power_kw"].as_f64().unwrap() - 25_520.2).abs() < 1e-6);
-    assert_eq!(v["available_power_kw"], 26_500.0);
+    assert_eq!(v["available_power_kw"], 29_000.0);
     assert_eq!(v["pass"], true);
     // A ship without the particulars the rule needs: a clear error.
     assert_clear_error(
@@ -528,4 +528,114 @@ fn imo_level1_json() {
         ],
         &["s175.toml", "ship.ship_type"],
     );
+}
+
+#[test]
+fn imo_level2_json() {
+    // Keys named exactly so (issue 4). The governing case is a hand-checkable balance: the
+    // required power is P_D/(η_S η_R) at the rate where the thrust carries the resistance
+    // (the unit tests in rules/level2.rs redo it by hand); here: the JSON is complete and
+    // consistent with its own cases.
+    let v = json_of(&weatherly(&[
+        "imo",
+        "level2",
+        "--ship",
+        repo_path("studies/ships/kvlcc2.toml").to_str().unwrap(),
+        "--json",
+    ]));
+    let required = v["required_power_kw"].as_f64().unwrap();
+    let available = v["available_power_kw"].as_f64().unwrap();
+    assert_eq!(v["pass"], required <= available);
+    assert!(required > 1000.0 && available > required, "{v}");
+    // Lpp 320 m > 250 m: Hs 5.5 m, V_w 19.0 m/s (Rev.3 para 1.2).
+    assert_eq!(v["hs_m"], 5.5);
+    assert_eq!(v["wind_speed_mps"], 19.0);
+    let cases = v["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 17 * 7, "Tp 7–15 s every 0.5 s, 0–30° every 5°");
+    let worst = cases
+        .iter()
+        .map(|c| c["required_power_kw"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(worst >= required - 1e-9);
+    // S175 has no engine rating: a clear error.
+    assert_clear_error(
+        &[
+            "imo",
+            "level2",
+            "--ship",
+            repo_path("studies/ships/s175.toml").to_str().unwrap(),
+        ],
+        &["s175.toml", "[engine]"],
+    );
+}
+
+#[test]
+fn scenario_escape_json_and_timeseries() {
+    let dir = std::env::temp_dir().join(format!("weatherly-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("escape.parquet");
+    let v = json_of(&weatherly(&[
+        "scenario",
+        "escape",
+        "--env",
+        repo_path("studies/environments/beam-sea-storm.toml")
+            .to_str()
+            .unwrap(),
+        "--duration-s",
+        "1800",
+        "--window-s",
+        "600",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert_eq!(v["scenario"], "escape");
+    assert_eq!(v["status"], "ok");
+    // Waves from 270°, initially on the starboard beam: heading 180°, target 270°.
+    assert!((v["initial_heading_deg"].as_f64().unwrap().abs() - 180.0).abs() < 1e-9);
+    assert!((v["target_heading_deg"].as_f64().unwrap() + 90.0).abs() < 1e-9);
+    assert_eq!(v["commanded_propeller_rpm"], 74.0);
+    for key in [
+        "speed_kn",
+        "heading_deg",
+        "mean_rudder_deg",
+        "peak_rudder_deg",
+        "turn_time_s",
+    ] {
+        assert!(v["margins"][key].is_number(), "{key}: {v}");
+    }
+    assert_eq!(
+        v["pass"],
+        v["margins"]["speed_kn"].as_f64().unwrap() >= 0.0
+            && v["margins"]["heading_deg"].as_f64().unwrap() >= 0.0
+            && v["margins"]["mean_rudder_deg"].as_f64().unwrap() >= 0.0
+            && v["margins"]["peak_rudder_deg"].as_f64().unwrap() >= 0.0
+            && v["margins"]["turn_time_s"].as_f64().unwrap() >= 0.0
+    );
+    let file = std::fs::File::open(&out).unwrap();
+    let reader =
+        parquet::file::reader::SerializedFileReader::new(file).expect("a readable Parquet file");
+    use parquet::file::reader::FileReader;
+    let schema = reader.metadata().file_metadata().schema_descr();
+    let names: Vec<&str> = schema.columns().iter().map(|c| c.name()).collect();
+    for name in [
+        "engine_torque_nm",
+        "engine_torque_limit_nm",
+        "brake_power_w",
+        "commanded_rate_rps",
+    ] {
+        assert!(names.contains(&name), "{name} missing from {names:?}");
+    }
+    assert_eq!(reader.metadata().file_metadata().num_rows(), 1801);
+    // A ship without a simulated engine needs a commanded rate.
+    assert_clear_error(
+        &[
+            "scenario",
+            "course-keeping",
+            "--ship",
+            repo_path("studies/ships/s175.toml").to_str().unwrap(),
+        ],
+        &["S175", "propeller rate"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

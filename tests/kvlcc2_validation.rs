@@ -146,7 +146,10 @@ fn steady_turning_diameter_matches_the_force_balance() {
     // the run. With the full-scale (Holtrop) resistance the turn is still decelerating in the
     // 360–540° window (u 5 % above steady at 800 s), hence the wider chord bound: measured
     // 0.71 % full scale, 0.18 % model condition; the end states agree to ~1e-6.
-    for (ship, chord_bound) in [(ship("kvlcc2.toml"), 0.01), (kvlcc2_model_condition(), 0.005)] {
+    for (ship, chord_bound) in [
+        (ship("kvlcc2.toml"), 0.01),
+        (kvlcc2_model_condition(), 0.005),
+    ] {
         let speed = knots_to_mps(15.5);
         let rate = trim_rate(&ship, speed);
         let spec = turning::TurningSpec {

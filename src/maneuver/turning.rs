@@ -86,7 +86,9 @@ pub fn run(ship: &ShipModel, spec: &TurningSpec) -> Trajectory {
 
 /// Runs the manoeuvre in `weather`.
 pub fn run_in(ship: &ShipModel, weather: &Weather, spec: &TurningSpec) -> Trajectory {
-    let initial = MotionState::straight_ahead(spec.approach_speed_mps, 0.0).to_vector();
+    let initial = MotionState::straight_ahead(spec.approach_speed_mps, 0.0)
+        .with_propeller_rate(spec.propeller_rate_rps)
+        .to_vector();
     simulate(
         ship,
         weather,

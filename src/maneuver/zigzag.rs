@@ -102,7 +102,9 @@ pub fn run(ship: &ShipModel, spec: &ZigzagSpec) -> Trajectory {
 
 /// Runs the manoeuvre in `weather`.
 pub fn run_in(ship: &ShipModel, weather: &Weather, spec: &ZigzagSpec) -> Trajectory {
-    let initial = MotionState::straight_ahead(spec.approach_speed_mps, 0.0).to_vector();
+    let initial = MotionState::straight_ahead(spec.approach_speed_mps, 0.0)
+        .with_propeller_rate(spec.propeller_rate_rps)
+        .to_vector();
     let mut pilot = ZigzagPilot {
         rudder: spec.rudder_rad,
         switch: spec.switch_rad,

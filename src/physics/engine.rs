@@ -244,7 +244,10 @@ mod tests {
         assert!(op.torque_nm < op.torque_limit_nm);
         // At the commanded rate the engine just carries the load (through η_S).
         let hold = m.operating_point(n, n, load);
-        assert!((0.99 * hold.torque_nm - load).abs() < 1e-6 && hold.shaft_acceleration_rps2.abs() < 1e-15);
+        assert!(
+            (0.99 * hold.torque_nm - load).abs() < 1e-6
+                && hold.shaft_acceleration_rps2.abs() < 1e-15
+        );
         // Heavy load: the torque is cut at the envelope and the shaft decelerates.
         let heavy = m.operating_point(n, m.engine.rated_rps, 1.2 * q_mcr);
         assert_eq!(heavy.torque_nm, heavy.torque_limit_nm);

@@ -8,6 +8,7 @@
 //! motion ([`crate::physics::equations`]), as the seed paper's reconstruction note 5 prescribes
 //! (handbook `model.md` §2.2).
 
+use super::lowspeed::{LowSpeedBlend, UnifiedLowSpeedHull};
 use super::{ForceInput, ForceModel, Kinematics, Loads};
 
 /// A 4×4 matrix in the DOF order (u, v, p, r).
@@ -68,6 +69,18 @@ pub struct MmgHull {
     pub added_yaw_inertia_kgm2: f64,
     /// Roll coupling, if the ship has roll data.
     pub roll: Option<MmgRoll>,
+    /// Low-speed, large-drift model blended in where the polynomials are not valid; `None`
+    /// uses the polynomials everywhere.
+    pub low_speed: Option<LowSpeedModel>,
+}
+
+/// The unified low-speed hull model and where it takes over from the MMG polynomials.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowSpeedModel {
+    /// Yoshimura-type unified model (linear derivatives + cross-flow drag).
+    pub hull: UnifiedLowSpeedHull,
+    /// Weight of the polynomials against speed and drift angle.
+    pub blend: LowSpeedBlend,
 }
 
 impl MmgHull {
@@ -92,18 +105,57 @@ impl MmgHull {
     }
 }
 
-impl ForceModel for MmgHull {
-    fn loads(&self, input: &ForceInput) -> Loads {
-        let k = &input.kinematics;
+impl MmgHull {
+    /// The MMG polynomial loads (X without R'_0, Y, N) about O, without the added-mass terms.
+    fn polynomial_loads(&self, k: &super::Kinematics) -> Loads {
         let speed = k.speed_for_scaling();
         let (xp, yp, np) = self.coefficients(k.sway_prime(), k.yaw_rate_prime(self.lpp_m));
         let q = 0.5 * self.density_kg_m3 * self.lpp_m * self.draught_m * speed * speed;
-        let sway = q * yp - self.added_mass_surge_kg * k.u * k.r;
-        let mut loads = Loads {
-            surge_n: q * xp + self.added_mass_sway_kg * k.v * k.r,
-            sway_n: sway,
+        Loads {
+            surge_n: q * xp,
+            sway_n: q * yp,
             roll_nm: 0.0,
             yaw_nm: q * self.lpp_m * np,
+        }
+    }
+
+    /// The hydrodynamic (lift and cross-flow) loads: the polynomials where they are valid, the
+    /// low-speed model where they are not, blended smoothly in between. Where a model's
+    /// weight is zero it is not evaluated at all: the polynomials grow without bound as U → 0
+    /// at a finite yaw rate (r' = rL/U), and 0·∞ would give NaN.
+    fn hydrodynamic_loads(&self, k: &super::Kinematics) -> Loads {
+        let Some(low) = &self.low_speed else {
+            return self.polynomial_loads(k);
+        };
+        let w = low.blend.polynomial_weight(k);
+        if w >= 1.0 {
+            self.polynomial_loads(k)
+        } else if w <= 0.0 {
+            low.hull.loads(k)
+        } else {
+            let (a, b) = (self.polynomial_loads(k), low.hull.loads(k));
+            Loads {
+                surge_n: w * a.surge_n + (1.0 - w) * b.surge_n,
+                sway_n: w * a.sway_n + (1.0 - w) * b.sway_n,
+                roll_nm: 0.0,
+                yaw_nm: w * a.yaw_nm + (1.0 - w) * b.yaw_nm,
+            }
+        }
+    }
+}
+
+impl ForceModel for MmgHull {
+    fn loads(&self, input: &ForceInput) -> Loads {
+        let k = &input.kinematics;
+        let h = self.hydrodynamic_loads(k);
+        // The added-mass (Coriolis) terms are kinematic and hold at any speed and drift angle
+        // (lowspeed.md §1.7), so they are kept outside the blend.
+        let sway = h.sway_n - self.added_mass_surge_kg * k.u * k.r;
+        let mut loads = Loads {
+            surge_n: h.surge_n + self.added_mass_sway_kg * k.v * k.r,
+            sway_n: sway,
+            roll_nm: 0.0,
+            yaw_nm: h.yaw_nm,
         };
         if let Some(roll) = &self.roll {
             loads.roll_nm = -roll.lateral_force_depth_m * sway + roll.roll_damping_nms * k.p;
@@ -330,6 +382,67 @@ mod tests {
             added_mass_sway_kg: 2.0e7,
             added_yaw_inertia_kgm2: 1.0e11,
             roll: None,
+            low_speed: None,
+        }
+    }
+
+    fn with_low_speed() -> MmgHull {
+        let mut h = kvlcc2_like();
+        let d = h.derivatives;
+        h.low_speed = Some(LowSpeedModel {
+            hull: UnifiedLowSpeedHull::from_mmg_linear(
+                320.0, 58.0, 20.8, 1025.0, d.y_v, d.y_r, d.n_v, d.n_r, d.x_vr,
+            ),
+            blend: LowSpeedBlend::default(),
+        });
+        h
+    }
+
+    fn loads_at(hull: &MmgHull, u: f64, v: f64, r: f64) -> Loads {
+        hull.loads(&ForceInput {
+            time_s: 0.0,
+            pose: Default::default(),
+            kinematics: Kinematics::new(u, v, r, 0.0, 0.0),
+            rudder_angle_rad: 0.0,
+            propeller: Default::default(),
+        })
+    }
+
+    #[test]
+    fn low_speed_blend_leaves_the_mmg_range_alone_and_is_finite_at_rest() {
+        let (plain, blended) = (kvlcc2_like(), with_low_speed());
+        // 15.5 kn with 15° drift and a turning rate: the polynomials, bit for bit.
+        let (u, v) = (
+            7.974 * 15f64.to_radians().cos(),
+            -7.974 * 15f64.to_radians().sin(),
+        );
+        assert_eq!(
+            loads_at(&plain, u, v, 0.004),
+            loads_at(&blended, u, v, 0.004)
+        );
+        // Turning on the spot: the polynomials blow up (r' = rL/U with U floored), the blend
+        // gives the cross-flow yaw damping, finite and opposing r.
+        let spot = loads_at(&blended, 0.0, 0.0, 0.002);
+        assert!(spot.yaw_nm < 0.0 && spot.yaw_nm > -2.0e7, "{spot:?}");
+        assert!(loads_at(&plain, 0.0, 0.0, 0.002).yaw_nm.abs() > 1e12);
+        // Pure sway at 1 m/s: Y' = 0.94 of the unified model (lowspeed.md §1.6), not the
+        // polynomial's 1.92, and no spurious forward force (X'_vvvv gives +0.73).
+        let q = 0.5 * 1025.0 * 320.0 * 20.8;
+        let sway = loads_at(&blended, 0.0, 1.0, 0.0);
+        assert!((sway.sway_n / q + 0.94).abs() < 0.01, "{}", sway.sway_n / q);
+        assert!(sway.surge_n.abs() < 1e-6 * q);
+        let poly = loads_at(&plain, 0.0, 1.0, 0.0);
+        assert!((poly.sway_n / q + 1.922).abs() < 0.01 && poly.surge_n / q > 0.7);
+        // Continuous through the blend: 200 steps of 0.2° in drift at 2 m/s change Y smoothly.
+        let mut last = loads_at(&blended, 2.0, 0.0, 0.0).sway_n;
+        for k in 1..=450 {
+            let b = (k as f64 * 0.2).to_radians();
+            let y = loads_at(&blended, 2.0 * b.cos(), -2.0 * b.sin(), 0.0).sway_n;
+            assert!(
+                (y - last).abs() < 0.01 * q * 4.0,
+                "jump at {k}: {last} -> {y}"
+            );
+            last = y;
         }
     }
 

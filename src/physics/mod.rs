@@ -19,6 +19,7 @@ pub mod holtrop;
 pub mod hull;
 pub mod hydrostatics;
 pub mod integrator;
+pub mod lowspeed;
 pub mod propeller;
 pub mod resistance;
 pub mod rudder;

@@ -2,3 +2,4 @@
 //! rule-set version is a table, not code (handbook `regulation.md` §1.8).
 
 pub mod level1;
+pub mod level2;

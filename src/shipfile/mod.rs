@@ -226,7 +226,8 @@ mod tests {
         assert!(r > 1.6e6 && r < 2.6e6, "{r}");
         assert_eq!(ship.resistance.straight_ahead_n(0.0), 0.0);
         assert!(crate::maneuver::trim::self_propulsion_rate(&ship, 7.974).is_some());
-        let m = message(&KVLCC2.replace("midship_coefficient = 0.998", "midship_coefficient = 1.5"));
+        let m =
+            message(&KVLCC2.replace("midship_coefficient = 0.998", "midship_coefficient = 1.5"));
         assert!(m.contains("resistance.midship_coefficient"), "{m}");
         let mmg = with_resistance("[resistance]\nmodel = \"mmg_r0\"\nr0_prime = 0.022");
         assert!(matches!(

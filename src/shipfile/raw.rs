@@ -89,7 +89,7 @@ fn default_density() -> f64 {
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawHull {
     /// MMG standard method.
-    Mmg(RawMmgHull),
+    Mmg(Box<RawMmgHull>),
     /// Son & Nomoto 4-DOF polynomial.
     SonNomoto(Box<RawSonNomotoHull>),
 }
@@ -119,6 +119,21 @@ pub struct RawMmgHull {
     pub n_vrr: f64,
     pub n_rrr: f64,
     pub roll: Option<RawMmgRoll>,
+    pub low_speed: Option<RawLowSpeed>,
+}
+
+/// `[hull.low_speed]`: the unified low-speed model blended in at low speed and large drift.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)] // keys documented in README.md, "Ship file format"
+pub struct RawLowSpeed {
+    /// `yoshimura` (regression constants) or `hoerner` (Hoerner C_D, C_r = 1).
+    pub cross_flow: String,
+    pub drag_coefficient: Option<f64>,
+    pub blend_speed_low_mps: Option<f64>,
+    pub blend_speed_high_mps: Option<f64>,
+    pub blend_drift_low_deg: Option<f64>,
+    pub blend_drift_high_deg: Option<f64>,
 }
 
 /// `[hull.roll]` for an MMG hull.

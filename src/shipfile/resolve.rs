@@ -123,7 +123,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
     } else {
         (0.0, 0.0, None)
     };
-    let hull = resolve_hull(&c, &raw.hull, lpp, draught, rho, roll_inertia)?;
+    let hull = resolve_hull(&c, &raw.hull, (lpp, beam, draught), rho, roll_inertia)?;
 
     let resistance = resolve_resistance(&c, &raw.resistance, (lpp, beam, draught, volume), rho)?;
     let propeller = resolve_propeller(&c, &raw.propeller, lpp, rho)?;
@@ -223,8 +223,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
 fn resolve_hull(
     c: &Check,
     raw: &RawHull,
-    lpp: f64,
-    draught: f64,
+    (lpp, beam, draught): (f64, f64, f64),
     rho: f64,
     rigid_roll_inertia_kgm2: f64,
 ) -> Result<Hull, ShipFileError> {
@@ -296,6 +295,18 @@ fn resolve_hull(
                     * lpp.powi(4)
                     * draught,
                 roll,
+                low_speed: match &h.low_speed {
+                    Some(l) => Some(resolve_low_speed(
+                        c,
+                        l,
+                        &derivatives,
+                        lpp,
+                        beam,
+                        draught,
+                        rho,
+                    )?),
+                    None => None,
+                },
             }))
         }
         RawHull::SonNomoto(h) => {
@@ -780,4 +791,92 @@ fn resolve_machinery(
         )?,
         shaft_efficiency: c.range("engine.shaft_efficiency", e.shaft_efficiency, 0.5, 1.0)?,
     }))
+}
+
+/// `[hull.low_speed]`.
+fn resolve_low_speed(
+    c: &Check,
+    raw: &crate::shipfile::raw::RawLowSpeed,
+    d: &MmgDerivatives,
+    lpp: f64,
+    beam: f64,
+    draught: f64,
+    rho: f64,
+) -> Result<crate::physics::hull::LowSpeedModel, ShipFileError> {
+    use crate::physics::lowspeed::{CrossFlowConstants, LowSpeedBlend, UnifiedLowSpeedHull};
+    let mut hull = UnifiedLowSpeedHull::from_mmg_linear(
+        lpp, beam, draught, rho, d.y_v, d.y_r, d.n_v, d.n_r, d.x_vr,
+    );
+    hull.cross_flow = match raw.cross_flow.as_str() {
+        "yoshimura" => {
+            // The regression turns non-physical for slender or very beamy hulls.
+            c.range(
+                "ship.lpp_m / ship.draught_m (for the Yoshimura regression)",
+                lpp / draught,
+                5.0,
+                30.0,
+            )?;
+            c.range(
+                "ship.lpp_m / ship.beam_m (for the Yoshimura regression)",
+                lpp / beam,
+                3.0,
+                12.0,
+            )?;
+            CrossFlowConstants::yoshimura_regression(lpp, beam, draught)
+        }
+        "hoerner" => CrossFlowConstants::hoerner_strip_theory(beam, draught),
+        other => {
+            return Err(c.err(
+                "hull.low_speed.cross_flow",
+                format!("\"{other}\""),
+                "must be \"yoshimura\" or \"hoerner\"",
+            ));
+        }
+    };
+    if let Some(cd) = raw.drag_coefficient {
+        hull.cross_flow.drag_coefficient =
+            c.range("hull.low_speed.drag_coefficient", cd, 0.1, 3.0)?;
+    }
+    let defaults = LowSpeedBlend::default();
+    let blend = LowSpeedBlend {
+        speed_low_mps: c.range(
+            "hull.low_speed.blend_speed_low_mps",
+            raw.blend_speed_low_mps.unwrap_or(defaults.speed_low_mps),
+            0.0,
+            10.0,
+        )?,
+        speed_high_mps: c.range(
+            "hull.low_speed.blend_speed_high_mps",
+            raw.blend_speed_high_mps.unwrap_or(defaults.speed_high_mps),
+            0.0,
+            20.0,
+        )?,
+        drift_low_rad: c
+            .range(
+                "hull.low_speed.blend_drift_low_deg",
+                raw.blend_drift_low_deg
+                    .unwrap_or(defaults.drift_low_rad.to_degrees()),
+                0.0,
+                180.0,
+            )?
+            .to_radians(),
+        drift_high_rad: c
+            .range(
+                "hull.low_speed.blend_drift_high_deg",
+                raw.blend_drift_high_deg
+                    .unwrap_or(defaults.drift_high_rad.to_degrees()),
+                0.0,
+                180.0,
+            )?
+            .to_radians(),
+    };
+    blend.validate().map_err(|why| {
+        c.err(
+            "hull.low_speed",
+            "blend limits",
+            &format!("low must be below high ({why})"),
+        )
+    })?;
+    // Without the roll data K follows from Y; the unified model has none of its own.
+    Ok(crate::physics::hull::LowSpeedModel { hull, blend })
 }

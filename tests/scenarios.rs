@@ -1,0 +1,163 @@
+//! The adverse-weather scenarios with the engine, governor, shaft and autopilot: the envelope
+//! is never exceeded, the escape verdict is monotone in installed power for a fixed sea
+//! realisation, and the time-domain advance agrees with the quasi-steady IMO Level 2 balance.
+
+mod common;
+
+use common::*;
+use weatherly::physics::ship::ShipModel;
+use weatherly::physics::weather::Weather;
+use weatherly::rules::level2::{Level2Config, assess};
+use weatherly::scenario::{self, Scenario, ScenarioRun};
+use weatherly::units::mps_to_knots;
+
+fn storm(ship: &ShipModel, file: &str, run: u64) -> (Weather, f64) {
+    let env =
+        weatherly::envfile::load(&repo_path(&format!("studies/environments/{file}"))).unwrap();
+    (
+        env.weather_for(ship, run, 3600.0).unwrap(),
+        env.weather_from_rad(),
+    )
+}
+
+/// KVLCC2 with its MCR scaled by `fraction` (envelope scaled with it, rated speed unchanged).
+fn with_mcr(fraction: f64) -> ShipModel {
+    let mut s = ship("kvlcc2.toml");
+    let m = s
+        .machinery
+        .as_mut()
+        .expect("kvlcc2.toml simulates its engine");
+    m.engine.mcr_w *= fraction;
+    s
+}
+
+fn escape(ship: &ShipModel, weather: &Weather, from: f64) -> ScenarioRun {
+    let s = Scenario::escape(ship, 90f64.to_radians(), 0.0);
+    let n = s.commanded_rate_rps(ship).unwrap();
+    scenario::run(ship, weather, from, &s, n)
+}
+
+#[test]
+fn the_engine_never_leaves_its_envelope() {
+    // Every recorded step and a 1-s grid of the dense output, in the beam storm (Hs 6 m,
+    // 40 kn wind) at full and at a third of the MCR: torque ≤ Q_max(n), power ≤ MCR, speed
+    // within the 104 % limit, torque ≥ 0.
+    for fraction in [1.0, 0.35] {
+        let ship = with_mcr(fraction);
+        let (weather, from) = storm(&ship, "beam-sea-storm.toml", 0);
+        let run = escape(&ship, &weather, from);
+        let m = ship.machinery.as_ref().unwrap();
+        let traj = &run.trajectory;
+        let mut limited = 0usize;
+        let times = traj
+            .samples
+            .iter()
+            .map(|s| s.t)
+            .chain((0..3600).map(|k| k as f64));
+        for t in times {
+            let y = traj.state_at(t);
+            let e = ship
+                .evaluate_in(&weather, t, &y, &traj.controls_at(t))
+                .engine
+                .unwrap();
+            let n = y[weatherly::physics::state::IX_SHAFT_RATE];
+            assert!(e.torque_nm >= 0.0, "t {t}: negative torque");
+            assert!(
+                e.torque_nm <= m.engine.max_torque_nm(n) * (1.0 + 1e-12),
+                "t {t}: torque {} above the envelope {}",
+                e.torque_nm,
+                m.engine.max_torque_nm(n)
+            );
+            assert!(e.brake_power_w <= m.engine.mcr_w * (1.0 + 1e-9), "t {t}");
+            assert!(n <= 1.04 * m.engine.rated_rps, "t {t}: overspeed {n}");
+            if e.torque_nm >= e.torque_limit_nm * (1.0 - 1e-9) {
+                limited += 1;
+            }
+        }
+        // The check means something only if the limiter was active.
+        assert!(
+            limited > 100,
+            "{fraction}: torque-limited at {limited} instants only"
+        );
+        assert!(run.outcome.max_torque_utilisation.unwrap() <= 1.0 + 1e-12);
+    }
+}
+
+#[test]
+fn escape_passes_with_ample_power_and_fails_with_too_little_monotonically() {
+    // One sea and gust realisation (run 0 of the beam storm) for every power level: common
+    // random numbers, so only the MCR differs. The verdict must flip exactly once, from fail
+    // to pass, and among the runs that complete the turn the speed made good must not fall
+    // as power rises. (A ship that cannot turn lies beam-on and is set to leeward at a speed
+    // the weather decides; its made-good speed is not monotone in power and is not asserted.)
+    let fractions = [
+        0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.75, 1.0,
+    ];
+    let mut last_turned_speed = f64::NEG_INFINITY;
+    let mut verdicts = Vec::new();
+    for f in fractions {
+        let ship = with_mcr(f);
+        let (weather, from) = storm(&ship, "beam-sea-storm.toml", 0);
+        let o = escape(&ship, &weather, from).outcome;
+        eprintln!(
+            "MCR {:5.1} %: made good {:.2} kn, turn {:?} s, max error {:.1}°, mean rudder {:.1}°, pass {} {:?}",
+            100.0 * f,
+            mps_to_knots(o.speed_made_good_mps),
+            o.time_to_turn_s,
+            o.max_heading_error_rad.to_degrees(),
+            o.mean_abs_rudder_rad.to_degrees(),
+            o.pass,
+            o.failed
+        );
+        assert_eq!(o.status, "ok");
+        if o.time_to_turn_s.is_some() {
+            assert!(
+                o.speed_made_good_mps >= last_turned_speed - 1e-3,
+                "MCR {f}: {} below {}",
+                o.speed_made_good_mps,
+                last_turned_speed
+            );
+            last_turned_speed = o.speed_made_good_mps;
+        }
+        verdicts.push(o.pass);
+    }
+    assert!(!verdicts[0], "5 % MCR must not escape");
+    assert!(*verdicts.last().unwrap(), "full MCR must escape");
+    let flips = verdicts.windows(2).filter(|w| w[0] != w[1]).count();
+    assert_eq!(flips, 1, "{verdicts:?}");
+}
+
+#[test]
+fn time_domain_advance_agrees_with_the_level2_balance() {
+    // Rev.3 head seas (Hs 5.5 m, Tp 10 s, 19 m/s wind, cos² spreading). The quasi-steady
+    // Level 2 balance gives the power needed for 2.0 kn at Tp 10 s in head seas; with an
+    // engine power limitation (EPL) 25 % above it the time-domain run must make more than
+    // 2 kn, 25 % below it less. ±25 % in power is about ±8 % in speed at P ∝ V³-like scaling
+    // of the added resistance: the margin covers the slowly varying forces, gusts and steering
+    // that the quasi-steady balance leaves out.
+    let ship = ship("kvlcc2.toml");
+    let m = ship.machinery.clone().unwrap();
+    let config = Level2Config {
+        tp_s: vec![10.0],
+        headings_off_bow_deg: vec![0.0],
+        ..Level2Config::default()
+    };
+    let needed_w = assess(&ship, &m.engine, &config).unwrap().required_power_kw * 1e3;
+    for (factor, faster) in [(1.25, true), (0.75, false)] {
+        let mut s = ship.clone();
+        s.machinery.as_mut().unwrap().engine.power_limit_fraction =
+            Some(factor * needed_w / m.engine.mcr_w);
+        let (weather, from) = storm(&s, "imo-adverse-head.toml", 0);
+        let sc = Scenario::advance_into_weather(&s, 0.0);
+        let n = sc.commanded_rate_rps(&s).unwrap();
+        let o = scenario::run(&s, &weather, from, &sc, n).outcome;
+        eprintln!(
+            "EPL {factor} x {:.0} kW: headway {:.2} kn, pass {}",
+            needed_w / 1e3,
+            mps_to_knots(o.mean_headway_mps),
+            o.pass
+        );
+        assert_eq!(mps_to_knots(o.mean_headway_mps) > 2.0, faster);
+        assert_eq!(o.pass, faster, "{:?}", o.failed);
+    }
+}
