@@ -146,10 +146,13 @@ fn steady_turning_diameter_matches_the_force_balance() {
     // the run. With the full-scale (Holtrop) resistance the turn is still decelerating in the
     // 360–540° window (u 5 % above steady at 800 s), hence the wider chord bound: measured
     // 0.71 % full scale, 0.18 % model condition; the end states agree to ~1e-6.
-    for (ship, chord_bound) in [
-        (ship("kvlcc2.toml"), 0.01),
-        (kvlcc2_model_condition(), 0.005),
-    ] {
+    // The balance holds the propeller rate, so the full-scale ship runs without its engine
+    // model here (in the turn the engine would be torque-limited and slow down).
+    let full_scale = ShipModel {
+        machinery: None,
+        ..ship("kvlcc2.toml")
+    };
+    for (ship, chord_bound) in [(full_scale, 0.01), (kvlcc2_model_condition(), 0.005)] {
         let speed = knots_to_mps(15.5);
         let rate = trim_rate(&ship, speed);
         let spec = turning::TurningSpec {

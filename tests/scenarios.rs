@@ -60,6 +60,7 @@ fn the_engine_never_leaves_its_envelope() {
                 .evaluate_in(&weather, t, &y, &traj.controls_at(t))
                 .engine
                 .unwrap();
+            assert_eq!(ship.engine_point(&y, &traj.controls_at(t)), Some(e));
             let n = y[weatherly::physics::state::IX_SHAFT_RATE];
             assert!(e.torque_nm >= 0.0, "t {t}: negative torque");
             assert!(
@@ -160,4 +161,67 @@ fn time_domain_advance_agrees_with_the_level2_balance() {
         assert_eq!(mps_to_knots(o.mean_headway_mps) > 2.0, faster);
         assert_eq!(o.pass, faster, "{:?}", o.failed);
     }
+}
+
+#[test]
+fn bollard_pull_at_rest_is_torque_limited_and_sensible() {
+    // At rest (u = v = r = 0, J = 0) with full ahead commanded, the engine settles where its
+    // envelope torque carries the propeller: η_S Q_max(n) = ρ n² D⁵ K_Q(0). Found here by an
+    // independent bisection on the public envelope; at that rate the shaft must not
+    // accelerate, and the surge acceleration is (1 − t) T/(m + m_x) with T = ρ n² D⁴ K_T(0),
+    // since resistance and hull forces vanish at rest.
+    use weatherly::physics::ship::Controls;
+    use weatherly::physics::state::*;
+    let ship = ship("kvlcc2.toml");
+    let m = ship.machinery.as_ref().unwrap();
+    let p = &ship.propeller;
+    let rho = ship.density_kg_m3;
+    let kq0 = p.open_water.torque_coefficient(0.0).unwrap();
+    let kt0 = p.open_water.thrust_coefficient(0.0);
+    let excess = |n: f64| {
+        m.shaft_efficiency * m.engine.max_torque_nm(n) - rho * n * n * p.diameter_m.powi(5) * kq0
+    };
+    let (mut lo, mut hi) = (0.1 * m.engine.rated_rps, m.engine.rated_rps);
+    assert!(
+        excess(lo) > 0.0 && excess(hi) < 0.0,
+        "the bollard point is torque-limited"
+    );
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid) > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let n_bollard = 0.5 * (lo + hi);
+    let y = MotionState::default()
+        .with_propeller_rate(n_bollard)
+        .to_vector();
+    let c = Controls {
+        rudder_angle_rad: 0.0,
+        commanded_rate_rps: m.engine.rated_rps,
+    };
+    let e = ship.evaluate(&y, &c);
+    let d = e.derivative;
+    assert!(d.iter().all(|x| x.is_finite()));
+    assert!(d[IX_SHAFT_RATE].abs() < 1e-9, "{}", d[IX_SHAFT_RATE]);
+    let thrust = rho * n_bollard.powi(2) * p.diameter_m.powi(4) * kt0;
+    let added = ship.added_mass[0][0];
+    let expected = (1.0 - p.thrust_deduction) * thrust / (ship.mass.mass_kg + added);
+    assert!(
+        rel(d[IX_SURGE], expected) < 1e-9,
+        "{} vs {expected}",
+        d[IX_SURGE]
+    );
+    // A VLCC's bollard pull is of the order of 300 t [M]; KVLCC2 with this estimated engine:
+    let tonnes = (1.0 - p.thrust_deduction) * thrust / 9.80665 / 1e3;
+    eprintln!(
+        "bollard: {:.1} rpm ({:.0} % of rated), thrust {:.0} kN, pull {tonnes:.0} t",
+        n_bollard * 60.0,
+        100.0 * n_bollard / m.engine.rated_rps,
+        thrust / 1e3
+    );
+    assert!((150.0..450.0).contains(&tonnes), "{tonnes} t");
+    assert!(n_bollard < m.engine.rated_rps);
 }

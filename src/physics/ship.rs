@@ -214,14 +214,7 @@ impl ShipModel {
             d[IX_HEEL] = k.p;
             d[IX_ROLL_RATE] = acc.roll;
         }
-        let engine = self.machinery.as_ref().map(|m| {
-            // Resolution guarantees K_Q whenever the machinery is simulated.
-            let q_prop = self
-                .propeller
-                .torque_and_power(&propeller)
-                .map_or(0.0, |(q, _)| q);
-            m.operating_point(y[IX_SHAFT_RATE], c.commanded_rate_rps, q_prop)
-        });
+        let engine = self.engine_at(&propeller, y, c);
         if let Some(e) = &engine {
             d[IX_SHAFT_RATE] = e.shaft_acceleration_rps2;
         }
@@ -231,6 +224,33 @@ impl ShipModel {
             propeller,
             engine,
         }
+    }
+
+    /// The engine's working point for a propeller operating point (`None` without machinery).
+    fn engine_at(
+        &self,
+        propeller: &PropellerOperatingPoint,
+        y: &StateVector,
+        c: &Controls,
+    ) -> Option<EngineOperatingPoint> {
+        self.machinery.as_ref().map(|m| {
+            // Resolution guarantees K_Q whenever the machinery is simulated.
+            let q_prop = self
+                .propeller
+                .torque_and_power(propeller)
+                .map_or(0.0, |(q, _)| q);
+            m.operating_point(y[IX_SHAFT_RATE], c.commanded_rate_rps, q_prop)
+        })
+    }
+
+    /// The engine's working point alone at state `y` with controls `c`: the same numbers as
+    /// [`ShipModel::evaluate_in`] gives (the engine depends on the propeller only, never on
+    /// the weather), without evaluating the other force models.
+    pub fn engine_point(&self, y: &StateVector, c: &Controls) -> Option<EngineOperatingPoint> {
+        let propeller = self
+            .propeller
+            .operating_point(&Self::kinematics(y), y[IX_SHAFT_RATE]);
+        self.engine_at(&propeller, y, c)
     }
 
     /// dy/dt in calm water at state `y` with controls `c`.

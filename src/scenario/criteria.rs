@@ -13,7 +13,6 @@ use crate::maneuver::simulate::{RunStatus, Trajectory};
 use crate::physics::drift::wrap_angle;
 use crate::physics::ship::ShipModel;
 use crate::physics::state::*;
-use crate::physics::weather::Weather;
 
 /// Which speed the speed criterion measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -104,7 +103,6 @@ const MEASURE_STEP_S: f64 = 0.5;
 /// Evaluates `traj` (run with target heading `target_heading_rad`) against `criteria`.
 pub fn evaluate(
     ship: &ShipModel,
-    weather: &Weather,
     traj: &Trajectory,
     target_heading_rad: f64,
     criteria: &Criteria,
@@ -168,7 +166,7 @@ pub fn evaluate(
             failed.push(name);
         }
     }
-    let (max_engine_load, max_torque_utilisation) = engine_extremes(ship, weather, traj);
+    let (max_engine_load, max_torque_utilisation) = engine_extremes(ship, traj);
     Outcome {
         pass: failed.is_empty(),
         status: if diverged { "diverged" } else { "ok" },
@@ -216,19 +214,14 @@ fn first_time_within(traj: &Trajectory, target: f64, tolerance: f64) -> Option<f
 }
 
 /// Largest brake-power fraction of MCR and torque utilisation over the recorded steps.
-fn engine_extremes(
-    ship: &ShipModel,
-    weather: &Weather,
-    traj: &Trajectory,
-) -> (Option<f64>, Option<f64>) {
+fn engine_extremes(ship: &ShipModel, traj: &Trajectory) -> (Option<f64>, Option<f64>) {
     let Some(m) = &ship.machinery else {
         return (None, None);
     };
     let (mut load, mut utilisation) = (0.0f64, 0.0f64);
     for s in &traj.samples {
         let e = ship
-            .evaluate_in(weather, s.t, &s.y, &traj.controls_at(s.t))
-            .engine
+            .engine_point(&s.y, &traj.controls_at(s.t))
             .unwrap_or_default();
         load = load.max(e.brake_power_w / m.engine.mcr_w);
         if e.torque_limit_nm > 0.0 {

@@ -214,7 +214,6 @@ pub fn run(
     );
     let outcome = criteria::evaluate(
         ship,
-        weather,
         &trajectory,
         target_heading,
         &scenario.criteria,
