@@ -107,6 +107,19 @@ pub struct ScenarioCommon {
     /// Length of the evaluation window at the end of the run [s].
     #[arg(long, default_value_t = 1800.0)]
     pub window_s: f64,
+    /// Autopilot proportional gain [deg rudder per deg heading error]. Defaults (3.0, 0.006
+    /// 1/s, 150 s, 1 s) are tuned for KVLCC2.
+    #[arg(long)]
+    pub autopilot_kp: Option<f64>,
+    /// Autopilot integral gain [1/s].
+    #[arg(long)]
+    pub autopilot_ki: Option<f64>,
+    /// Autopilot yaw-rate (derivative) gain [s].
+    #[arg(long)]
+    pub autopilot_kd: Option<f64>,
+    /// Autopilot sample interval [s].
+    #[arg(long)]
+    pub autopilot_sample_s: Option<f64>,
     /// Relative tolerance of the adaptive integrator.
     #[arg(long, default_value_t = DEFAULT_RTOL)]
     pub rtol: f64,
@@ -1257,6 +1270,19 @@ fn run_scenario(cmd: &ScenarioCommand) -> Result<ExitCode> {
         max_step_s: DEFAULT_MAX_STEP_S,
     };
     check_flag("output-step-s", c.output_step_s, 1e-3, 1e4)?;
+    let gains = &mut s.autopilot;
+    if let Some(k) = c.autopilot_kp {
+        gains.proportional = check_flag("autopilot-kp", k, 0.0, 100.0)?;
+    }
+    if let Some(k) = c.autopilot_ki {
+        gains.integral = check_flag("autopilot-ki", k, 0.0, 10.0)?;
+    }
+    if let Some(k) = c.autopilot_kd {
+        gains.derivative = check_flag("autopilot-kd", k, 0.0, 1.0e4)?;
+    }
+    if let Some(dt) = c.autopilot_sample_s {
+        gains.sample_s = check_flag("autopilot-sample-s", dt, 0.01, 60.0)?;
+    }
     if let Some(rpm) = c.propeller_rpm {
         s.propulsion = Propulsion::Rate(rpm_to_rps(check_flag("propeller-rpm", rpm, 0.0, 3000.0)?));
     }

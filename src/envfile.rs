@@ -535,8 +535,8 @@ fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
 }
 
 impl EnvironmentSpec {
-    /// The true direction the weather comes from [rad]: the mean wave direction, or the wind's
-    /// without waves, or north in calm conditions. Scenario headings are relative to it.
+    /// The true direction the weather comes from [rad, in [0, 2π)]: the mean wave direction,
+    /// or the wind's without waves, or north in calm conditions. Scenario headings are relative to it.
     pub fn weather_from_rad(&self) -> f64 {
         let to = self
             .waves
@@ -544,7 +544,7 @@ impl EnvironmentSpec {
             .map(|w| w.mean_direction_to_rad)
             .or(self.wind.as_ref().map(|w| w.direction_to_rad));
         to.map_or(0.0, |to| {
-            crate::physics::drift::wrap_angle(to + std::f64::consts::PI)
+            (to + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
         })
     }
 

@@ -592,8 +592,8 @@ fn scenario_escape_json_and_timeseries() {
     assert_eq!(v["scenario"], "escape");
     assert_eq!(v["status"], "ok");
     // Waves from 270°, initially on the starboard beam: heading 180°, target 270°.
-    assert!((v["initial_heading_deg"].as_f64().unwrap().abs() - 180.0).abs() < 1e-9);
-    assert!((v["target_heading_deg"].as_f64().unwrap() + 90.0).abs() < 1e-9);
+    assert!((v["initial_heading_deg"].as_f64().unwrap() - 180.0).abs() < 1e-9);
+    assert!((v["target_heading_deg"].as_f64().unwrap() - 270.0).abs() < 1e-9);
     assert_eq!(v["commanded_propeller_rpm"], 74.0);
     for key in [
         "speed_kn",

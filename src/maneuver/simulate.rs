@@ -23,9 +23,6 @@ pub const FIRST_ADAPTIVE_STEP_S: f64 = 0.5;
 /// integrator that keeps shrinking its step is the symptom of a blow-up).
 pub const MAX_STEPS: usize = 10_000_000;
 
-/// Whether steps also end at the steering gear's kinks under a sampled pilot.
-const STOP_AT_KINKS_UNDER_SAMPLED_PILOT: bool = false;
-
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IntegratorChoice {
@@ -257,11 +254,11 @@ pub fn simulate(
         // Steps end at the gear's kinks (where the rudder reaches its command), except under
         // a sampled pilot, where a kink falls inside nearly every sample interval: there the
         // step ends at the sample and the error control absorbs the kink (the rudder angle is
-        // continuous; only its rate jumps).
-        let kink = if scheduled.is_some() && !STOP_AT_KINKS_UNDER_SAMPLED_PILOT {
-            None
-        } else {
-            gear.next_kink(current.t)
+        // continuous; only its rate jumps). Measured on the 1-h storm escape: 4160 instead of
+        // 7217 steps, speed made good within 4e-4 kn of an rtol 1e-9 run either way.
+        let kink = match scheduled {
+            Some(_) => None,
+            None => gear.next_kink(current.t),
         };
         let limit = [kink, scheduled]
             .into_iter()

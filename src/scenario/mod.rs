@@ -162,7 +162,7 @@ impl Scenario {
     }
 }
 
-/// A scenario run: what was simulated and how it went.
+/// A scenario run: what was simulated and how it went. Headings are in [0, 2π).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioRun {
     /// The trajectory.
@@ -189,8 +189,9 @@ pub fn run(
     scenario: &Scenario,
     commanded_rate_rps: f64,
 ) -> ScenarioRun {
-    let initial_heading = weather_from_rad - scenario.initial_weather_on_bow_rad;
-    let target_heading = weather_from_rad - scenario.target_weather_on_bow_rad;
+    let tau = std::f64::consts::TAU;
+    let initial_heading = (weather_from_rad - scenario.initial_weather_on_bow_rad).rem_euclid(tau);
+    let target_heading = (weather_from_rad - scenario.target_weather_on_bow_rad).rem_euclid(tau);
     // Calm-water self-propulsion at the initial speed (a ship that cannot reach that speed
     // at all starts at the commanded rate); without an engine model the rate is the command.
     let initial_rate = match ship.machinery {
