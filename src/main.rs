@@ -8,6 +8,14 @@ fn main() -> ExitCode {
     let cli = weatherly::cli::Cli::parse();
     match weatherly::cli::run(cli) {
         Ok(code) => code,
+        // A reader that closed the pipe (`| head`) wanted no more output; that is not an error
+        // of the run (any file output was already written atomically).
+        Err(e)
+            if e.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
