@@ -502,7 +502,44 @@ pub fn resistance_with(
     speed_mps: f64,
     options: HoltropOptions,
 ) -> HoltropComponents {
-    let c = hull_coefficients(hull);
+    resistance_for(hull, &hull_coefficients(hull), speed_mps, options)
+}
+
+/// A hull with its speed-independent coefficients worked out once, for evaluation at every
+/// step of a simulation: [`PreparedHoltrop::resistance`] gives exactly what [`resistance`] gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedHoltrop {
+    /// The hull form.
+    pub hull: HoltropHull,
+    /// [`hull_coefficients`] of `hull`.
+    pub coefficients: HoltropCoefficients,
+}
+
+impl PreparedHoltrop {
+    /// Prepares `hull`.
+    pub fn new(hull: HoltropHull) -> Self {
+        let coefficients = hull_coefficients(&hull);
+        PreparedHoltrop { hull, coefficients }
+    }
+
+    /// The Holtrop (1984) resistance at `speed_mps`, as [`resistance`].
+    pub fn resistance(&self, speed_mps: f64) -> HoltropComponents {
+        resistance_for(
+            &self.hull,
+            &self.coefficients,
+            speed_mps,
+            HoltropOptions::HOLTROP_1984,
+        )
+    }
+}
+
+/// The speed-dependent part of the method, given the hull's coefficients `c`.
+fn resistance_for(
+    hull: &HoltropHull,
+    c: &HoltropCoefficients,
+    speed_mps: f64,
+    options: HoltropOptions,
+) -> HoltropComponents {
     // NaN or negative speed → 0; the method has no astern form.
     let v = if speed_mps > 0.0 { speed_mps } else { 0.0 };
     let rho = hull.water_density_kg_m3;
@@ -535,7 +572,7 @@ pub fn resistance_with(
     let wave_n = if froude_number >= WAVE_RESISTANCE_MIN_FROUDE && froude_number.is_finite() {
         rho * g
             * hull.displacement_m3
-            * wave_resistance_per_weight(&c, froude_number, options.wave_resistance)
+            * wave_resistance_per_weight(c, froude_number, options.wave_resistance)
     } else {
         0.0
     };

@@ -78,7 +78,7 @@ pub enum Resistance {
         resistance_n: Vec<f64>,
     },
     /// Holtrop (1984) from the hull form: X = −R_T(|u|)·sign(u) ([`super::holtrop`]).
-    Holtrop(Box<super::holtrop::HoltropHull>),
+    Holtrop(Box<super::holtrop::PreparedHoltrop>),
     /// Son & Nomoto: X = X_uu·½ρL²·u|u| with X_uu < 0.
     Quadratic {
         /// X_uu on the prime-L² basis [-].
@@ -147,9 +147,7 @@ impl Resistance {
                 lpp_m,
                 density_kg_m3,
             } => x_uu * 0.5 * density_kg_m3 * lpp_m * lpp_m * u * u.abs(),
-            Resistance::Holtrop(hull) => {
-                -super::holtrop::resistance(hull, u.abs()).total_n * smooth_sign(u)
-            }
+            Resistance::Holtrop(prepared) => -prepared.resistance(u.abs()).total_n * smooth_sign(u),
         }
     }
 }

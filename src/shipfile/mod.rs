@@ -216,11 +216,14 @@ mod tests {
         // kvlcc2.toml carries a Holtrop (1984) estimate: SIMMAN L_WL 325.5 m, C_M 0.998, LCB
         // +3.48 % of Lpp, S 27 194 m² (ships.md §1.1); C_WP 0.90 and no bulb are assumptions.
         let ship = load_str(KVLCC2).unwrap();
-        let crate::physics::resistance::Resistance::Holtrop(hull) = &ship.resistance else {
+        let crate::physics::resistance::Resistance::Holtrop(prepared) = &ship.resistance else {
             panic!("holtrop")
         };
         let r = ship.resistance.straight_ahead_n(7.974);
-        assert_eq!(r, crate::physics::holtrop::resistance(hull, 7.974).total_n);
+        assert_eq!(
+            r,
+            crate::physics::holtrop::resistance(&prepared.hull, 7.974).total_n
+        );
         // Friction and form alone give 1.58–1.70 MN at 15.5 kn (lowspeed.md §2.3); Holtrop adds
         // wave resistance, the rudder and the correlation allowance.
         assert!(r > 1.6e6 && r < 2.6e6, "{r}");

@@ -543,7 +543,9 @@ fn resolve_resistance(
                 )?,
                 gravity_mps2: crate::physics::holtrop::HOLTROP_GRAVITY_MPS2,
             };
-            Ok(Resistance::Holtrop(Box::new(hull)))
+            Ok(Resistance::Holtrop(Box::new(
+                crate::physics::holtrop::PreparedHoltrop::new(hull),
+            )))
         }
         RawResistance::Quadratic { x_uu } => Ok(Resistance::Quadratic {
             x_uu: c.range("resistance.x_uu", *x_uu, -0.1, 0.0)?,
