@@ -123,7 +123,15 @@ pub struct ScenarioCommon {
     /// Relative tolerance of the adaptive integrator.
     #[arg(long, default_value_t = DEFAULT_RTOL)]
     pub rtol: f64,
-    /// Print one JSON object.
+    /// Output flags.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Output flags shared by the simulating commands.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Print one JSON object on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
     /// Write the time series to this Parquet file.
@@ -360,15 +368,9 @@ pub struct CommonArgs {
     /// Relative tolerance of the adaptive integrator.
     #[arg(long, default_value_t = DEFAULT_RTOL)]
     pub rtol: f64,
-    /// Print one JSON object on stdout instead of the summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the time series to this Parquet file.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Interval of the time series in `--out` [s].
-    #[arg(long, default_value_t = 1.0)]
-    pub output_step_s: f64,
+    /// Output flags.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 /// `maneuver turning`.
@@ -469,22 +471,55 @@ fn check_flag(name: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
     }
 }
 
-fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
-    let (ship, ship_label) = match &c.ship {
+/// The ship file at `path`, or the embedded KVLCC2; with its label for messages and outputs.
+fn load_ship(path: Option<&Path>) -> Result<(ShipModel, String)> {
+    Ok(match path {
         Some(path) => (shipfile::load(path)?, path.display().to_string()),
         None => (
             shipfile::parse_and_resolve(EMBEDDED_KVLCC2, Path::new("<embedded kvlcc2.toml>"))?,
             "embedded kvlcc2.toml".to_string(),
         ),
-    };
+    })
+}
+
+/// Writes the time series of `traj` to `path` (Parquet, atomic rename) with the run's
+/// description in the file metadata; `what` is (`maneuver` or `scenario`, its name).
+#[allow(clippy::too_many_arguments)]
+fn write_timeseries(
+    path: &Path,
+    ship: &ShipModel,
+    weather: &Weather,
+    traj: &Trajectory,
+    step_s: f64,
+    what: (&str, &str),
+    labels: (&str, &str),
+    result: &Value,
+) -> Result<()> {
+    let columns = timeseries::columns(ship, weather, traj, step_s);
+    let metadata = vec![
+        (
+            "weatherly.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (format!("weatherly.{}", what.0), what.1.to_string()),
+        ("weatherly.ship".to_string(), ship.name.clone()),
+        ("weatherly.ship_file".to_string(), labels.0.to_string()),
+        ("weatherly.environment".to_string(), labels.1.to_string()),
+        ("weatherly.result".to_string(), result.to_string()),
+    ];
+    parquet::write_table_atomic(path, &columns, &metadata).map_err(anyhow::Error::new)
+}
+
+fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
+    let (ship, ship_label) = load_ship(c.ship.as_deref())?;
     let speed_kn = check_flag("speed-kn", c.speed_kn, 0.1, 40.0)?;
     let speed_mps = knots_to_mps(speed_kn);
     check_flag("duration-s", duration_s, 1.0, 1.0e6)?;
-    check_flag("output-step-s", c.output_step_s, 1e-3, 1e4)?;
-    if duration_s / c.output_step_s > MAX_SAMPLES {
+    check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
+    if duration_s / c.output.output_step_s > MAX_SAMPLES {
         bail!(
             "--output-step-s = {}: {duration_s} s would give more than {MAX_SAMPLES:e} rows; use a larger interval",
-            c.output_step_s
+            c.output.output_step_s
         );
     }
     let integrator = match c.integrator {
@@ -600,23 +635,20 @@ fn finish(
     json_out: Value,
     summary: String,
 ) -> Result<ExitCode> {
-    if let Some(path) = &c.out {
-        let columns = timeseries::columns(&p.ship, &p.weather, traj, c.output_step_s);
-        let metadata = vec![
-            (
-                "weatherly.version".to_string(),
-                env!("CARGO_PKG_VERSION").to_string(),
-            ),
-            ("weatherly.maneuver".to_string(), kind.to_string()),
-            ("weatherly.ship".to_string(), p.ship.name.clone()),
-            ("weatherly.ship_file".to_string(), p.ship_label.clone()),
-            ("weatherly.environment".to_string(), p.env_label.clone()),
-            ("weatherly.result".to_string(), json_out.to_string()),
-        ];
-        parquet::write_table_atomic(path, &columns, &metadata).map_err(anyhow::Error::new)?;
+    if let Some(path) = &c.output.out {
+        write_timeseries(
+            path,
+            &p.ship,
+            &p.weather,
+            traj,
+            c.output.output_step_s,
+            ("maneuver", kind),
+            (&p.ship_label, &p.env_label),
+            &json_out,
+        )?;
     }
     let mut stdout = std::io::stdout().lock();
-    if c.json {
+    if c.output.json {
         writeln!(stdout, "{json_out}")?;
     } else {
         write!(stdout, "{summary}")?;
@@ -1216,13 +1248,7 @@ fn run_scenario(cmd: &ScenarioCommand) -> Result<ExitCode> {
         ScenarioCommand::Escape(a) => &a.common,
         ScenarioCommand::CourseKeeping(a) => &a.common,
     };
-    let (ship, ship_label) = match &c.ship {
-        Some(path) => (shipfile::load(path)?, path.display().to_string()),
-        None => (
-            shipfile::parse_and_resolve(EMBEDDED_KVLCC2, Path::new("<embedded kvlcc2.toml>"))?,
-            "embedded kvlcc2.toml".to_string(),
-        ),
-    };
+    let (ship, ship_label) = load_ship(c.ship.as_deref())?;
     let angle =
         |name: &str, v: f64| -> Result<f64> { Ok(deg_to_rad(check_flag(name, v, -180.0, 180.0)?)) };
     let mut s = match cmd {
@@ -1269,7 +1295,7 @@ fn run_scenario(cmd: &ScenarioCommand) -> Result<ExitCode> {
         rtol: check_flag("rtol", c.rtol, 1e-13, 1e-2)?,
         max_step_s: DEFAULT_MAX_STEP_S,
     };
-    check_flag("output-step-s", c.output_step_s, 1e-3, 1e4)?;
+    check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
     let gains = &mut s.autopilot;
     if let Some(k) = c.autopilot_kp {
         gains.proportional = check_flag("autopilot-kp", k, 0.0, 100.0)?;
@@ -1338,26 +1364,20 @@ fn run_scenario(cmd: &ScenarioCommand) -> Result<ExitCode> {
         "steps": result.trajectory.samples.len() - 1,
         "simulated_s": result.trajectory.end_time(),
     });
-    if let Some(path) = &c.out {
-        let columns = timeseries::columns(&ship, &weather, &result.trajectory, c.output_step_s);
-        let metadata = vec![
-            (
-                "weatherly.version".to_string(),
-                env!("CARGO_PKG_VERSION").to_string(),
-            ),
-            (
-                "weatherly.scenario".to_string(),
-                json_out["scenario"].to_string(),
-            ),
-            ("weatherly.ship".to_string(), ship.name.clone()),
-            ("weatherly.ship_file".to_string(), ship_label.clone()),
-            ("weatherly.environment".to_string(), env_label.clone()),
-            ("weatherly.result".to_string(), json_out.to_string()),
-        ];
-        parquet::write_table_atomic(path, &columns, &metadata).map_err(anyhow::Error::new)?;
+    if let Some(path) = &c.output.out {
+        write_timeseries(
+            path,
+            &ship,
+            &weather,
+            &result.trajectory,
+            c.output.output_step_s,
+            ("scenario", &json_out["scenario"].to_string()),
+            (&ship_label, &env_label),
+            &json_out,
+        )?;
     }
     let mut stdout = std::io::stdout().lock();
-    if c.json {
+    if c.output.json {
         writeln!(stdout, "{json_out}")?;
     } else {
         writeln!(
