@@ -1163,8 +1163,10 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
     let dwt = r
         .deadweight_t
         .ok_or_else(|| anyhow::anyhow!("ship file `{file}`: Level 1 needs ship.deadweight_t"))?;
-    let mcr = r
-        .mcr_kw
+    let mcr = ship
+        .engine
+        .as_ref()
+        .map(|e| e.mcr_w / 1e3)
         .ok_or_else(|| anyhow::anyhow!("ship file `{file}`: Level 1 needs [engine] mcr_kw"))?;
     let result = assess(kind, dwt, mcr);
     let mut out = std::io::stdout().lock();
@@ -1203,17 +1205,14 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
 }
 
 fn run_level2(a: &Level1Args) -> Result<ExitCode> {
-    use crate::rules::level2::{Level2Config, assess, engine_from_rating};
+    use crate::rules::level2::{Level2Config, assess};
     let ship = shipfile::load(&a.ship)?;
     let file = a.ship.display();
-    // The simulated engine (with its envelope line and any EPL) where the file has one.
-    let engine = match &ship.machinery {
-        Some(m) => m.engine.clone(),
-        None => engine_from_rating(&ship.rating).ok_or_else(|| {
-            anyhow::anyhow!("ship file `{file}`: Level 2 needs [engine] mcr_kw and rated_rpm")
-        })?,
-    };
-    let result = assess(&ship, &engine, &Level2Config::default())
+    // The engine with its envelope line and any EPL, simulated or not.
+    let engine = ship.engine.as_ref().ok_or_else(|| {
+        anyhow::anyhow!("ship file `{file}`: Level 2 needs [engine] mcr_kw and rated_rpm")
+    })?;
+    let result = assess(&ship, engine, &Level2Config::default())
         .map_err(|e| anyhow::anyhow!("ship file `{file}`: Level 2: {e}"))?;
     let mut out = std::io::stdout().lock();
     if a.json {

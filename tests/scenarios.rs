@@ -23,11 +23,8 @@ fn storm(ship: &ShipModel, file: &str, run: u64) -> (Weather, f64) {
 /// KVLCC2 with its MCR scaled by `fraction` (envelope scaled with it, rated speed unchanged).
 fn with_mcr(fraction: f64) -> ShipModel {
     let mut s = ship("kvlcc2.toml");
-    let m = s
-        .machinery
-        .as_mut()
-        .expect("kvlcc2.toml simulates its engine");
-    m.engine.mcr_w *= fraction;
+    assert!(s.machinery.is_some(), "kvlcc2.toml simulates its engine");
+    s.engine.as_mut().unwrap().mcr_w *= fraction;
     s
 }
 
@@ -46,7 +43,7 @@ fn the_engine_never_leaves_its_envelope() {
         let ship = with_mcr(fraction);
         let (weather, from) = storm(&ship, "beam-sea-storm.toml", 0);
         let run = escape(&ship, &weather, from);
-        let m = ship.machinery.as_ref().unwrap();
+        let engine = ship.simulated_engine().unwrap();
         let traj = &run.trajectory;
         let mut limited = 0usize;
         let times = traj
@@ -64,13 +61,13 @@ fn the_engine_never_leaves_its_envelope() {
             let n = y[weatherly::physics::state::IX_SHAFT_RATE];
             assert!(e.torque_nm >= 0.0, "t {t}: negative torque");
             assert!(
-                e.torque_nm <= m.engine.max_torque_nm(n) * (1.0 + 1e-12),
+                e.torque_nm <= engine.max_torque_nm(n) * (1.0 + 1e-12),
                 "t {t}: torque {} above the envelope {}",
                 e.torque_nm,
-                m.engine.max_torque_nm(n)
+                engine.max_torque_nm(n)
             );
-            assert!(e.brake_power_w <= m.engine.mcr_w * (1.0 + 1e-9), "t {t}");
-            assert!(n <= 1.04 * m.engine.rated_rps, "t {t}: overspeed {n}");
+            assert!(e.brake_power_w <= engine.mcr_w * (1.0 + 1e-9), "t {t}");
+            assert!(n <= 1.04 * engine.rated_rps, "t {t}: overspeed {n}");
             if e.torque_nm >= e.torque_limit_nm * (1.0 - 1e-9) {
                 limited += 1;
             }
@@ -137,17 +134,16 @@ fn time_domain_advance_agrees_with_the_level2_balance() {
     // of the added resistance: the margin covers the slowly varying forces, gusts and steering
     // that the quasi-steady balance leaves out.
     let ship = ship("kvlcc2.toml");
-    let m = ship.machinery.clone().unwrap();
+    let engine = ship.engine.clone().unwrap();
     let config = Level2Config {
         tp_s: vec![10.0],
         headings_off_bow_deg: vec![0.0],
         ..Level2Config::default()
     };
-    let needed_w = assess(&ship, &m.engine, &config).unwrap().required_power_kw * 1e3;
+    let needed_w = assess(&ship, &engine, &config).unwrap().required_power_kw * 1e3;
     for (factor, faster) in [(1.25, true), (0.75, false)] {
         let mut s = ship.clone();
-        s.machinery.as_mut().unwrap().engine.power_limit_fraction =
-            Some(factor * needed_w / m.engine.mcr_w);
+        s.engine.as_mut().unwrap().power_limit_fraction = Some(factor * needed_w / engine.mcr_w);
         let (weather, from) = storm(&s, "imo-adverse-head.toml", 0);
         let sc = Scenario::advance_into_weather(&s, 0.0);
         let n = sc.commanded_rate_rps(&s).unwrap();
@@ -174,14 +170,15 @@ fn bollard_pull_at_rest_is_torque_limited_and_sensible() {
     use weatherly::physics::state::*;
     let ship = ship("kvlcc2.toml");
     let m = ship.machinery.as_ref().unwrap();
+    let engine = ship.simulated_engine().unwrap();
     let p = &ship.propeller;
     let rho = ship.density_kg_m3;
     let kq0 = p.open_water.torque_coefficient(0.0).unwrap();
     let kt0 = p.open_water.thrust_coefficient(0.0);
     let excess = |n: f64| {
-        m.shaft_efficiency * m.engine.max_torque_nm(n) - rho * n * n * p.diameter_m.powi(5) * kq0
+        m.shaft_efficiency * engine.max_torque_nm(n) - rho * n * n * p.diameter_m.powi(5) * kq0
     };
-    let (mut lo, mut hi) = (0.1 * m.engine.rated_rps, m.engine.rated_rps);
+    let (mut lo, mut hi) = (0.1 * engine.rated_rps, engine.rated_rps);
     assert!(
         excess(lo) > 0.0 && excess(hi) < 0.0,
         "the bollard point is torque-limited"
@@ -200,7 +197,7 @@ fn bollard_pull_at_rest_is_torque_limited_and_sensible() {
         .to_vector();
     let c = Controls {
         rudder_angle_rad: 0.0,
-        commanded_rate_rps: m.engine.rated_rps,
+        commanded_rate_rps: engine.rated_rps,
     };
     let e = ship.evaluate(&y, &c);
     let d = e.derivative;
@@ -219,9 +216,9 @@ fn bollard_pull_at_rest_is_torque_limited_and_sensible() {
     eprintln!(
         "bollard: {:.1} rpm ({:.0} % of rated), thrust {:.0} kN, pull {tonnes:.0} t",
         n_bollard * 60.0,
-        100.0 * n_bollard / m.engine.rated_rps,
+        100.0 * n_bollard / engine.rated_rps,
         thrust / 1e3
     );
     assert!((150.0..450.0).contains(&tonnes), "{tonnes} t");
-    assert!(n_bollard < m.engine.rated_rps);
+    assert!(n_bollard < engine.rated_rps);
 }

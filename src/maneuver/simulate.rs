@@ -194,9 +194,8 @@ fn tolerance_scales(ship: &ShipModel, speed: f64, rate_rps: f64) -> StateVector 
     let l = ship.lpp_m;
     let u = speed.max(0.5);
     let n = ship
-        .machinery
-        .as_ref()
-        .map_or(rate_rps, |m| m.engine.rated_rps)
+        .simulated_engine()
+        .map_or(rate_rps, |e| e.rated_rps)
         .max(0.1);
     [l, l, 1.0, u, u, u / l, 1.0, u / l, n]
 }

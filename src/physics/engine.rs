@@ -107,7 +107,7 @@ impl Engine {
     }
 }
 
-/// The engine, its speed governor and the shaft: the propeller rate n becomes a state,
+/// The engine's speed governor and the shaft: with them the propeller rate n becomes a state,
 ///
 /// 2π I ṅ = η_S Q_E − Q_P,
 ///
@@ -121,8 +121,6 @@ impl Engine {
 /// charge-air (scavenge) limiter, the overspeed trip, a minimum stable engine speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Machinery {
-    /// Engine rating and envelope.
-    pub engine: Engine,
     /// Polar moment of inertia of engine, shafting and propeller with entrained water, about
     /// the shaft [kg·m²].
     pub shaft_inertia_kg_m2: f64,
@@ -146,17 +144,18 @@ pub struct EngineOperatingPoint {
 }
 
 impl Machinery {
-    /// Engine torque, limit and shaft acceleration at rate `rate_rps` with commanded rate
-    /// `commanded_rps`, when the propeller absorbs `propeller_torque_nm`.
+    /// Torque, limit and shaft acceleration of `engine` at rate `rate_rps` with commanded
+    /// rate `commanded_rps`, when the propeller absorbs `propeller_torque_nm`.
     pub fn operating_point(
         &self,
+        engine: &Engine,
         rate_rps: f64,
         commanded_rps: f64,
         propeller_torque_nm: f64,
     ) -> EngineOperatingPoint {
         let inertia = 2.0 * PI * self.shaft_inertia_kg_m2;
         let eta = self.shaft_efficiency;
-        let limit = self.engine.max_torque_nm(rate_rps);
+        let limit = engine.max_torque_nm(rate_rps);
         let demand = propeller_torque_nm / eta
             + inertia * (commanded_rps - rate_rps) / (eta * self.governor_time_constant_s);
         let torque = demand.clamp(0.0, limit);
@@ -225,7 +224,6 @@ mod tests {
 
     fn machinery() -> Machinery {
         Machinery {
-            engine: engine(),
             shaft_inertia_kg_m2: 8.0e5,
             governor_time_constant_s: 5.0,
             shaft_efficiency: 0.99,
@@ -234,27 +232,27 @@ mod tests {
 
     #[test]
     fn governor_follows_the_command_within_the_envelope() {
-        let m = machinery();
-        let n = 0.8 * m.engine.rated_rps;
-        let q_mcr = m.engine.mcr_w / (2.0 * PI * m.engine.rated_rps);
+        let (m, e) = (machinery(), engine());
+        let n = 0.8 * e.rated_rps;
+        let q_mcr = e.mcr_w / (2.0 * PI * e.rated_rps);
         // Light load: the governor cancels the load and closes the error with τ.
         let load = 0.3 * q_mcr;
-        let op = m.operating_point(n, n + 0.01, load);
+        let op = m.operating_point(&e, n, n + 0.01, load);
         assert!((op.shaft_acceleration_rps2 - 0.01 / 5.0).abs() < 1e-12);
         assert!(op.torque_nm < op.torque_limit_nm);
         // At the commanded rate the engine just carries the load (through η_S).
-        let hold = m.operating_point(n, n, load);
+        let hold = m.operating_point(&e, n, n, load);
         assert!(
             (0.99 * hold.torque_nm - load).abs() < 1e-6
                 && hold.shaft_acceleration_rps2.abs() < 1e-15
         );
         // Heavy load: the torque is cut at the envelope and the shaft decelerates.
-        let heavy = m.operating_point(n, m.engine.rated_rps, 1.2 * q_mcr);
+        let heavy = m.operating_point(&e, n, e.rated_rps, 1.2 * q_mcr);
         assert_eq!(heavy.torque_nm, heavy.torque_limit_nm);
         assert!(heavy.shaft_acceleration_rps2 < 0.0);
-        assert!((heavy.brake_power_w - m.engine.max_power_w(n)).abs() < 1e-6 * m.engine.mcr_w);
+        assert!((heavy.brake_power_w - e.max_power_w(n)).abs() < 1e-6 * e.mcr_w);
         // Commanded far below: no negative (braking) torque.
-        let cut = m.operating_point(n, 0.0, 0.1 * q_mcr);
+        let cut = m.operating_point(&e, n, 0.0, 0.1 * q_mcr);
         assert_eq!(cut.torque_nm, 0.0);
     }
 

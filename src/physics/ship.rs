@@ -2,7 +2,7 @@
 //! derivative that the integrators call.
 
 use super::drift::DriftData;
-use super::engine::{EngineOperatingPoint, Machinery};
+use super::engine::{Engine, EngineOperatingPoint, Machinery};
 use super::equations::{self, MassProperties};
 use super::hull::{Hull, Matrix4};
 use super::hydrostatics::Hydrostatics;
@@ -106,9 +106,12 @@ pub struct ShipModel {
     pub drift: Option<DriftData>,
     /// Wind-load model, if the ship file gives one.
     pub wind: Option<WindLoadModel>,
-    /// Regulatory particulars (ship type, deadweight) and engine rating, if given.
+    /// Regulatory particulars (ship type, deadweight), if given.
     pub rating: Rating,
-    /// Engine, governor and shaft, if simulated; `None` holds the propeller rate fixed.
+    /// Main engine rating and envelope (with any power limitation), if given.
+    pub engine: Option<Engine>,
+    /// Governor and shaft, if the engine is simulated (resolution gives it only with an
+    /// engine and a torque characteristic); `None` holds the propeller rate fixed.
     pub machinery: Option<Machinery>,
 }
 
@@ -119,13 +122,14 @@ pub struct Rating {
     pub ship_type: Option<String>,
     /// Deadweight [t].
     pub deadweight_t: Option<f64>,
-    /// Maximum continuous rating of the main engine(s) [kW].
-    pub mcr_kw: Option<f64>,
-    /// Engine speed at MCR [rpm].
-    pub rated_rpm: Option<f64>,
 }
 
 impl ShipModel {
+    /// The engine, when it is simulated (with its governor and shaft).
+    pub fn simulated_engine(&self) -> Option<&Engine> {
+        self.machinery.as_ref().and(self.engine.as_ref())
+    }
+
     /// Whether roll is simulated (4-DOF) or held at zero (3-DOF).
     pub fn has_roll(&self) -> bool {
         self.hull.has_roll() && self.hydrostatics.is_some()
@@ -233,14 +237,15 @@ impl ShipModel {
         y: &StateVector,
         c: &Controls,
     ) -> Option<EngineOperatingPoint> {
-        self.machinery.as_ref().map(|m| {
-            // Resolution guarantees K_Q whenever the machinery is simulated.
-            let q_prop = self
-                .propeller
-                .torque_and_power(propeller)
-                .map_or(0.0, |(q, _)| q);
-            m.operating_point(y[IX_SHAFT_RATE], c.commanded_rate_rps, q_prop)
-        })
+        let (Some(engine), Some(m)) = (&self.engine, &self.machinery) else {
+            return None;
+        };
+        // Resolution guarantees K_Q whenever the machinery is simulated.
+        let q_prop = self
+            .propeller
+            .torque_and_power(propeller)
+            .map_or(0.0, |(q, _)| q);
+        Some(m.operating_point(engine, y[IX_SHAFT_RATE], c.commanded_rate_rps, q_prop))
     }
 
     /// The engine's working point alone at state `y` with controls `c`: the same numbers as

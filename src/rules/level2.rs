@@ -51,8 +51,8 @@ use std::f64::consts::PI;
 use crate::environment::spectrum::{Spectrum, Spreading};
 use crate::physics::Kinematics;
 use crate::physics::drift::{DriftTable, wrap_angle};
-use crate::physics::engine::{Engine, EnvelopeLine};
-use crate::physics::ship::{Rating, ShipModel};
+use crate::physics::engine::Engine;
+use crate::physics::ship::ShipModel;
 use crate::physics::wind::WindLoadModel;
 use crate::units::{MPS_PER_KNOT, rps_to_rpm};
 
@@ -638,19 +638,6 @@ fn bisect(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> Result<f64, String
     Ok(if fa.abs() < fb.abs() { a } else { b })
 }
 
-/// A main engine from the ship file's `[engine]` rating (MCR and rated speed), on the default
-/// continuous envelope without power limitation; `None` unless both are given and positive.
-pub fn engine_from_rating(rating: &Rating) -> Option<Engine> {
-    let mcr = rating.mcr_kw.filter(|p| p.is_finite() && *p > 0.0)?;
-    let rpm = rating.rated_rpm.filter(|n| n.is_finite() && *n > 0.0)?;
-    Some(Engine {
-        mcr_w: mcr * 1e3,
-        rated_rps: rpm / 60.0,
-        line: EnvelopeLine::Continuous,
-        power_limit_fraction: None,
-    })
-}
-
 // ---------------------------------------------------------------------------------------------
 // The assessment
 // ---------------------------------------------------------------------------------------------
@@ -860,7 +847,9 @@ mod tests {
     }
 
     fn kvlcc2_engine(ship: &ShipModel) -> Engine {
-        engine_from_rating(&ship.rating).expect("kvlcc2.toml has an [engine] rating")
+        ship.engine
+            .clone()
+            .expect("kvlcc2.toml has an [engine] rating")
     }
 
     /// A drift table with surge coefficient f(β) at every speed and frequency, on a 1° heading

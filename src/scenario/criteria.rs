@@ -215,7 +215,7 @@ fn first_time_within(traj: &Trajectory, target: f64, tolerance: f64) -> Option<f
 
 /// Largest brake-power fraction of MCR and torque utilisation over the recorded steps.
 fn engine_extremes(ship: &ShipModel, traj: &Trajectory) -> (Option<f64>, Option<f64>) {
-    let Some(m) = &ship.machinery else {
+    let Some(engine) = ship.simulated_engine() else {
         return (None, None);
     };
     let (mut load, mut utilisation) = (0.0f64, 0.0f64);
@@ -223,7 +223,7 @@ fn engine_extremes(ship: &ShipModel, traj: &Trajectory) -> (Option<f64>, Option<
         let e = ship
             .engine_point(&s.y, &traj.controls_at(s.t))
             .unwrap_or_default();
-        load = load.max(e.brake_power_w / m.engine.mcr_w);
+        load = load.max(e.brake_power_w / engine.mcr_w);
         if e.torque_limit_nm > 0.0 {
             utilisation = utilisation.max(e.torque_nm / e.torque_limit_nm);
         }

@@ -149,9 +149,8 @@ impl Scenario {
         match self.propulsion {
             Propulsion::Rate(n) => Ok(n),
             Propulsion::FullAhead => ship
-                .machinery
-                .as_ref()
-                .map(|m| m.engine.rated_rps)
+                .simulated_engine()
+                .map(|e| e.rated_rps)
                 .ok_or_else(|| {
                     format!(
                         "ship `{}` has no simulated engine ([engine] shaft_inertia_kg_m2): give a propeller rate",

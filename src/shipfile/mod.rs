@@ -240,6 +240,25 @@ mod tests {
     }
 
     #[test]
+    fn engine_limits_hold_without_the_shaft_model() {
+        // The envelope and an EPL belong to the engine, not to its simulation: without
+        // shaft_inertia_kg_m2 the propeller rate is fixed, but the IMO checks still see them.
+        let text = KVLCC2
+            .replace("shaft_inertia_kg_m2 = 1.0e6", "power_limit_kw = 20300.0")
+            .replace("envelope = \"continuous\"", "envelope = \"transient\"");
+        let ship = load_str(&text).unwrap();
+        assert!(ship.machinery.is_none() && ship.simulated_engine().is_none());
+        let e = ship.engine.as_ref().unwrap();
+        assert_eq!(e.line, crate::physics::engine::EnvelopeLine::Transient);
+        assert!((e.power_limit_fraction.unwrap() - 0.7).abs() < 1e-12);
+        assert_eq!(e.mcr_w, 29.0e6);
+        let full = load_str(KVLCC2).unwrap();
+        assert!(full.simulated_engine().is_some());
+        let m = message(&KVLCC2.replace("mcr_kw = 29000.0", "mcr_kw = -1.0"));
+        assert!(m.contains("engine.mcr_kw"), "{m}");
+    }
+
+    #[test]
     fn parse_errors_carry_the_file_name() {
         let m = message("this is not toml = = =");
         assert!(m.starts_with("ship file `test.toml`"), "{m}");

@@ -173,22 +173,16 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         Some(d) => Some(c.range("ship.deadweight_t", d, 1.0, 1.0e6)?),
         None => None,
     };
-    let (mcr_kw, rated_rpm) = match &raw.engine {
-        Some(e) => (
-            Some(c.range("engine.mcr_kw", e.mcr_kw, 1.0, 2.0e5)?),
-            Some(c.range("engine.rated_rpm", e.rated_rpm, 1.0, 3000.0)?),
-        ),
+    let (engine, machinery) = match &raw.engine {
+        Some(e) => {
+            let (engine, machinery) = resolve_engine(&c, e, &propeller)?;
+            (Some(engine), machinery)
+        }
         None => (None, None),
-    };
-    let machinery = match &raw.engine {
-        Some(e) => resolve_machinery(&c, e, &propeller)?,
-        None => None,
     };
     let rating = crate::physics::ship::Rating {
         ship_type: s.ship_type.clone(),
         deadweight_t,
-        mcr_kw,
-        rated_rpm,
     };
     Ok(ShipModel {
         name: s.name.clone(),
@@ -215,6 +209,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         drift,
         wind,
         rating,
+        engine,
         machinery,
     })
 }
@@ -744,13 +739,22 @@ fn resolve_rudder(
     })
 }
 
-/// `[engine]` beyond the rating: the envelope, an EPL, and the shaft if it is to be simulated.
-fn resolve_machinery(
+/// `[engine]`: the rating, the envelope and an EPL; and the governor and shaft if the engine is
+/// to be simulated.
+fn resolve_engine(
     c: &Check,
     e: &crate::shipfile::raw::RawEngine,
     propeller: &crate::physics::propeller::Propeller,
-) -> Result<Option<crate::physics::engine::Machinery>, ShipFileError> {
+) -> Result<
+    (
+        crate::physics::engine::Engine,
+        Option<crate::physics::engine::Machinery>,
+    ),
+    ShipFileError,
+> {
     use crate::physics::engine::{Engine, EnvelopeLine, Machinery};
+    let mcr_kw = c.range("engine.mcr_kw", e.mcr_kw, 1.0, 2.0e5)?;
+    let rated_rpm = c.range("engine.rated_rpm", e.rated_rpm, 1.0, 3000.0)?;
     let line = match e.envelope.as_deref() {
         None | Some("continuous") => EnvelopeLine::Continuous,
         Some("transient") => EnvelopeLine::Transient,
@@ -763,11 +767,17 @@ fn resolve_machinery(
         }
     };
     let power_limit_fraction = match e.power_limit_kw {
-        Some(p) => Some(c.range("engine.power_limit_kw", p, 1.0, e.mcr_kw)? / e.mcr_kw),
+        Some(p) => Some(c.range("engine.power_limit_kw", p, 1.0, mcr_kw)? / mcr_kw),
         None => None,
     };
+    let engine = Engine {
+        mcr_w: mcr_kw * 1e3,
+        rated_rps: rated_rpm / 60.0,
+        line,
+        power_limit_fraction,
+    };
     let Some(inertia) = e.shaft_inertia_kg_m2 else {
-        return Ok(None);
+        return Ok((engine, None));
     };
     let inertia = c.range("engine.shaft_inertia_kg_m2", inertia, 1.0, 1.0e9)?;
     if propeller.open_water.kq_coefficients.is_none() {
@@ -777,13 +787,7 @@ fn resolve_machinery(
             "needs the propeller torque: give [propeller.open_water] kq or use model = \"wageningen\"",
         ));
     }
-    Ok(Some(Machinery {
-        engine: Engine {
-            mcr_w: e.mcr_kw * 1e3,
-            rated_rps: e.rated_rpm / 60.0,
-            line,
-            power_limit_fraction,
-        },
+    let machinery = Machinery {
         shaft_inertia_kg_m2: inertia,
         governor_time_constant_s: c.range(
             "engine.governor_time_constant_s",
@@ -792,7 +796,8 @@ fn resolve_machinery(
             600.0,
         )?,
         shaft_efficiency: c.range("engine.shaft_efficiency", e.shaft_efficiency, 0.5, 1.0)?,
-    }))
+    };
+    Ok((engine, Some(machinery)))
 }
 
 /// `[hull.low_speed]`.
