@@ -266,6 +266,25 @@ impl UnifiedLowSpeedHull {
         }
     }
 
+    /// The same hull with other cross-flow constants, and the default linear damping worked
+    /// out again from them (it is defined by the cross-flow drag, see
+    /// [`LINEAR_DAMPING_CROSSOVER_SPEED_MPS`]).
+    pub fn with_cross_flow(self, cross_flow: CrossFlowConstants) -> Self {
+        let (sway, yaw) = default_linear_damping(
+            self.lpp_m,
+            self.draught_m,
+            self.density_kg_m3,
+            &cross_flow,
+            LINEAR_DAMPING_CROSSOVER_SPEED_MPS,
+        );
+        UnifiedLowSpeedHull {
+            cross_flow,
+            sway_linear_damping_n_s_m: sway,
+            yaw_linear_damping_nm_s: yaw,
+            ..self
+        }
+    }
+
     /// The cross-flow parts (Y_cf [N], N_cf [N·m]) by the midpoint rule over x ∈ [−L/2, L/2].
     fn cross_flow_loads(&self, v: f64, r: f64) -> (f64, f64) {
         let n = self.strips.max(1);
@@ -704,6 +723,24 @@ mod tests {
                 -k * n_exact
             );
         }
+    }
+
+    #[test]
+    fn other_cross_flow_constants_carry_their_own_damping() {
+        let hull = kvlcc2();
+        // Same constants: nothing changes.
+        assert_eq!(hull.clone().with_cross_flow(hull.cross_flow), hull);
+        // Hoerner (C_D 0.742, C_r = 1): the damping scales with C_D (sway) and C_D·C_rN² (yaw).
+        let hoerner = CrossFlowConstants::hoerner_strip_theory(58.0, 20.8);
+        let h = hull.clone().with_cross_flow(hoerner);
+        let cd_ratio = hoerner.drag_coefficient / hull.cross_flow.drag_coefficient;
+        assert!(
+            (h.sway_linear_damping_n_s_m / hull.sway_linear_damping_n_s_m - cd_ratio).abs() < 1e-12
+        );
+        let yaw_ratio = cd_ratio / hull.cross_flow.yaw_lever_factor.powi(2);
+        assert!(
+            (h.yaw_linear_damping_nm_s / hull.yaw_linear_damping_nm_s - yaw_ratio).abs() < 1e-12
+        );
     }
 
     #[test]

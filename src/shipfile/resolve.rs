@@ -811,10 +811,7 @@ fn resolve_low_speed(
     rho: f64,
 ) -> Result<crate::physics::hull::LowSpeedModel, ShipFileError> {
     use crate::physics::lowspeed::{CrossFlowConstants, LowSpeedBlend, UnifiedLowSpeedHull};
-    let mut hull = UnifiedLowSpeedHull::from_mmg_linear(
-        lpp, beam, draught, rho, d.y_v, d.y_r, d.n_v, d.n_r, d.x_vr,
-    );
-    hull.cross_flow = match raw.cross_flow.as_str() {
+    let mut cross_flow = match raw.cross_flow.as_str() {
         "yoshimura" => {
             // The regression turns non-physical for slender or very beamy hulls.
             c.range(
@@ -841,9 +838,13 @@ fn resolve_low_speed(
         }
     };
     if let Some(cd) = raw.drag_coefficient {
-        hull.cross_flow.drag_coefficient =
-            c.range("hull.low_speed.drag_coefficient", cd, 0.1, 3.0)?;
+        cross_flow.drag_coefficient = c.range("hull.low_speed.drag_coefficient", cd, 0.1, 3.0)?;
     }
+    // The default linear damping derives from the cross-flow constants, so it follows them.
+    let hull = UnifiedLowSpeedHull::from_mmg_linear(
+        lpp, beam, draught, rho, d.y_v, d.y_r, d.n_v, d.n_r, d.x_vr,
+    )
+    .with_cross_flow(cross_flow);
     let defaults = LowSpeedBlend::default();
     let blend = LowSpeedBlend {
         speed_low_mps: c.range(
