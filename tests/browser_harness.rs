@@ -1,36 +1,18 @@
 //! The browser harness (tests/common/browser.rs) can fail: a drawn page is seen as drawn, a
 //! blank page as blank, and a page that loads from outside is caught.
 //!
-//! Needs Debian's chromium (`.ci/browser-up.sh`). Without it these tests pass with a message,
-//! unless WEATHERLY_REQUIRE_BROWSER=1, when they fail.
+//! The tests that render need Debian's chromium (`.ci/browser-up.sh`): they are `#[ignore]`d,
+//! so plain `cargo test` counts them as ignored in its summary, and `.ci/run` runs them with
+//! `cargo test -- --ignored` after installing chromium, where a missing browser fails them.
 
 mod common;
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use common::browser::{self, Rendered};
 
 const W: u32 = 400;
 const H: u32 = 300;
-
-/// False (after a message) when the tests should be skipped; panics when a browser is
-/// required but missing.
-fn have_browser() -> bool {
-    if browser::chromium().is_some() {
-        return true;
-    }
-    assert!(
-        !browser::browser_required(),
-        "WEATHERLY_REQUIRE_BROWSER=1 but chromium is not installed (run .ci/browser-up.sh)"
-    );
-    // Written to stderr directly, past the test harness's capture, so that the skip shows.
-    let _ = writeln!(
-        std::io::stderr(),
-        "SKIPPED: chromium not installed (run .ci/browser-up.sh to run the browser tests)"
-    );
-    false
-}
 
 fn page(name: &str, body: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("browser_harness");
@@ -70,10 +52,8 @@ const SVG: &str = r##"<svg width="400" height="300" xmlns="http://www.w3.org/200
 </svg>"##;
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn inline_svg_renders_and_loads_nothing() {
-    if !have_browser() {
-        return;
-    }
     let r = render("svg.html", SVG);
     assert_eq!((r.width, r.height), (W, H), "screenshot size");
     assert!(r.png.starts_with(b"\x89PNG"), "screenshot is a PNG");
@@ -98,10 +78,8 @@ fn inline_svg_renders_and_loads_nothing() {
 }
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn blank_page_is_reported_blank() {
-    if !have_browser() {
-        return;
-    }
     let r = render("blank.html", "");
     assert_eq!((r.width, r.height), (W, H), "screenshot size");
     assert_eq!(r.non_background_fraction, 0.0, "blank page has content");
@@ -110,10 +88,8 @@ fn blank_page_is_reported_blank() {
 }
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn external_image_is_caught() {
-    if !have_browser() {
-        return;
-    }
     let r = render(
         "img.html",
         r#"<p>report</p><img src="http://example.com/x.png" alt="x">
@@ -138,10 +114,8 @@ fn external_image_is_caught() {
 }
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn external_stylesheet_is_caught() {
-    if !have_browser() {
-        return;
-    }
     let r = render(
         "css.html",
         r#"<link rel=stylesheet href="https://cdn.example/x.css"><p>report</p>"#,
@@ -160,10 +134,8 @@ fn external_stylesheet_is_caught() {
 }
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn local_file_reference_is_caught_by_the_static_check() {
-    if !have_browser() {
-        return;
-    }
     // file:// and relative loads never reach the proxy; only the DOM scan sees them.
     let r = render(
         "local.html",
@@ -196,11 +168,35 @@ fn static_scan_unit() {
 }
 
 #[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
 fn missing_page_is_an_error() {
-    if !have_browser() {
-        return;
-    }
     let err = browser::render(std::path::Path::new("/nonexistent/report.html"), W, H)
         .expect_err("a missing page must not render");
     assert!(err.contains("/nonexistent/report.html"), "{err}");
+}
+
+#[test]
+fn requests_count_against_the_page_only_for_hosts_it_names() {
+    assert_eq!(
+        browser::request_host("CONNECT www.google.com:443 HTTP/1.1").as_deref(),
+        Some("www.google.com")
+    );
+    assert_eq!(
+        browser::request_host("GET http://user@LocalHost:8123/y.png HTTP/1.1").as_deref(),
+        Some("localhost")
+    );
+    assert_eq!(
+        browser::request_host("GET http://[::1]:80/ HTTP/1.1").as_deref(),
+        Some("::1")
+    );
+    assert_eq!(browser::request_host("garbage"), None);
+    let lines = vec![
+        "CONNECT www.google.com:443 HTTP/1.1".to_string(),
+        "GET http://example.com/x.png HTTP/1.1".to_string(),
+        "POST http://update.googleapis.com/service/update2/json?x=1 HTTP/1.1".to_string(),
+    ];
+    let (page, background) =
+        browser::split_page_requests(lines, r#"<img src="http://Example.com/x.png">"#);
+    assert_eq!(page, vec!["GET http://example.com/x.png HTTP/1.1"]);
+    assert_eq!(background.len(), 2, "{background:?}");
 }

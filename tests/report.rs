@@ -1,17 +1,21 @@
-//! The study report in a real headless browser (Debian's chromium; `.ci/browser-up.sh` installs
-//! it and `.ci/run` requires it with `WEATHERLY_REQUIRE_BROWSER=1`): it renders with its plots
-//! drawn (a screenshot that is not blank) and loads nothing from outside.
+//! The study report: complete, self-contained and deterministic (always run), and in a real
+//! headless browser (Debian's chromium; `.ci/browser-up.sh` installs it): it renders with its
+//! plots drawn (a screenshot that is not blank) and loads nothing from outside. The browser
+//! test is `#[ignore]`d, so plain `cargo test` counts it as ignored; `.ci/run` runs it with
+//! `cargo test -- --ignored`.
 
 mod common;
 
 use std::process::Command;
 
-use common::browser::{browser_required, chromium, render, static_references};
+use std::path::{Path, PathBuf};
+
+use common::browser::{render, static_references};
 use common::tiny_study;
 
-#[test]
-fn report_renders_in_a_browser_and_is_self_contained() {
-    let dir = std::env::temp_dir().join(format!("weatherly-report-{}", std::process::id()));
+/// Runs the tiny study into a fresh folder named `name`; returns the output folder.
+fn tiny_report(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("weatherly-report-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let study = tiny_study(&dir, 4);
@@ -33,6 +37,12 @@ fn report_renders_in_a_browser_and_is_self_contained() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(String::from_utf8_lossy(&run.stdout).contains("report.html"));
+    out
+}
+
+#[test]
+fn report_is_complete_self_contained_and_deterministic() {
+    let out = tiny_report("static");
 
     // The Markdown report and the figures it links to.
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -80,16 +90,14 @@ fn report_renders_in_a_browser_and_is_self_contained() {
         html,
         "deterministic"
     );
+}
 
-    if chromium().is_none() {
-        assert!(
-            !browser_required(),
-            "WEATHERLY_REQUIRE_BROWSER=1 but chromium is missing"
-        );
-        eprintln!("SKIPPED: no chromium (install with .ci/browser-up.sh)");
-        return;
-    }
-    let shot = render(&html_path, 1100, 2400).unwrap();
+#[test]
+#[ignore = "needs chromium (.ci/browser-up.sh)"]
+fn report_renders_in_a_browser_and_loads_nothing() {
+    let out = tiny_report("browser");
+    let html_path: &Path = &out.join("report.html");
+    let shot = render(html_path, 1100, 2400).unwrap();
     assert!(
         shot.external_requests.is_empty(),
         "the report loaded {:?}",

@@ -1,9 +1,10 @@
 //! `weatherly study slurm` end to end on a real Slurm cluster: the job array's shards and the
 //! dependent merge job must give exactly the parts and the verdict of a single-process run.
 //!
-//! Needs a running cluster (`.ci/slurm-up.sh` starts a single-node one on localhost; `.ci/run`
-//! does). Without `sbatch` the test says so and passes, unless `WEATHERLY_REQUIRE_SLURM=1`
-//! (set by `.ci/run`), where a missing or broken cluster fails it.
+//! Needs a running cluster (`.ci/slurm-up.sh` starts a single-node one on localhost), so it is
+//! `#[ignore]`d: plain `cargo test` counts it as ignored in its summary, and `.ci/run` runs it
+//! with `cargo test -- --ignored` after starting the cluster, where a missing or broken
+//! cluster fails it.
 
 mod common;
 
@@ -47,12 +48,10 @@ fn cluster_ready() -> Result<(), String> {
 }
 
 #[test]
+#[ignore = "needs a Slurm cluster (.ci/slurm-up.sh)"]
 fn job_array_and_merge_equal_a_single_process_run() {
-    let required = std::env::var("WEATHERLY_REQUIRE_SLURM").is_ok_and(|v| v == "1");
     if let Err(why) = cluster_ready() {
-        assert!(!required, "WEATHERLY_REQUIRE_SLURM=1 but {why}");
-        eprintln!("skipped: {why} (start one with .ci/slurm-up.sh)");
-        return;
+        panic!("{why} (start one with .ci/slurm-up.sh)");
     }
     let dir = std::env::temp_dir().join(format!("weatherly-slurm-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -12,9 +12,12 @@
 //!   `file://` and relative references (they never reach the proxy). Reported with the prefix
 //!   `static:`.
 //!
-//! Chromium itself makes a few background requests even with `--disable-background-networking`
-//! (component updater, sign-in, network time); those exact requests are kept apart in
-//! [`Rendered::browser_background`] rather than counted against the page.
+//! Chromium itself makes background requests even with `--disable-background-networking`
+//! (component updater, sign-in, network time, and hosts that change with its version), so a
+//! list of known hosts cannot keep them apart. Instead a proxied request counts against the
+//! page only when its host is named in the page (its source or its DOM after load); every other
+//! request is Chromium's own and is kept in [`Rendered::browser_background`], informational.
+//! A self-contained page names no host, so any host it loads from is one it names.
 
 use std::io::{BufReader, Cursor, Read, Write};
 use std::net::{Shutdown, TcpListener, TcpStream};
@@ -28,14 +31,6 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 /// Longest one Chromium run may take before it is killed.
 pub const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(60);
 
-/// Request lines (prefixes) that Chromium sends on its own, whatever the page.
-const BROWSER_BACKGROUND: &[&str] = &[
-    "CONNECT update.googleapis.com:443 ",
-    "POST http://update.googleapis.com/service/update2/",
-    "CONNECT accounts.google.com:443 ",
-    "GET http://clients2.google.com/time/",
-];
-
 /// A rendered page.
 #[derive(Debug, Clone)]
 pub struct Rendered {
@@ -48,7 +43,7 @@ pub struct Rendered {
     /// `CONNECT host:443`), then `static:<attribute or url()>=<reference>` from the DOM scan.
     /// Empty for a self-contained page.
     pub external_requests: Vec<String>,
-    /// Requests Chromium made on its own (see [`BROWSER_BACKGROUND`]); informational.
+    /// Requests to hosts the page does not name: Chromium's own traffic; informational.
     pub browser_background: Vec<String>,
     /// Number of distinct RGBA values in the screenshot.
     pub distinct_colours: usize,
@@ -57,8 +52,7 @@ pub struct Rendered {
 }
 
 /// The Chromium binary: `$WEATHERLY_CHROMIUM`, else `/usr/bin/chromium`, else `chromium` on
-/// `PATH`. None when chromium is not installed (caller decides: skip, or fail when
-/// `WEATHERLY_REQUIRE_BROWSER=1`).
+/// `PATH`. None when chromium is not installed.
 pub fn chromium() -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("WEATHERLY_CHROMIUM") {
         let p = PathBuf::from(p);
@@ -73,11 +67,6 @@ pub fn chromium() -> Option<PathBuf> {
             .map(|d| d.join("chromium"))
             .find(|p| p.is_file())
     })
-}
-
-/// True when `WEATHERLY_REQUIRE_BROWSER=1`: a missing Chromium must fail the test.
-pub fn browser_required() -> bool {
-    std::env::var("WEATHERLY_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
 }
 
 /// Render `html` (a local file) at `width`×`height` CSS pixels in headless Chromium.
@@ -104,10 +93,10 @@ pub fn render(html: &Path, width: u32, height: u32) -> Result<Rendered, String> 
     args.push(url);
     let dom = run_chromium(&exe, &args, &work.path, "dump-dom")?;
 
-    let (mut external_requests, mut browser_background): (Vec<String>, Vec<String>) = proxy
-        .stop()?
-        .into_iter()
-        .partition(|line| !BROWSER_BACKGROUND.iter().any(|p| line.starts_with(p)));
+    let source =
+        std::fs::read_to_string(&html).map_err(|e| format!("HTML file {}: {e}", html.display()))?;
+    let (mut external_requests, mut browser_background) =
+        split_page_requests(proxy.stop()?, &format!("{source}\n{dom}"));
     external_requests.dedup_all();
     // Their query strings are one-off keys: keep method and address only.
     for line in &mut browser_background {
@@ -132,6 +121,36 @@ pub fn render(html: &Path, width: u32, height: u32) -> Result<Rendered, String> 
         external_requests,
         browser_background,
     })
+}
+
+/// Splits proxied request lines into those whose host `page` (its source and DOM) names,
+/// which the page made, and the rest, Chromium's own.
+pub fn split_page_requests(lines: Vec<String>, page: &str) -> (Vec<String>, Vec<String>) {
+    let named = page.to_ascii_lowercase();
+    lines
+        .into_iter()
+        .partition(|line| request_host(line).is_some_and(|host| named.contains(&host)))
+}
+
+/// The host of a proxied request line (`CONNECT host:443 HTTP/1.1`, `GET http://host/… HTTP/1.1`),
+/// lower-cased, without the port. None for a line that names no host, which is then counted as
+/// Chromium's own.
+pub fn request_host(line: &str) -> Option<String> {
+    let mut words = line.split_whitespace();
+    let method = words.next()?;
+    let target = words.next()?;
+    let authority = if method.eq_ignore_ascii_case("CONNECT") {
+        target
+    } else {
+        let rest = target.split_once("://")?.1;
+        rest.split(['/', '?', '#']).next()?
+    };
+    let authority = authority.rsplit('@').next()?;
+    let host = match authority.strip_prefix('[') {
+        Some(v6) => v6.split(']').next()?,
+        None => authority.split(':').next()?,
+    };
+    (!host.is_empty()).then(|| host.to_ascii_lowercase())
 }
 
 trait DedupAll {
