@@ -49,6 +49,7 @@ pub mod envfile;
 pub mod environment;
 pub mod fit;
 pub mod maneuver;
+pub mod math;
 pub mod output;
 pub mod physics;
 /// Reports people read: dependency-free, deterministic SVG charts for the HTML and Markdown

@@ -14,6 +14,8 @@
 
 use std::f64::consts::{PI, TAU};
 
+use crate::math::{bracket, lerp};
+
 /// Simpson intervals over x = ω_ref/ω ∈ (0, [`X_MAX`]] for the parametric spectra.
 ///
 /// h = 5·10⁻⁴ resolves the narrowest feature of interest (the JONSWAP enhancement has a relative
@@ -714,15 +716,11 @@ fn tabulated_density(omega: &[f64], density: &[f64], w: f64) -> f64 {
     if w == last {
         return density[n - 1];
     }
-    // First node strictly above w: then omega[j-1] ≤ w < omega[j], a segment of positive width.
-    let j = omega.partition_point(|&x| x <= w);
-    if j == 0 || j >= n {
-        // Only reachable for unsorted data built without the constructor.
-        return 0.0;
+    if n < 2 {
+        return density[0];
     }
-    let (w0, w1) = (omega[j - 1], omega[j]);
-    let frac = (w - w0) / (w1 - w0);
-    density[j - 1] + frac * (density[j] - density[j - 1])
+    let (i, frac) = bracket(omega, w);
+    lerp(density[i], density[i + 1], frac)
 }
 
 /// The inverse-CDF table of a spreading function: CDF values at equally spaced angle offsets.

@@ -1,7 +1,7 @@
 //! Equilibria: the self-propulsion point on a straight course, and the steady turn from the
 //! force balance (an independent check of the simulated turning circle).
 
-use crate::physics::equations::solve4;
+use crate::math::solve4;
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::*;
 

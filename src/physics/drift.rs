@@ -11,6 +11,8 @@
 
 use std::f64::consts::PI;
 
+use crate::math::{bracket, segment_index};
+
 /// Number of load components in a drift table (surge, sway, roll, yaw).
 pub const DRIFT_DOF: usize = 4;
 
@@ -31,19 +33,6 @@ pub struct DriftTable {
     pub values: Vec<[f64; DRIFT_DOF]>,
 }
 
-/// Locates `x` in an increasing grid: (lower index, weight of the upper point), clamped.
-fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
-    let n = grid.len();
-    if n < 2 || x <= grid[0] {
-        return (0, 0.0);
-    }
-    if x >= grid[n - 1] {
-        return (n - 2, 1.0);
-    }
-    let i = grid.partition_point(|&g| g <= x) - 1;
-    (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
-}
-
 /// Heading bracket on an increasing grid covering the full circle, with wrap-around from the
 /// last heading to the first: (lower, upper, weight of upper).
 pub fn heading_bracket(h: &[f64], beta: f64) -> (usize, usize, f64) {
@@ -62,7 +51,7 @@ pub fn heading_bracket(h: &[f64], beta: f64) -> (usize, usize, f64) {
         };
         return (n - 1, 0, if span > 0.0 { d / span } else { 0.0 });
     }
-    let i = h.partition_point(|&g| g <= b) - 1;
+    let i = segment_index(n, |k| h[k] <= b);
     (i, i + 1, (b - h[i]) / (h[i + 1] - h[i]))
 }
 

@@ -17,6 +17,8 @@
 
 use std::f64::consts::PI;
 
+use crate::math::segment_index;
+
 /// WinGD X72DF line 5 (continuous) break points, (speed %, power %) of CMCR, plus line 1.
 pub const CONTINUOUS_LIMIT: [(f64, f64); 4] =
     [(40.0, 20.0), (60.0, 36.0), (96.0, 96.0), (100.0, 100.0)];
@@ -76,7 +78,7 @@ impl Engine {
         } else if speed_pct >= pts[pts.len() - 1].0 {
             pts[pts.len() - 1].1
         } else {
-            let i = pts.partition_point(|p| p.0 <= speed_pct) - 1;
+            let i = segment_index(pts.len(), |k| pts[k].0 <= speed_pct);
             let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
             let exponent = (p1 / p0).ln() / (n1 / n0).ln();
             p0 * (speed_pct / n0).powf(exponent)

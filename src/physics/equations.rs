@@ -30,6 +30,7 @@
 
 use super::Loads;
 use super::hull::Matrix4;
+use crate::math::solve4;
 
 /// Rigid-body mass properties about O.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,40 +125,6 @@ pub fn accelerations(
     }
 }
 
-/// Gaussian elimination with partial pivoting for a 4×4 system. The mass matrix of a validated
-/// ship is symmetric positive definite, so a zero pivot cannot occur; should one appear the
-/// corresponding unknown is set to zero rather than dividing by zero.
-pub fn solve4(mut a: Matrix4, mut b: [f64; 4]) -> [f64; 4] {
-    for col in 0..4 {
-        let pivot = (col..4)
-            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
-            .unwrap_or(col);
-        a.swap(col, pivot);
-        b.swap(col, pivot);
-        let d = a[col][col];
-        if d == 0.0 {
-            continue;
-        }
-        for row in col + 1..4 {
-            let f = a[row][col] / d;
-            if f != 0.0 {
-                let pivot_row = a[col];
-                for (entry, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
-                    *entry -= f * p;
-                }
-                b[row] -= f * b[col];
-            }
-        }
-    }
-    let mut x = [0.0; 4];
-    for row in (0..4).rev() {
-        let d = a[row][row];
-        let tail: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
-        x[row] = if d == 0.0 { 0.0 } else { (b[row] - tail) / d };
-    }
-    x
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,25 +137,6 @@ mod tests {
             roll_inertia_kgm2: 3.2e8 * 23.2f64.powi(2),
             pitch_inertia_kgm2: 3.2e8 * 80f64.powi(2),
             yaw_inertia_kgm2: 3.2e8 * 80f64.powi(2),
-        }
-    }
-
-    #[test]
-    fn solve4_against_known_solution() {
-        let a = [
-            [4.0, 1.0, 0.0, 2.0],
-            [1.0, 5.0, 1.0, 0.0],
-            [0.0, 1.0, 6.0, 1.0],
-            [2.0, 0.0, 1.0, 7.0],
-        ];
-        let x = [1.0, -2.0, 0.5, 3.0];
-        let b: Vec<f64> = a
-            .iter()
-            .map(|row| row.iter().zip(&x).map(|(p, q)| p * q).sum())
-            .collect();
-        let got = solve4(a, [b[0], b[1], b[2], b[3]]);
-        for i in 0..4 {
-            assert!((got[i] - x[i]).abs() < 1e-12);
         }
     }
 

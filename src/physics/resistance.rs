@@ -10,6 +10,7 @@
 //! linearly over ±[`SIGN_RAMP_MPS`] so that the force is continuous when u changes sign.
 
 use super::{ForceInput, ForceModel, Loads};
+use crate::math::{bracket, lerp};
 
 /// Half-width [m/s] of the linear ramp that replaces sign(u) near u = 0.
 pub const SIGN_RAMP_MPS: f64 = 0.01;
@@ -168,9 +169,8 @@ fn interpolate_resistance(speeds: &[f64], values: &[f64], u: f64) -> f64 {
     if u >= speeds[n - 1] {
         return values[n - 1] * (u / speeds[n - 1]).powi(2);
     }
-    let i = speeds.partition_point(|&s| s <= u) - 1;
-    let w = (u - speeds[i]) / (speeds[i + 1] - speeds[i]);
-    values[i] + w * (values[i + 1] - values[i])
+    let (i, w) = bracket(speeds, u);
+    lerp(values[i], values[i + 1], w)
 }
 
 impl ForceModel for Resistance {

@@ -29,6 +29,7 @@ use std::f64::consts::PI;
 use super::drift::{DRIFT_DOF, DriftTable, QuadraticTransferFunction, wrap_angle};
 use super::{ForceInput, ForceModel, Loads};
 use crate::environment::sea::WaveComponent as Component;
+use crate::math::{bracket, fast_sin_cos};
 
 /// Spacing of the precomputed ship-heading grid [deg].
 pub const HEADING_STEP_DEG: f64 = 2.0;
@@ -157,14 +158,7 @@ impl WaveDrift {
         let wk = (x - k0 as f64).clamp(0.0, 1.0);
         let k1 = (k0 + 1) % self.heading_count;
         let speeds = &self.speeds_mps;
-        let (s0, ws) = if speeds.len() < 2 || speed_mps <= speeds[0] {
-            (0, 0.0)
-        } else if speed_mps >= speeds[speeds.len() - 1] {
-            (speeds.len() - 2, 1.0)
-        } else {
-            let i = speeds.partition_point(|&v| v <= speed_mps) - 1;
-            (i, (speed_mps - speeds[i]) / (speeds[i + 1] - speeds[i]))
-        };
+        let (s0, ws) = bracket(speeds, speed_mps);
         let s1 = (s0 + 1).min(speeds.len() - 1);
         let slot = |s: usize, k: usize| s * self.heading_count + k;
         [
@@ -412,59 +406,6 @@ const LANES: usize = 4;
 /// Components per block of the Newman loop.
 const CHUNK: usize = 64;
 
-/// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant and
-/// Taylor polynomials of degree 15 and 16 (the first omitted terms are 3e-17 and 2e-18 at
-/// π/4). Several times faster than libm's, which matters because the drift synthesis needs
-/// one per wave component per evaluation. For |x| beyond about 1e9 the reduction loses
-/// accuracy as any f64 phase does.
-#[inline]
-pub fn fast_sin_cos(x: f64) -> (f64, f64) {
-    use std::f64::consts::FRAC_PI_2;
-    // Nearest quadrant q by the 1.5·2⁵² trick: pure floating-point arithmetic (no libm
-    // `round`, which is a function call on baseline x86-64, and no float-to-int conversion,
-    // which has no vector form before AVX-512), and q mod 4 is left in the low mantissa bits.
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let shifted = x * (1.0 / FRAC_PI_2) + MAGIC;
-    let q = shifted - MAGIC;
-    let qbits = shifted.to_bits();
-    // Two-part π/2 (Cody–Waite: FRAC_PI_2 plus the remainder of π/2) so that the reduction
-    // stays accurate for |x| up to ~1e6.
-    const PI_2_HI: f64 = FRAC_PI_2;
-    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
-    let r = (x - q * PI_2_HI) - q * PI_2_LO;
-    let r2 = r * r;
-    let s = r
-        * (1.0
-            + r2 * (-1.0 / 6.0
-                + r2 * (1.0 / 120.0
-                    + r2 * (-1.0 / 5040.0
-                        + r2 * (1.0 / 362_880.0
-                            + r2 * (-1.0 / 39_916_800.0
-                                + r2 * (1.0 / 6_227_020_800.0
-                                    + r2 * (-1.0 / 1_307_674_368_000.0))))))));
-    let c = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40_320.0
-                        + r2 * (-1.0 / 3_628_800.0
-                            + r2 * (1.0 / 479_001_600.0
-                                + r2 * (-1.0 / 87_178_291_200.0
-                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
-    // Quadrant q mod 4 selects (s, c), (c, −s), (−s, −c), (−c, s); done with bit masks
-    // rather than branches, which the random phases would mispredict.
-    let odd = 0u64.wrapping_sub(qbits & 1);
-    let (s_bits, c_bits) = (s.to_bits(), c.to_bits());
-    let sin_sel = (s_bits & !odd) | (c_bits & odd);
-    let cos_sel = (c_bits & !odd) | (s_bits & odd);
-    let sin_sign = ((qbits >> 1) & 1) << 63;
-    let cos_sign = ((qbits.wrapping_add(1) >> 1) & 1) << 63;
-    (
-        f64::from_bits(sin_sel ^ sin_sign),
-        f64::from_bits(cos_sel ^ cos_sign),
-    )
-}
-
 impl ForceModel for WaveDrift {
     fn loads(&self, input: &ForceInput) -> Loads {
         let p = &input.pose;
@@ -594,29 +535,6 @@ mod tests {
             "{} {}",
             got[1],
             expected
-        );
-    }
-}
-
-#[cfg(test)]
-mod sincos_tests {
-    use super::fast_sin_cos;
-
-    #[test]
-    fn fast_sin_cos_matches_libm() {
-        // Within 2e-15 plus the rounding of the phase itself (about one ulp of x).
-        let mut worst: f64 = 0.0;
-        for k in -200_000..200_000 {
-            let x = k as f64 * 0.0137 + 0.001 * (k % 7) as f64;
-            let (s, c) = fast_sin_cos(x);
-            let err = (s - x.sin()).abs().max((c - x.cos()).abs());
-            worst = worst.max(err / (2e-15 + 1e-15 * x.abs()));
-        }
-        assert!(worst < 1.0, "worst {worst}");
-        // Large phases, as after hours at high frequency.
-        let (s, c) = fast_sin_cos(123_456.789);
-        assert!(
-            (s - 123_456.789f64.sin()).abs() < 1e-11 && (c - 123_456.789f64.cos()).abs() < 1e-11
         );
     }
 }

@@ -45,6 +45,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use crate::math::{bracket, lerp};
 use crate::physics::Loads;
 
 /// Air density used by default [kg/m³]: 1.225, as ShipMMG.jl `mmg_wind.jl` and the AVEVA
@@ -387,17 +388,10 @@ impl WindTable {
 
     /// Linear interpolation at `angle` ∈ [0, π] (clamped to the table).
     fn interpolate(&self, angle: f64) -> [f64; 4] {
-        let a = &self.angles_rad;
-        let n = a.len();
-        // Index of the segment [a[i], a[i+1]] holding `angle`; clamped, so even a NaN angle
-        // (which compares false everywhere) indexes safely and only propagates NaN.
-        let i = a
-            .partition_point(|&x| x <= angle)
-            .saturating_sub(1)
-            .min(n - 2);
-        let t = ((angle - a[i]) / (a[i + 1] - a[i])).clamp(0.0, 1.0);
+        // Clamped, and a NaN angle indexes safely and only propagates NaN.
+        let (i, t) = bracket(&self.angles_rad, angle);
         let (r0, r1) = (self.rows[i], self.rows[i + 1]);
-        std::array::from_fn(|k| r0[k] + t * (r1[k] - r0[k]))
+        std::array::from_fn(|k| lerp(r0[k], r1[k], t))
     }
 }
 

@@ -1,0 +1,248 @@
+//! Numeric helpers shared by every layer: locating a value in a tabulated grid (the one
+//! linear-interpolation primitive of the drift, engine, resistance, wave, wind and spectrum
+//! tables), a 4×4 linear solve, a fast sincos and the FNV-1a hash. No I/O, no allocation.
+
+/// The segment of an increasing grid that holds `x`: `(i, t)` with `grid[i] ≤ x ≤ grid[i+1]`
+/// and `t = (x − grid[i])/(grid[i+1] − grid[i])` the weight of the upper node, so that a
+/// linearly interpolated value is `v[i] + t·(v[i+1] − v[i])`.
+///
+/// Clamped: below the grid `(0, 0)`, above it `(n − 2, 1)`. A grid of fewer than two nodes gives
+/// `(0, 0)`. A NaN `x` gives `(0, NaN)`: the index stays in range and the interpolated value is
+/// NaN, so a diverged state propagates to the result (where the caller's divergence check sees
+/// it) instead of indexing out of bounds.
+#[inline]
+pub fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
+    let n = grid.len();
+    if x.is_nan() {
+        return (0, f64::NAN);
+    }
+    if n < 2 || x <= grid[0] {
+        return (0, 0.0);
+    }
+    if x >= grid[n - 1] {
+        return (n - 2, 1.0);
+    }
+    let i = segment_index(n, |k| grid[k] <= x);
+    (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
+}
+
+/// Index `i ∈ [0, n − 2]` of the last node for which `at_or_below(i)` holds, for a predicate
+/// that is true on a prefix of the nodes (`node ≤ x` on an increasing grid). Clamped into the
+/// segment range, so it never underflows or overflows, whatever the predicate (a NaN `x`
+/// makes every comparison false and gives 0). `n` must be at least 2.
+#[inline]
+pub fn segment_index(n: usize, at_or_below: impl Fn(usize) -> bool) -> usize {
+    debug_assert!(n >= 2, "a segment needs two nodes");
+    // Binary search for the first node above x, on indices (the nodes may be tuples).
+    let (mut lo, mut hi) = (0usize, n);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if at_or_below(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo.saturating_sub(1).min(n.saturating_sub(2))
+}
+
+/// Linear interpolation between `a` (t = 0) and `b` (t = 1).
+#[inline]
+pub fn lerp(a: f64, b: f64, t: f64) -> f64 {
+    a + t * (b - a)
+}
+
+/// Gaussian elimination with partial pivoting for a 4×4 system. The mass matrix of a validated
+/// ship is symmetric positive definite, so a zero pivot cannot occur; should one appear the
+/// corresponding unknown is set to zero rather than dividing by zero.
+pub fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
+    for col in 0..4 {
+        let pivot = (col..4)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap_or(col);
+        a.swap(col, pivot);
+        b.swap(col, pivot);
+        let d = a[col][col];
+        if d == 0.0 {
+            continue;
+        }
+        for row in col + 1..4 {
+            let f = a[row][col] / d;
+            if f != 0.0 {
+                let pivot_row = a[col];
+                for (entry, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                    *entry -= f * p;
+                }
+                b[row] -= f * b[col];
+            }
+        }
+    }
+    let mut x = [0.0; 4];
+    for row in (0..4).rev() {
+        let d = a[row][row];
+        let tail: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
+        x[row] = if d == 0.0 { 0.0 } else { (b[row] - tail) / d };
+    }
+    x
+}
+
+/// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant and
+/// Taylor polynomials of degree 15 and 16 (the first omitted terms are 3e-17 and 2e-18 at
+/// π/4). Several times faster than libm's, which matters because the drift synthesis needs
+/// one per wave component per evaluation. For |x| beyond about 1e9 the reduction loses
+/// accuracy as any f64 phase does.
+#[inline]
+pub fn fast_sin_cos(x: f64) -> (f64, f64) {
+    use std::f64::consts::FRAC_PI_2;
+    // Nearest quadrant q by the 1.5·2⁵² trick: pure floating-point arithmetic (no libm
+    // `round`, which is a function call on baseline x86-64, and no float-to-int conversion,
+    // which has no vector form before AVX-512), and q mod 4 is left in the low mantissa bits.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let shifted = x * (1.0 / FRAC_PI_2) + MAGIC;
+    let q = shifted - MAGIC;
+    let qbits = shifted.to_bits();
+    // Two-part π/2 (Cody–Waite: FRAC_PI_2 plus the remainder of π/2) so that the reduction
+    // stays accurate for |x| up to ~1e6.
+    const PI_2_HI: f64 = FRAC_PI_2;
+    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+    let r = (x - q * PI_2_HI) - q * PI_2_LO;
+    let r2 = r * r;
+    let s = r
+        * (1.0
+            + r2 * (-1.0 / 6.0
+                + r2 * (1.0 / 120.0
+                    + r2 * (-1.0 / 5040.0
+                        + r2 * (1.0 / 362_880.0
+                            + r2 * (-1.0 / 39_916_800.0
+                                + r2 * (1.0 / 6_227_020_800.0
+                                    + r2 * (-1.0 / 1_307_674_368_000.0))))))));
+    let c = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0
+                    + r2 * (1.0 / 40_320.0
+                        + r2 * (-1.0 / 3_628_800.0
+                            + r2 * (1.0 / 479_001_600.0
+                                + r2 * (-1.0 / 87_178_291_200.0
+                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
+    // Quadrant q mod 4 selects (s, c), (c, −s), (−s, −c), (−c, s); done with bit masks
+    // rather than branches, which the random phases would mispredict.
+    let odd = 0u64.wrapping_sub(qbits & 1);
+    let (s_bits, c_bits) = (s.to_bits(), c.to_bits());
+    let sin_sel = (s_bits & !odd) | (c_bits & odd);
+    let cos_sel = (c_bits & !odd) | (s_bits & odd);
+    let sin_sign = ((qbits >> 1) & 1) << 63;
+    let cos_sign = ((qbits.wrapping_add(1) >> 1) & 1) << 63;
+    (
+        f64::from_bits(sin_sel ^ sin_sign),
+        f64::from_bits(cos_sel ^ cos_sign),
+    )
+}
+
+/// 64-bit FNV-1a of `bytes`, continuing from `state` (start with [`FNV1A_OFFSET`]). Not a
+/// cryptographic hash: used for input digests and element ids, where it only has to change
+/// when the input does.
+pub fn fnv1a_continue(state: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(state, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The FNV-1a 64 offset basis.
+pub const FNV1A_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// 64-bit FNV-1a of `bytes`.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    fnv1a_continue(FNV1A_OFFSET, bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bracket_finds_the_segment_and_clamps() {
+        let g = [0.0, 1.0, 3.0];
+        assert_eq!(bracket(&g, 0.5), (0, 0.5));
+        assert_eq!(bracket(&g, 2.0), (1, 0.5));
+        assert_eq!(bracket(&g, 1.0), (1, 0.0));
+        assert_eq!(bracket(&g, -1.0), (0, 0.0));
+        assert_eq!(bracket(&g, 3.0), (1, 1.0));
+        assert_eq!(bracket(&g, 9.0), (1, 1.0));
+        assert_eq!(bracket(&[2.0], 9.0), (0, 0.0));
+        let (i, t) = bracket(&g, f64::NAN);
+        assert_eq!(i, 0);
+        assert!(t.is_nan());
+    }
+
+    #[test]
+    fn segment_index_never_leaves_the_segments() {
+        let g = [0.0, 1.0, 3.0, 4.0];
+        for (x, want) in [
+            (-5.0, 0),
+            (0.0, 0),
+            (0.5, 0),
+            (1.0, 1),
+            (3.5, 2),
+            (4.0, 2),
+            (7.0, 2),
+        ] {
+            assert_eq!(segment_index(g.len(), |k| g[k] <= x), want, "x = {x}");
+        }
+        let nan = f64::NAN;
+        assert_eq!(segment_index(g.len(), |k| g[k] <= nan), 0);
+        // Same as the standard library's partition point inside the grid.
+        for x in [0.2, 1.7, 3.9] {
+            assert_eq!(
+                segment_index(g.len(), |k| g[k] <= x),
+                g.partition_point(|&v| v <= x) - 1
+            );
+        }
+    }
+
+    #[test]
+    fn fnv1a_matches_the_published_test_vectors() {
+        // Fowler, Noll, Vo: FNV-1a 64 of "" and "a" (IETF draft-eastlake-fnv, test vectors).
+        assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a(b"foobar"), 0x8594_4171_f739_67e8);
+        assert_eq!(fnv1a_continue(fnv1a(b"foo"), b"bar"), fnv1a(b"foobar"));
+    }
+
+    #[test]
+    fn solve4_against_known_solution() {
+        let a = [
+            [4.0, 1.0, 0.0, 2.0],
+            [1.0, 5.0, 1.0, 0.0],
+            [0.0, 1.0, 6.0, 1.0],
+            [2.0, 0.0, 1.0, 7.0],
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let b: Vec<f64> = a
+            .iter()
+            .map(|row| row.iter().zip(&x).map(|(p, q)| p * q).sum())
+            .collect();
+        let got = solve4(a, [b[0], b[1], b[2], b[3]]);
+        for i in 0..4 {
+            assert!((got[i] - x[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn fast_sin_cos_matches_libm() {
+        // Within 2e-15 plus the rounding of the phase itself (about one ulp of x).
+        let mut worst: f64 = 0.0;
+        for k in -200_000..200_000 {
+            let x = k as f64 * 0.0137 + 0.001 * (k % 7) as f64;
+            let (s, c) = fast_sin_cos(x);
+            let err = (s - x.sin()).abs().max((c - x.cos()).abs());
+            worst = worst.max(err / (2e-15 + 1e-15 * x.abs()));
+        }
+        assert!(worst < 1.0, "worst {worst}");
+        // Large phases, as after hours at high frequency.
+        let (s, c) = fast_sin_cos(123_456.789);
+        assert!(
+            (s - 123_456.789f64.sin()).abs() < 1e-11 && (c - 123_456.789f64.cos()).abs() < 1e-11
+        );
+    }
+}
