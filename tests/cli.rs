@@ -639,3 +639,48 @@ fn scenario_escape_json_and_timeseries() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn imo_level1_uses_the_engine_power_limit_like_a_study() {
+    // An overridable power limitation (EPL/ShaPoLi) of 21 750 kW on the 29 000 kW KVLCC2: the
+    // limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4), in `imo level1` as in a
+    // study's Level 1. Tanker line: 0.0652 × 300 000 + 5960.2 = 25 520.2 kW > 21 750 kW: fail.
+    let dir = temp_dir("level1-epl");
+    let text = std::fs::read_to_string(repo_path("studies/ships/kvlcc2.toml")).unwrap();
+    let limited = text.replacen(
+        "envelope = \"continuous\"",
+        "envelope = \"continuous\"\npower_limit_kw = 21750.0",
+        1,
+    );
+    assert_ne!(limited, text, "the [engine] table of kvlcc2.toml moved");
+    let path = dir.join("kvlcc2-epl.toml");
+    std::fs::write(&path, &limited).unwrap();
+
+    let out = weatherly(&["imo", "level1", "--ship", path.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1), "a failing check exits 1");
+    let text = String::from_utf8(out.stdout).unwrap();
+    let cli: Value = serde_json::from_str(text.trim()).expect("valid JSON");
+    assert_eq!(cli["available_power_kw"], 21_750.0, "{cli}");
+    assert_eq!(cli["pass"], false);
+
+    // The study's Level 1 of the same ship.
+    let study = study_level1(&path);
+    assert_eq!(cli["available_power_kw"], study["available_power_kw"]);
+    assert_eq!(cli["required_power_kw"], study["required_power_kw"]);
+    assert_eq!(cli["pass"], study["pass"]);
+}
+
+/// The Level 1 entry of a study's IMO checks for the ship file at `path`.
+fn study_level1(path: &std::path::Path) -> Value {
+    let ship = weatherly::shipfile::load(path).unwrap();
+    let engine = ship.engine.clone().unwrap();
+    let variant = weatherly::study::resolve::Variant {
+        name: "epl".into(),
+        ship_source: path.display().to_string(),
+        mcr_w: engine.mcr_w,
+        power_limit_fraction: engine.power_limit_fraction,
+        search_range_w: None,
+        ship,
+    };
+    weatherly::study::verdict::imo_checks(&variant)["level1"].clone()
+}
