@@ -672,7 +672,10 @@ fn imo_level1_uses_the_engine_power_limit_like_a_study() {
 
 /// The Level 1 entry of a study's IMO checks for the ship file at `path`.
 fn study_level1(path: &std::path::Path) -> Value {
-    let ship = weatherly::shipfile::load(path).unwrap();
+    let weatherly::shipfile::ResolvedShip {
+        model: ship,
+        particulars,
+    } = weatherly::shipfile::load_ship(path).unwrap();
     let engine = ship.engine.clone().unwrap();
     let variant = weatherly::study::resolve::Variant {
         name: "epl".into(),
@@ -681,6 +684,7 @@ fn study_level1(path: &std::path::Path) -> Value {
         power_limit_fraction: engine.power_limit_fraction,
         search_range_w: None,
         ship,
+        particulars,
     };
     weatherly::study::verdict::imo_checks(&variant)["level1"].clone()
 }

@@ -1158,35 +1158,22 @@ fn run_grid(a: &GridArgs) -> Result<ExitCode> {
 }
 
 fn run_level1(a: &Level1Args) -> Result<ExitCode> {
-    use crate::rules::level1::{Level1ShipType, assess};
-    let ship = shipfile::load(&a.ship)?;
+    let shipfile::ResolvedShip { model, particulars } = shipfile::load_ship(&a.ship)?;
     let file = a.ship.display();
-    let r = &ship.rating;
-    let kind = match r.ship_type.as_deref() {
-        Some(name) if let Some(kind) = Level1ShipType::from_ship_type(name) => kind,
-        Some(other) => bail!(
-            "ship file `{file}`: ship.ship_type = \"{other}\": the Level 1 minimum power lines exist only for tanker, bulk_carrier and combination_carrier"
-        ),
-        None => bail!("ship file `{file}`: Level 1 needs ship.ship_type"),
-    };
-    let dwt = r
-        .deadweight_t
-        .ok_or_else(|| anyhow::anyhow!("ship file `{file}`: Level 1 needs ship.deadweight_t"))?;
-    let mcr = ship
-        .engine
-        .as_ref()
-        .map(|e| e.mcr_w / 1e3)
-        .ok_or_else(|| anyhow::anyhow!("ship file `{file}`: Level 1 needs [engine] mcr_kw"))?;
-    let result = assess(kind, dwt, mcr);
+    let l1 = crate::rules::level1::assess_ship(&particulars, model.engine.as_ref())
+        .map_err(|e| anyhow::anyhow!("ship file `{file}`: {e}"))?;
+    let result = l1.result;
     let mut out = std::io::stdout().lock();
     if a.json {
         writeln!(
             out,
             "{}",
             json!({
-                "ship": ship.name,
-                "ship_type": r.ship_type,
-                "deadweight_t": dwt,
+                "ship": model.name,
+                "ship_type": l1.ship_type,
+                "deadweight_t": l1.deadweight_t,
+                "mcr_kw": l1.mcr_kw,
+                "power_limit_kw": l1.power_limit_kw,
                 "required_power_kw": result.required_power_kw,
                 "available_power_kw": result.available_power_kw,
                 "pass": result.pass,
@@ -1196,11 +1183,19 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
             })
         )?;
     } else {
+        let available = match l1.power_limit_kw {
+            Some(limit) => format!(
+                "available {:.0} kW (MCR {:.0} kW limited to {limit:.0} kW)",
+                result.available_power_kw, l1.mcr_kw
+            ),
+            None => format!("installed MCR {:.0} kW", result.available_power_kw),
+        };
         writeln!(
             out,
-            "IMO Level 1 minimum power line, {}: {:.4} kW/t × {dwt:.0} t + {:.1} kW = {:.0} kW required; installed MCR {mcr:.0} kW: {}",
-            ship.name,
+            "IMO Level 1 minimum power line, {}: {:.4} kW/t × {:.0} t + {:.1} kW = {:.0} kW required; {available}: {}",
+            model.name,
             result.line.a_kw_per_t,
+            l1.deadweight_t,
             result.line.b_kw,
             result.required_power_kw,
             if result.pass { "PASS" } else { "FAIL" }

@@ -2,6 +2,7 @@
 //! self-propulsion trim, and the time-stepping driver they share.
 
 pub mod autopilot;
+pub mod calm_water;
 pub mod simulate;
 pub mod trim;
 pub mod turning;

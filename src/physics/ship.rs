@@ -70,8 +70,11 @@ pub struct Evaluation {
     pub engine: Option<EngineOperatingPoint>,
 }
 
-/// A ship ready to simulate. Built only by [`crate::shipfile`] resolution (or tests), which
-/// guarantees positive masses, lengths and areas, so evaluations cannot fail.
+/// A ship ready to simulate: what the equations of motion need, nothing more (the particulars
+/// the IMO rules need besides, ship type, deadweight and EEDI data, are a type of the rules
+/// layer that ship-file resolution builds beside this one). Built only by [`crate::shipfile`]
+/// resolution (or tests), which guarantees positive masses, lengths and areas, so evaluations
+/// cannot fail.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShipModel {
     /// Display name.
@@ -106,26 +109,11 @@ pub struct ShipModel {
     pub drift: Option<DriftData>,
     /// Wind-load model, if the ship file gives one.
     pub wind: Option<WindLoadModel>,
-    /// Regulatory particulars (ship type, deadweight), if given.
-    pub rating: Rating,
     /// Main engine rating and envelope (with any power limitation), if given.
     pub engine: Option<Engine>,
     /// Governor and shaft, if the engine is simulated (resolution gives it only with an
     /// engine and a torque characteristic); `None` holds the propeller rate fixed.
     pub machinery: Option<Machinery>,
-    /// EEDI/EEXI design data (capacity, fuels, SFC, correction factors) from the ship file's
-    /// `[eedi]` section, if given; see [`crate::rules::eedi::assess`].
-    pub eedi: Option<crate::rules::eedi::EediInputs>,
-}
-
-/// What the IMO checks need beyond the physics.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Rating {
-    /// Ship type as written (`tanker`, `bulk_carrier`, `combination_carrier`, `container_ship`, `gas_carrier`,
-    /// `lng_carrier`, `general_cargo`, `refrigerated_cargo`, `other`).
-    pub ship_type: Option<String>,
-    /// Deadweight [t].
-    pub deadweight_t: Option<f64>,
 }
 
 impl ShipModel {

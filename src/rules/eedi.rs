@@ -23,10 +23,95 @@
 
 use serde::Serialize;
 
-use crate::maneuver::trim::self_propulsion_rate;
+use super::particulars::{Particulars, ShipType};
 use crate::physics::ship::ShipModel;
-use crate::physics::state::MotionState;
-use crate::units::MPS_PER_KNOT;
+
+/// Why an EEDI/EEXI quantity cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EediError {
+    /// The ship file has no `[eedi]` design data.
+    #[error("the ship file has no [eedi] section")]
+    NoInputs,
+    /// The MCR is not a positive finite number.
+    #[error("MCR {mcr_w} W must be a finite number > 0")]
+    BadMcr {
+        /// The MCR given [W].
+        mcr_w: f64,
+    },
+    /// The power limitation is not a fraction of MCR in (0, 1].
+    #[error("power limit fraction {fraction} of MCR: allowed range is above 0 to 1")]
+    BadPowerLimit {
+        /// The fraction given [-].
+        fraction: f64,
+    },
+    /// No calm-water speed in the search range absorbs the P_ME of the index.
+    #[error(
+        "V_ref: no calm-water speed in {}–{} kn absorbs {power_kw:.0} kW brake power \
+         (or the propeller has no K_Q); give eedi.reference_speed_kn",
+        REFERENCE_SPEED_RANGE_KN.0,
+        REFERENCE_SPEED_RANGE_KN.1
+    )]
+    NoReferenceSpeed {
+        /// The brake power P_ME [kW].
+        power_kw: f64,
+    },
+    /// The required index needs the ship type and deadweight.
+    #[error("the required index needs ship.ship_type and ship.deadweight_t")]
+    MissingTypeOrDeadweight,
+    /// The ship type has no reference line here.
+    #[error("ship type \"{0}\" has no EEDI reference line here; known: {known}", known = reference_line_types())]
+    NoReferenceLine(ShipType),
+    /// The deadweight is not finite or below the smallest size band of the type.
+    #[error(
+        "deadweight {deadweight_t} t is outside the range of the {ship_type} reference line: \
+         {min_deadweight_t} t and above (MARPOL Annex VI reg. 24 Table 1, smallest size band)"
+    )]
+    DeadweightOutOfRange {
+        /// The ship type.
+        ship_type: ShipType,
+        /// The deadweight [t].
+        deadweight_t: f64,
+        /// The smallest deadweight with a reduction band [t].
+        min_deadweight_t: f64,
+    },
+    /// No size band of the reduction table (`table`: "reg. 24 Table 1" or "reg. 25 Table 3")
+    /// holds the deadweight.
+    #[error("no {table} band for {ship_type} at {deadweight_t} t")]
+    NoBand {
+        /// The table.
+        table: &'static str,
+        /// The ship type.
+        ship_type: ShipType,
+        /// The deadweight [t].
+        deadweight_t: f64,
+    },
+    /// The phase is "n/a" in reg. 24 Table 1 for this size band.
+    #[error(
+        "phase {phase} does not apply to a {ship_type} of {deadweight_t} t (reg. 24 Table 1: n/a \
+         for {band_min_t}–{band_max_t} t)"
+    )]
+    PhaseNotApplicable {
+        /// Phase number 0–3.
+        phase: usize,
+        /// The ship type.
+        ship_type: ShipType,
+        /// The deadweight [t].
+        deadweight_t: f64,
+        /// Lower bound of the band [t].
+        band_min_t: f64,
+        /// Upper bound of the band [t].
+        band_max_t: f64,
+    },
+    /// Reg. 25 Table 3 sets no required EEXI for the type.
+    #[error("no required EEXI for {0}")]
+    NoRequiredEexi(ShipType),
+}
+
+/// The ship types with a reference line, comma-separated, in table order.
+fn reference_line_types() -> String {
+    REFERENCE_LINES.map(|p| p.ship_type.name()).join(", ")
+}
 
 /// P_ME as a fraction of MCR: P_ME = 0.75 × (MCR − P_PTO) (MEPC.364(79) §2.2.5.1;
 /// regulation.md §3.1, [M]). P_PTO is not modelled (no shaft generator).
@@ -42,70 +127,6 @@ pub const CONTAINER_CAPACITY_FRACTION: f64 = 0.70;
 
 /// ΣMCR_ME [kW] from which the auxiliary power rule changes (regulation.md §3.1, [M]).
 pub const AUX_POWER_MCR_THRESHOLD_KW: f64 = 10_000.0;
-
-/// Ship types with an EEDI reference line here (MARPOL Annex VI reg. 24 Table 2 as transcribed
-/// in regulation.md §3.2). Ro-ro, ro-pax and cruise ships are left out ([M] lines, GT basis).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EediShipType {
-    /// Bulk carrier.
-    BulkCarrier,
-    /// Gas carrier (other than LNG carrier).
-    GasCarrier,
-    /// Tanker.
-    Tanker,
-    /// Container ship.
-    ContainerShip,
-    /// General cargo ship.
-    GeneralCargo,
-    /// Refrigerated cargo carrier.
-    RefrigeratedCargo,
-    /// Combination carrier.
-    CombinationCarrier,
-    /// LNG carrier.
-    LngCarrier,
-}
-
-impl EediShipType {
-    /// Every type, in table order.
-    pub const ALL: [EediShipType; 8] = [
-        EediShipType::BulkCarrier,
-        EediShipType::GasCarrier,
-        EediShipType::Tanker,
-        EediShipType::ContainerShip,
-        EediShipType::GeneralCargo,
-        EediShipType::RefrigeratedCargo,
-        EediShipType::CombinationCarrier,
-        EediShipType::LngCarrier,
-    ];
-
-    /// The ship-file name (`ship.ship_type`).
-    pub fn name(self) -> &'static str {
-        match self {
-            EediShipType::BulkCarrier => "bulk_carrier",
-            EediShipType::GasCarrier => "gas_carrier",
-            EediShipType::Tanker => "tanker",
-            EediShipType::ContainerShip => "container_ship",
-            EediShipType::GeneralCargo => "general_cargo",
-            EediShipType::RefrigeratedCargo => "refrigerated_cargo",
-            EediShipType::CombinationCarrier => "combination_carrier",
-            EediShipType::LngCarrier => "lng_carrier",
-        }
-    }
-
-    /// From the ship-file name; the error lists the names that have a reference line.
-    pub fn parse(name: &str) -> Result<Self, String> {
-        Self::ALL
-            .into_iter()
-            .find(|t| t.name() == name)
-            .ok_or_else(|| {
-                format!(
-                    "ship type \"{name}\" has no EEDI reference line here; known: {}",
-                    Self::ALL.map(|t| t.name()).join(", ")
-                )
-            })
-    }
-}
 
 /// Fuels with a conversion factor C_F (MEPC.364(79) §2.2.1; regulation.md §3.1, [M]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -161,13 +182,17 @@ impl Fuel {
         }
     }
 
-    /// From the ship-file name; the error lists the known names.
-    pub fn parse(name: &str) -> Result<Self, String> {
+    /// The fuel of a ship-file name, if known.
+    pub fn parse(name: &str) -> Option<Self> {
         Self::NAMES
             .iter()
             .find(|(n, _)| *n == name)
             .map(|(_, f)| *f)
-            .ok_or_else(|| format!("must be one of {}", Self::NAMES.map(|(n, _)| n).join(", ")))
+    }
+
+    /// The known ship-file names, comma-separated, for error messages.
+    pub fn names() -> String {
+        Self::NAMES.map(|(n, _)| n).join(", ")
     }
 }
 
@@ -201,7 +226,7 @@ pub struct EediInputs {
     /// f_m, IA Super / IA ice class (1.05, MEPC.314(74) [M]) [-], default 1.
     pub f_m: f64,
     /// V_ref [kn] as given by the designer (e.g. from the speed trial or model test); `None`:
-    /// computed from the ship model by [`reference_speed_kn`].
+    /// computed from the ship model (see [`assess`]).
     pub reference_speed_kn: Option<f64>,
 }
 
@@ -229,10 +254,10 @@ impl EediInputs {
 
 /// Capacity [t] by the rule: 70 % of deadweight for container ships, deadweight for the other
 /// cargo ships here (MEPC.364(79) §2.2.3; regulation.md §3.1, [M]). `None` (type unknown or
-/// not in [`EediShipType`]) is treated as a cargo ship: deadweight.
-pub fn capacity_t(ship_type: Option<EediShipType>, deadweight_t: f64) -> f64 {
+/// [`ShipType::Other`]) is treated as a cargo ship: deadweight.
+pub fn capacity_t(ship_type: Option<ShipType>, deadweight_t: f64) -> f64 {
     match ship_type {
-        Some(EediShipType::ContainerShip) => CONTAINER_CAPACITY_FRACTION * deadweight_t,
+        Some(ShipType::ContainerShip) => CONTAINER_CAPACITY_FRACTION * deadweight_t,
         _ => deadweight_t,
     }
 }
@@ -335,7 +360,7 @@ pub fn attained_eedi(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceLineParameters {
     /// Ship type.
-    pub ship_type: EediShipType,
+    pub ship_type: ShipType,
     /// a [g CO₂/(t·nm)·t^c].
     pub a: f64,
     /// c [-].
@@ -352,56 +377,56 @@ pub struct ReferenceLineParameters {
 /// Table 2 as remembered" [M]).
 pub const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
     ReferenceLineParameters {
-        ship_type: EediShipType::BulkCarrier,
+        ship_type: ShipType::BulkCarrier,
         a: 961.79,
         c: 0.477,
         b_cap_t: Some(279_000.0),
         min_deadweight_t: 10_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::GasCarrier,
+        ship_type: ShipType::GasCarrier,
         a: 1120.00,
         c: 0.456,
         b_cap_t: None,
         min_deadweight_t: 2_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::Tanker,
+        ship_type: ShipType::Tanker,
         a: 1218.80,
         c: 0.488,
         b_cap_t: None,
         min_deadweight_t: 4_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::ContainerShip,
+        ship_type: ShipType::ContainerShip,
         a: 174.22,
         c: 0.201,
         b_cap_t: None,
         min_deadweight_t: 10_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::GeneralCargo,
+        ship_type: ShipType::GeneralCargo,
         a: 107.48,
         c: 0.216,
         b_cap_t: None,
         min_deadweight_t: 3_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::RefrigeratedCargo,
+        ship_type: ShipType::RefrigeratedCargo,
         a: 227.01,
         c: 0.244,
         b_cap_t: None,
         min_deadweight_t: 3_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::CombinationCarrier,
+        ship_type: ShipType::CombinationCarrier,
         a: 1219.00,
         c: 0.488,
         b_cap_t: None,
         min_deadweight_t: 4_000.0,
     },
     ReferenceLineParameters {
-        ship_type: EediShipType::LngCarrier,
+        ship_type: ShipType::LngCarrier,
         a: 2253.7,
         c: 0.474,
         b_cap_t: None,
@@ -413,7 +438,7 @@ pub const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ReferenceLine {
     /// Ship type.
-    pub ship_type: EediShipType,
+    pub ship_type: ShipType,
     /// a.
     pub a: f64,
     /// b used [t] (deadweight, capped).
@@ -433,18 +458,20 @@ pub struct ReferenceLine {
 /// the full deadweight. Whether the two combine that way is an open point of the handbook
 /// (§3.2, last bullet); it is what the Table 2 transcription says. Errors: a deadweight that
 /// is not finite, or below the smallest size band of reg. 24 Table 1 (no required EEDI there).
-pub fn reference_line(ship_type: EediShipType, deadweight_t: f64) -> Result<ReferenceLine, String> {
+pub fn reference_line(
+    ship_type: ShipType,
+    deadweight_t: f64,
+) -> Result<ReferenceLine, EediError> {
     let p = REFERENCE_LINES
         .iter()
         .find(|p| p.ship_type == ship_type)
-        .ok_or_else(|| format!("no reference line for {}", ship_type.name()))?;
+        .ok_or(EediError::NoReferenceLine(ship_type))?;
     if !deadweight_t.is_finite() || deadweight_t < p.min_deadweight_t {
-        return Err(format!(
-            "deadweight {deadweight_t} t is outside the range of the {} reference line: \
-             {} t and above (MARPOL Annex VI reg. 24 Table 1, smallest size band)",
-            ship_type.name(),
-            p.min_deadweight_t
-        ));
+        return Err(EediError::DeadweightOutOfRange {
+            ship_type,
+            deadweight_t,
+            min_deadweight_t: p.min_deadweight_t,
+        });
     }
     let b = p.b_cap_t.map_or(deadweight_t, |cap| deadweight_t.min(cap));
     Ok(ReferenceLine {
@@ -480,7 +507,7 @@ pub enum Reduction {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReductionBand {
     /// Ship type.
-    pub ship_type: EediShipType,
+    pub ship_type: ShipType,
     /// Lower bound (inclusive) [t].
     pub dwt_min_t: f64,
     /// Upper bound (exclusive) [t].
@@ -540,7 +567,7 @@ const INF: f64 = f64::INFINITY;
 /// reg. 24 Table 1 of the consolidated Annex VI"). Bands with unchanged phases 0–2 are split
 /// where Phase 3 differs.
 pub const EEDI_REDUCTION_BANDS: [ReductionBand; 20] = {
-    use EediShipType::*;
+    use ShipType::*;
     const ORIG: (&str, &str) = ("[V]", "[V]");
     const AMENDED: (&str, &str) = ("[V]", "[M]");
     [
@@ -694,7 +721,7 @@ pub const EEDI_REDUCTION_BANDS: [ReductionBand; 20] = {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EexiBand {
     /// Ship type.
-    pub ship_type: EediShipType,
+    pub ship_type: ShipType,
     /// Lower bound (inclusive) [t].
     pub dwt_min_t: f64,
     /// Upper bound (exclusive) [t].
@@ -710,8 +737,8 @@ pub struct EexiBand {
 /// regulation.md §4.1, [S]. Cut-offs below which no required EEXI exists: [S]
 /// (xindemarinenews.com, summarising reg. 25.1).
 pub const EEXI_REDUCTION_BANDS: [EexiBand; 22] = {
-    use EediShipType::*;
-    const fn b(ship_type: EediShipType, lo: f64, hi: f64, y: Reduction) -> EexiBand {
+    use ShipType::*;
+    const fn b(ship_type: ShipType, lo: f64, hi: f64, y: Reduction) -> EexiBand {
         EexiBand {
             ship_type,
             dwt_min_t: lo,
@@ -778,30 +805,27 @@ fn reduction_at(r: Reduction, lo: f64, hi: f64, dwt: f64) -> Option<f64> {
 /// line's range (naming it), or "n/a" in the table (Phase 0 of the smaller bands, Phase 0 of
 /// LNG carriers).
 pub fn required_eedi(
-    ship_type: EediShipType,
+    ship_type: ShipType,
     deadweight_t: f64,
     phase: EediPhase,
-) -> Result<RequiredEedi, String> {
+) -> Result<RequiredEedi, EediError> {
     let line = reference_line(ship_type, deadweight_t)?;
     let band = EEDI_REDUCTION_BANDS
         .iter()
         .find(|b| b.ship_type == ship_type && (b.dwt_min_t..b.dwt_max_t).contains(&deadweight_t))
-        .ok_or_else(|| {
-            format!(
-                "no reg. 24 Table 1 band for {} at {deadweight_t} t",
-                ship_type.name()
-            )
+        .ok_or(EediError::NoBand {
+            table: "reg. 24 Table 1",
+            ship_type,
+            deadweight_t,
         })?;
     let n = phase.number();
-    let x = reduction_at(band.phases[n], band.dwt_min_t, band.dwt_max_t, deadweight_t).ok_or_else(
-        || {
-            format!(
-                "phase {n} does not apply to a {} of {deadweight_t} t (reg. 24 Table 1: n/a \
-                 for {}–{} t)",
-                ship_type.name(),
-                band.dwt_min_t,
-                band.dwt_max_t
-            )
+    let x = reduction_at(band.phases[n], band.dwt_min_t, band.dwt_max_t, deadweight_t).ok_or(
+        EediError::PhaseNotApplicable {
+            phase: n,
+            ship_type,
+            deadweight_t,
+            band_min_t: band.dwt_min_t,
+            band_max_t: band.dwt_max_t,
         },
     )?;
     Ok(RequiredEedi {
@@ -820,19 +844,18 @@ pub fn required_eedi(
 /// Required EEXI = (1 − y/100) × EEDI reference line value (reg. 25 Table 3, MEPC.328(76);
 /// regulation.md §4.1, [S]) for `ship_type` at `deadweight_t` [t]. Below the cut-offs (the
 /// reference line's range) a ship still has an attained EEXI but no required one: an error.
-pub fn required_eexi(ship_type: EediShipType, deadweight_t: f64) -> Result<RequiredEedi, String> {
+pub fn required_eexi(ship_type: ShipType, deadweight_t: f64) -> Result<RequiredEedi, EediError> {
     let line = reference_line(ship_type, deadweight_t)?;
     let band = EEXI_REDUCTION_BANDS
         .iter()
         .find(|b| b.ship_type == ship_type && (b.dwt_min_t..b.dwt_max_t).contains(&deadweight_t))
-        .ok_or_else(|| {
-            format!(
-                "no reg. 25 Table 3 band for {} at {deadweight_t} t",
-                ship_type.name()
-            )
+        .ok_or(EediError::NoBand {
+            table: "reg. 25 Table 3",
+            ship_type,
+            deadweight_t,
         })?;
     let y = reduction_at(band.y, band.dwt_min_t, band.dwt_max_t, deadweight_t)
-        .ok_or_else(|| format!("no required EEXI for {}", ship_type.name()))?;
+        .ok_or(EediError::NoRequiredEexi(ship_type))?;
     Ok(RequiredEedi {
         phase: None,
         reference_line: line,
@@ -846,65 +869,21 @@ pub fn required_eexi(ship_type: EediShipType, deadweight_t: f64) -> Result<Requi
     })
 }
 
-/// Lowest and highest speed of the V_ref search [kn].
+/// Lowest and highest speed of the V_ref search [kn]: V_ref is the calm-water speed at which
+/// the ship absorbs P_ME (MEPC.364(79) §2.2.2); the caller solves for it in this range.
 pub const REFERENCE_SPEED_RANGE_KN: (f64, f64) = (1.0, 30.0);
-
-/// Delivered power P_D = 2π n Q [W] at the calm-water self-propulsion point at `speed_kn`;
-/// `None` without K_Q; infinite when no propeller rate up to the trim limit gives enough
-/// thrust (the ship cannot reach that speed at any power the search knows).
-fn delivered_power_w(ship: &ShipModel, speed_kn: f64) -> Option<f64> {
-    let speed = speed_kn * MPS_PER_KNOT;
-    let Some(n) = self_propulsion_rate(ship, speed) else {
-        return Some(f64::INFINITY);
-    };
-    let y = MotionState::straight_ahead(speed, 0.0)
-        .with_propeller_rate(n)
-        .to_vector();
-    let op = ship
-        .propeller
-        .operating_point(&ShipModel::kinematics(&y), n);
-    ship.propeller.torque_and_power(&op).map(|(_, p)| p)
-}
-
-/// V_ref [kn]: the calm-water speed at which the delivered power 2π n Q at the self-propulsion
-/// rate ([`self_propulsion_rate`], rudder amidships) equals `brake_power_w` × `shaft_efficiency`.
-/// Bisection over 1–30 kn to 1e-6 kn (delivered power rises with speed). `None` if the
-/// propeller has no K_Q, the inputs are not positive, or the power is never reached in that
-/// range (already exceeded at 1 kn, or not absorbed at 30 kn).
-///
-/// The guidelines define V_ref in calm deep water at the summer load line draught (the EEDI
-/// draught; regulation.md §3.1, [M]). This uses the ship file's draught and the ship model's
-/// resistance, propulsion factors and open-water curves as they are, in deep water, with
-/// relative rotative efficiency 1 (as [`crate::physics::propeller::Propeller::torque_and_power`]).
-pub fn reference_speed_kn(
-    ship: &ShipModel,
-    brake_power_w: f64,
-    shaft_efficiency: f64,
-) -> Option<f64> {
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !(positive(brake_power_w) && positive(shaft_efficiency)) {
-        return None;
-    }
-    let target = brake_power_w * shaft_efficiency;
-    let excess = |v: f64| delivered_power_w(ship, v).map(|p| p - target);
-    let (mut lo, mut hi) = REFERENCE_SPEED_RANGE_KN;
-    if excess(lo)? > 0.0 || excess(hi)? < 0.0 {
-        return None;
-    }
-    while hi - lo > 1e-6 {
-        let mid = 0.5 * (lo + hi);
-        if excess(mid)? < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
-}
 
 /// Shaft efficiency used when the ship file simulates no shaft: the ship-file default of
 /// `engine.shaft_efficiency` (0.99, ASSUMED; README "Ship file format").
 pub const DEFAULT_SHAFT_EFFICIENCY: f64 = 0.99;
+
+/// The shaft efficiency η_S [-] between brake and delivered power of `ship`: the simulated
+/// shaft's, else [`DEFAULT_SHAFT_EFFICIENCY`].
+pub fn shaft_efficiency(ship: &ShipModel) -> f64 {
+    ship.machinery
+        .as_ref()
+        .map_or(DEFAULT_SHAFT_EFFICIENCY, |m| m.shaft_efficiency)
+}
 
 /// Required index of one phase against the attained one.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -920,7 +899,7 @@ pub struct PhaseCheck {
 }
 
 impl PhaseCheck {
-    fn new(required: Result<RequiredEedi, String>, attained: f64) -> Self {
+    fn new(required: Result<RequiredEedi, EediError>, attained: f64) -> Self {
         match required {
             Ok(r) => PhaseCheck {
                 phase: r.phase,
@@ -931,7 +910,7 @@ impl PhaseCheck {
             Err(e) => PhaseCheck {
                 phase: None,
                 required: None,
-                error: Some(e),
+                error: Some(e.to_string()),
                 pass: None,
             },
         }
@@ -942,7 +921,7 @@ impl PhaseCheck {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpeedSource {
-    /// Computed from the ship model by [`reference_speed_kn`].
+    /// Computed from the ship model (the caller's calm-water speed at the delivered power).
     Computed,
     /// `eedi.reference_speed_kn` of the ship file.
     ShipFile,
@@ -953,8 +932,8 @@ pub enum SpeedSource {
 /// EEDI and EEXI of one design at one MCR.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EediAssessment {
-    /// Ship type as written in the ship file.
-    pub ship_type: Option<String>,
+    /// Ship type, if given.
+    pub ship_type: Option<ShipType>,
     /// Deadweight [t].
     pub deadweight_t: Option<f64>,
     /// Capacity [t].
@@ -989,55 +968,47 @@ pub struct EediAssessment {
     pub eexi: PhaseCheck,
 }
 
-/// EEDI and EEXI of `ship` at MCR `mcr_w` [W] with an optional overridable power limitation
-/// `power_limit_fraction` of MCR (EPL/ShaPoLi; it changes the EEXI only). Needs the ship's
-/// `[eedi]` inputs, and V_ref either from the ship file or computable (K_Q). The required
-/// indices need `ship.ship_type` (an [`EediShipType`] name) and `ship.deadweight_t`; where
-/// they do not apply the phase carries an error string instead.
+/// EEDI and EEXI of a ship with `particulars` at MCR `mcr_w` [W] with an optional overridable
+/// power limitation `power_limit_fraction` of MCR (EPL/ShaPoLi; it changes the EEDI's sister
+/// index, the EEXI, only). `shaft_efficiency` η_S [-] ([`shaft_efficiency`]) turns P_ME into the
+/// delivered power P_D = η_S P_ME at which `speed_kn(P_D [W], range [kn])` gives the calm-water
+/// speed V_ref [kn] (the manoeuvring layer solves it, for example with
+/// `maneuver::calm_water::speed_at_delivered_power_kn`); it is called only when the ship file
+/// gives no `eedi.reference_speed_kn`. Needs the `[eedi]` inputs. The required indices need
+/// the ship type and deadweight; where they do not apply the phase carries the reason instead.
 pub fn assess(
-    ship: &ShipModel,
+    particulars: &Particulars,
     mcr_w: f64,
     power_limit_fraction: Option<f64>,
-) -> Result<EediAssessment, String> {
-    let inputs = ship
-        .eedi
-        .as_ref()
-        .ok_or("the ship file has no [eedi] section")?;
+    shaft_efficiency: f64,
+    speed_kn: impl Fn(f64, (f64, f64)) -> Option<f64>,
+) -> Result<EediAssessment, EediError> {
+    let inputs = particulars.eedi.as_ref().ok_or(EediError::NoInputs)?;
     if !(mcr_w.is_finite() && mcr_w > 0.0) {
-        return Err(format!("MCR {mcr_w} W must be a finite number > 0"));
+        return Err(EediError::BadMcr { mcr_w });
     }
     let mcr_kw = mcr_w / 1e3;
     let power_limit_kw = match power_limit_fraction {
         Some(f) if f.is_finite() && f > 0.0 && f <= 1.0 => Some(f * mcr_kw),
-        Some(f) => {
-            return Err(format!(
-                "power limit fraction {f} of MCR: allowed range is above 0 to 1"
-            ));
-        }
+        Some(fraction) => return Err(EediError::BadPowerLimit { fraction }),
         None => None,
     };
-    let shaft_efficiency = ship
-        .machinery
-        .as_ref()
-        .map_or(DEFAULT_SHAFT_EFFICIENCY, |m| m.shaft_efficiency);
+    // V_ref at a brake power [kW]: the calm-water speed at the delivered power η_S P_B.
+    let reference_speed = |p_kw: f64| {
+        let positive = shaft_efficiency.is_finite() && shaft_efficiency > 0.0;
+        positive
+            .then(|| speed_kn(p_kw * 1e3 * shaft_efficiency, REFERENCE_SPEED_RANGE_KN))
+            .flatten()
+            .ok_or(EediError::NoReferenceSpeed { power_kw: p_kw })
+    };
     // P_AE follows the unlimited MCR also for the EEXI: the limitation is overridable and
     // leaves the rating (EIAPP MCR) unchanged (MEPC.335(76); regulation.md §4.3) [R].
     let p_ae = inputs.aux_power_kw.unwrap_or_else(|| p_ae_kw(mcr_kw));
 
     let p_me = p_me_eedi_kw(mcr_kw);
-    let no_speed = |p_kw: f64| {
-        format!(
-            "V_ref: no calm-water speed in {}–{} kn absorbs {:.0} kW brake power \
-             (or the propeller has no K_Q); give eedi.reference_speed_kn",
-            REFERENCE_SPEED_RANGE_KN.0, REFERENCE_SPEED_RANGE_KN.1, p_kw
-        )
-    };
     let (v_ref, v_ref_source) = match inputs.reference_speed_kn {
         Some(v) => (v, SpeedSource::ShipFile),
-        None => (
-            reference_speed_kn(ship, p_me * 1e3, shaft_efficiency).ok_or_else(|| no_speed(p_me))?,
-            SpeedSource::Computed,
-        ),
+        None => (reference_speed(p_me)?, SpeedSource::Computed),
     };
     let attained = attained_eedi(inputs, p_me, p_ae, v_ref);
 
@@ -1052,17 +1023,13 @@ pub fn assess(
             SpeedSource::ShipFileScaled,
         )
     } else {
-        (
-            reference_speed_kn(ship, eexi_p_me * 1e3, shaft_efficiency)
-                .ok_or_else(|| no_speed(eexi_p_me))?,
-            SpeedSource::Computed,
-        )
+        (reference_speed(eexi_p_me)?, SpeedSource::Computed)
     };
     let attained_eexi = attained_eedi(inputs, eexi_p_me, p_ae, eexi_v_ref);
 
-    let kind = match (ship.rating.ship_type.as_deref(), ship.rating.deadweight_t) {
-        (Some(t), Some(dwt)) => EediShipType::parse(t).map(|k| (k, dwt)),
-        _ => Err("the required index needs ship.ship_type and ship.deadweight_t".to_string()),
+    let kind = match (particulars.ship_type, particulars.deadweight_t) {
+        (Some(t), Some(dwt)) => reference_line(t, dwt).map(|_| (t, dwt)),
+        _ => Err(EediError::MissingTypeOrDeadweight),
     };
     let phases = EediPhase::ALL
         .iter()
@@ -1081,8 +1048,8 @@ pub fn assess(
         attained_eexi.index_g_per_t_nm,
     );
     Ok(EediAssessment {
-        ship_type: ship.rating.ship_type.clone(),
-        deadweight_t: ship.rating.deadweight_t,
+        ship_type: particulars.ship_type,
+        deadweight_t: particulars.deadweight_t,
         capacity_t: inputs.capacity_t,
         mcr_kw,
         power_limit_kw,
@@ -1110,9 +1077,27 @@ mod tests {
         (a - b).abs() / b.abs()
     }
 
-    fn kvlcc2() -> ShipModel {
+    fn kvlcc2() -> (ShipModel, Particulars) {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/ships/kvlcc2.toml");
-        crate::shipfile::load(&path).expect("kvlcc2.toml loads")
+        let s = crate::shipfile::load_ship(&path).expect("kvlcc2.toml loads");
+        (s.model, s.particulars)
+    }
+
+    /// [`assess`] with V_ref from the ship model's calm-water self-propulsion point.
+    fn assess_ship(
+        ship: &ShipModel,
+        particulars: &Particulars,
+        mcr_w: f64,
+        power_limit_fraction: Option<f64>,
+    ) -> Result<EediAssessment, EediError> {
+        use crate::maneuver::calm_water::speed_at_delivered_power_kn;
+        assess(
+            particulars,
+            mcr_w,
+            power_limit_fraction,
+            shaft_efficiency(ship),
+            |p_d, range| speed_at_delivered_power_kn(ship, p_d, range),
+        )
     }
 
     #[test]
@@ -1156,7 +1141,7 @@ mod tests {
         // f_i 1.02; V_ref 18 kn.
         // main: 0.95 × 6 000 × 2.750 × 150 = 2 351 250 g/h; aux: 400 × 3.206 × 200 = 256 480 g/h;
         // work: 1.02 × 70 000 × 0.9 × 18 = 1 156 680 t·nm/h; EEDI = 2 607 730 / 1 156 680 = 2.254.
-        let cap = capacity_t(Some(EediShipType::ContainerShip), 100_000.0);
+        let cap = capacity_t(Some(ShipType::ContainerShip), 100_000.0);
         assert!((cap - 70_000.0).abs() < 1e-9);
         let inputs = EediInputs {
             cf_main: Fuel::Lng.carbon_factor(),
@@ -1192,7 +1177,7 @@ mod tests {
     fn reference_lines_by_hand() {
         // Tanker 300 000 t: ln 300 000 = 12.6115, × 0.488 = 6.1544, e^−6.1544 = 0.0021241,
         // × 1218.8 = 2.5888.
-        let t = reference_line(EediShipType::Tanker, 300_000.0).unwrap();
+        let t = reference_line(ShipType::Tanker, 300_000.0).unwrap();
         assert!(
             rel(t.value_g_per_t_nm, 2.5888) < 5e-5,
             "{}",
@@ -1200,14 +1185,14 @@ mod tests {
         );
         // Bulk carrier above 279 000 t uses b = 279 000: 961.79 × 279 000^−0.477 = 2.4296;
         // at 100 000 t: 961.79 × 10^(−5 × 0.477) = 961.79 × 0.0041210 = 3.9635.
-        let b = reference_line(EediShipType::BulkCarrier, 300_000.0).unwrap();
+        let b = reference_line(ShipType::BulkCarrier, 300_000.0).unwrap();
         assert_eq!(b.b_t, 279_000.0);
         assert!(rel(b.value_g_per_t_nm, 2.4296) < 5e-5);
-        let b = reference_line(EediShipType::BulkCarrier, 100_000.0).unwrap();
+        let b = reference_line(ShipType::BulkCarrier, 100_000.0).unwrap();
         assert!(rel(b.value_g_per_t_nm, 3.9635) < 5e-5);
         // Container ship 100 000 t: 174.22 × 10^(−5 × 0.201) = 174.22 × 0.098855 = 17.223
         // (b is the deadweight, not the 70 % capacity).
-        let c = reference_line(EediShipType::ContainerShip, 100_000.0).unwrap();
+        let c = reference_line(ShipType::ContainerShip, 100_000.0).unwrap();
         assert!(rel(c.value_g_per_t_nm, 17.223) < 5e-5);
         assert_eq!(c.b_t, 100_000.0);
     }
@@ -1217,12 +1202,12 @@ mod tests {
         // Reference 2.5888; Phase 0/1/2/3: X = 0/10/20/30 → 2.5888, 2.3299, 2.0710, 1.8122.
         let expected = [2.5888, 2.3299, 2.0710, 1.8122];
         for (phase, want) in EediPhase::ALL.into_iter().zip(expected) {
-            let r = required_eedi(EediShipType::Tanker, 300_000.0, phase).unwrap();
+            let r = required_eedi(ShipType::Tanker, 300_000.0, phase).unwrap();
             assert!(rel(r.required_g_per_t_nm, want) < 5e-5, "{phase:?}: {r:?}");
             assert_eq!(r.band_t, (20_000.0, None));
         }
         // EEXI: tanker ≥ 200 000 t, y = 15 → 0.85 × 2.5888 = 2.2005.
-        let e = required_eexi(EediShipType::Tanker, 300_000.0).unwrap();
+        let e = required_eexi(ShipType::Tanker, 300_000.0).unwrap();
         assert_eq!(e.reduction_percent, 15.0);
         assert!(rel(e.required_g_per_t_nm, 2.2005) < 5e-5);
     }
@@ -1230,13 +1215,15 @@ mod tests {
     #[test]
     fn reduction_factors_interpolate_within_bands() {
         // Tanker 12 000 t, Phase 2: X = 20 × (12 000 − 4 000)/(20 000 − 4 000) = 10 %.
-        let r = required_eedi(EediShipType::Tanker, 12_000.0, EediPhase::Phase2).unwrap();
+        let r = required_eedi(ShipType::Tanker, 12_000.0, EediPhase::Phase2).unwrap();
         assert!((r.reduction_percent - 10.0).abs() < 1e-12);
         // Phase 0 has no requirement there.
-        let e = required_eedi(EediShipType::Tanker, 12_000.0, EediPhase::Phase0).unwrap_err();
+        let e = required_eedi(ShipType::Tanker, 12_000.0, EediPhase::Phase0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("n/a") && e.contains("4000"), "{e}");
         // Container 12 500 t, Phase 3 (MEPC.324(75)): 15 + 15 × 2 500/5 000 = 22.5 %.
-        let r = required_eedi(EediShipType::ContainerShip, 12_500.0, EediPhase::Phase3).unwrap();
+        let r = required_eedi(ShipType::ContainerShip, 12_500.0, EediPhase::Phase3).unwrap();
         assert!((r.reduction_percent - 22.5).abs() < 1e-12);
         assert_eq!(r.tag, "[M]");
         // Phase 3 container bands: 30/35/40/45/50 %.
@@ -1247,15 +1234,15 @@ mod tests {
             (150_000.0, 45.0),
             (250_000.0, 50.0),
         ] {
-            let r = required_eedi(EediShipType::ContainerShip, dwt, EediPhase::Phase3).unwrap();
+            let r = required_eedi(ShipType::ContainerShip, dwt, EediPhase::Phase3).unwrap();
             assert_eq!(r.reduction_percent, want, "{dwt}");
         }
         // The interpolated band joins the fixed one: bulk Phase 1 → 10 % at 20 000 t.
         let below =
-            required_eedi(EediShipType::BulkCarrier, 19_999.999, EediPhase::Phase1).unwrap();
+            required_eedi(ShipType::BulkCarrier, 19_999.999, EediPhase::Phase1).unwrap();
         assert!((below.reduction_percent - 10.0).abs() < 1e-5);
         // LNG carriers have no Phase 0.
-        assert!(required_eedi(EediShipType::LngCarrier, 80_000.0, EediPhase::Phase0).is_err());
+        assert!(required_eedi(ShipType::LngCarrier, 80_000.0, EediPhase::Phase0).is_err());
     }
 
     #[test]
@@ -1263,16 +1250,16 @@ mod tests {
         // regulation.md §4.1 lists RPrybluda.EEXI defects; the table here avoids them.
         // Container 12 000 t: y = 20 × (12 000 − 10 000)/5 000 = 8 % (the 1 000 lower bound of
         // that code would give 15.7 %).
-        let c = required_eexi(EediShipType::ContainerShip, 12_000.0).unwrap();
+        let c = required_eexi(ShipType::ContainerShip, 12_000.0).unwrap();
         assert!((c.reduction_percent - 8.0).abs() < 1e-12);
         // Gas carrier 12 000 t: a constant 20 %; 6 000 t: 20 × 4 000/8 000 = 10 %.
         assert_eq!(
-            required_eexi(EediShipType::GasCarrier, 12_000.0)
+            required_eexi(ShipType::GasCarrier, 12_000.0)
                 .unwrap()
                 .reduction_percent,
             20.0
         );
-        let g = required_eexi(EediShipType::GasCarrier, 6_000.0).unwrap();
+        let g = required_eexi(ShipType::GasCarrier, 6_000.0).unwrap();
         assert!((g.reduction_percent - 10.0).abs() < 1e-12);
         // 1120 × 6 000^−0.456 = 21.202 → × 0.9 = 19.082.
         assert!(rel(g.required_g_per_t_nm, 19.082) < 5e-5);
@@ -1280,41 +1267,29 @@ mod tests {
 
     #[test]
     fn bad_types_and_sizes_are_errors() {
-        let e = EediShipType::parse("ro_ro_cargo").unwrap_err();
-        assert!(e.contains("ro_ro_cargo") && e.contains("tanker"), "{e}");
-        assert!(EediShipType::parse("other").is_err());
-        for t in EediShipType::ALL {
-            assert_eq!(EediShipType::parse(t.name()), Ok(t));
+        let e = reference_line(ShipType::Other, 300_000.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"other\"") && e.contains("tanker"), "{e}");
+        for t in ShipType::ALL {
+            let has_line = REFERENCE_LINES.iter().any(|p| p.ship_type == t);
+            assert_eq!(has_line, t != ShipType::Other, "{t}");
         }
-        let e = reference_line(EediShipType::Tanker, 3_000.0).unwrap_err();
+        let e = reference_line(ShipType::Tanker, 3_000.0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("3000") && e.contains("4000 t and above"), "{e}");
-        assert!(required_eedi(EediShipType::BulkCarrier, f64::NAN, EediPhase::Phase2).is_err());
-        assert!(required_eexi(EediShipType::ContainerShip, 9_000.0).is_err());
-        assert!(Fuel::parse("coal").unwrap_err().contains("hfo"));
-        assert_eq!(Fuel::parse("mgo"), Ok(Fuel::DieselGasOil));
-    }
-
-    #[test]
-    fn reference_speed_inverts_the_delivered_power() {
-        let ship = kvlcc2();
-        let p_d = delivered_power_w(&ship, 15.5).unwrap();
-        // kvlcc2.toml: P_D ≈ 24.8 MW at 15.5 kn.
-        assert!(p_d > 2.3e7 && p_d < 2.7e7, "{p_d}");
-        let v = reference_speed_kn(&ship, p_d / 0.99, 0.99).unwrap();
-        assert!((v - 15.5).abs() < 1e-4, "{v}");
-        // Out of range: more than the ship absorbs at 30 kn, or less than it needs at 1 kn.
-        assert_eq!(reference_speed_kn(&ship, 1e12, 0.99), None);
-        assert_eq!(reference_speed_kn(&ship, 1.0, 0.99), None);
-        assert_eq!(reference_speed_kn(&ship, -1.0, 0.99), None);
-        let mut no_kq = ship;
-        no_kq.propeller.open_water.kq_coefficients = None;
-        assert_eq!(reference_speed_kn(&no_kq, 2e7, 0.99), None);
+        assert!(required_eedi(ShipType::BulkCarrier, f64::NAN, EediPhase::Phase2).is_err());
+        assert!(required_eexi(ShipType::ContainerShip, 9_000.0).is_err());
+        assert_eq!(Fuel::parse("coal"), None);
+        assert!(Fuel::names().contains("hfo"));
+        assert_eq!(Fuel::parse("mgo"), Some(Fuel::DieselGasOil));
     }
 
     #[test]
     fn kvlcc2_assessment() {
-        let ship = kvlcc2();
-        let a = assess(&ship, 29.0e6, None).unwrap();
+        let (ship, particulars) = kvlcc2();
+        let a = assess_ship(&ship, &particulars, 29.0e6, None).unwrap();
         eprintln!("{}", serde_json::to_string_pretty(&a).unwrap());
         assert_eq!(
             (a.p_me_kw, a.p_ae_kw, a.capacity_t),
@@ -1339,7 +1314,7 @@ mod tests {
         assert!(a.eexi.required.is_some());
 
         // An EPL at 60 % MCR: P_ME = 0.83 × 17 400 = 14 442 kW, slower, lower EEXI; EEDI unchanged.
-        let l = assess(&ship, 29.0e6, Some(0.6)).unwrap();
+        let l = assess_ship(&ship, &particulars, 29.0e6, Some(0.6)).unwrap();
         assert!((l.eexi_p_me_kw - 14_442.0).abs() < 1e-9);
         assert!(l.eexi_v_ref_kn < l.v_ref_kn);
         assert!(l.attained_eexi.index_g_per_t_nm < l.attained_eedi.index_g_per_t_nm);
@@ -1347,23 +1322,25 @@ mod tests {
         assert_eq!(l.p_ae_kw, 975.0);
 
         // A designer's V_ref overrides, and is scaled by the cube root for the EEXI.
-        let mut given = ship.clone();
+        let mut given = particulars.clone();
         given.eedi.as_mut().unwrap().reference_speed_kn = Some(15.0);
-        let g = assess(&given, 29.0e6, Some(0.6)).unwrap();
+        let g = assess_ship(&ship, &given, 29.0e6, Some(0.6)).unwrap();
         assert_eq!((g.v_ref_kn, g.v_ref_source), (15.0, SpeedSource::ShipFile));
         assert!(rel(g.eexi_v_ref_kn, 15.0 * (14_442.0_f64 / 21_750.0).cbrt()) < 1e-12);
         assert_eq!(g.eexi_v_ref_source, SpeedSource::ShipFileScaled);
 
         // Bad inputs are errors, not panics.
-        assert!(assess(&ship, f64::NAN, None).is_err());
-        assert!(assess(&ship, 29.0e6, Some(1.5)).is_err());
-        let mut bare = ship.clone();
+        assert!(assess_ship(&ship, &particulars, f64::NAN, None).is_err());
+        assert!(assess_ship(&ship, &particulars, 29.0e6, Some(1.5)).is_err());
+        let mut bare = particulars.clone();
         bare.eedi = None;
-        assert!(assess(&bare, 29.0e6, None).unwrap_err().contains("[eedi]"));
+        let e = assess_ship(&ship, &bare, 29.0e6, None).unwrap_err();
+        assert_eq!(e, EediError::NoInputs);
+        assert!(e.to_string().contains("[eedi]"));
         // Unknown type: the attained index is there, every phase carries the reason.
-        let mut other = ship;
-        other.rating.ship_type = Some("other".into());
-        let o = assess(&other, 29.0e6, None).unwrap();
+        let mut other = particulars;
+        other.ship_type = Some(ShipType::Other);
+        let o = assess_ship(&ship, &other, 29.0e6, None).unwrap();
         assert!(
             o.phases
                 .iter()

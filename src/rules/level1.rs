@@ -2,40 +2,20 @@
 //! MEPC.255(67) and MEPC.262(68); handbook `regulation.md` §1.3, tag [V]).
 //!
 //! Minimum power line value [kW] = a × DWT + b, compared with the total installed MCR of the
-//! main propulsion engines. The lines exist for bulk carriers, tankers and combination
+//! main propulsion engines, or with the limited power under an overridable power limitation
+//! (EPL/ShaPoLi, MEPC.1/Circ.850/Rev.3 §4). The lines exist for bulk carriers, tankers and combination
 //! carriers only. Whether MEPC.1/Circ.850/Rev.3 changed a and b is not confirmed (handbook:
 //! "no evidence that a and b changed in Rev.3", [M]); the values below are those of
 //! MEPC.232(65) as amended.
 
-/// Ship types that have a minimum power line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Level1ShipType {
-    /// Bulk carrier.
-    BulkCarrier,
-    /// Tanker.
-    Tanker,
-    /// Combination carrier (uses the tanker line).
-    CombinationCarrier,
-}
-
-impl Level1ShipType {
-    /// The type of a ship file's `ship.ship_type`, or None for a type without a minimum power
-    /// line.
-    pub fn from_ship_type(name: &str) -> Option<Level1ShipType> {
-        match name {
-            "tanker" => Some(Level1ShipType::Tanker),
-            "bulk_carrier" => Some(Level1ShipType::BulkCarrier),
-            "combination_carrier" => Some(Level1ShipType::CombinationCarrier),
-            _ => None,
-        }
-    }
-}
+use super::particulars::{Particulars, ShipType};
+use crate::physics::engine::Engine;
 
 /// One line segment: valid for DWT in [min, max).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PowerLine {
     /// Ship type.
-    pub ship_type: Level1ShipType,
+    pub ship_type: ShipType,
     /// Lower DWT bound (inclusive) [t].
     pub dwt_min_t: f64,
     /// Upper DWT bound (exclusive) [t].
@@ -50,28 +30,28 @@ pub struct PowerLine {
 /// GUID-F814C8E5-44E5-4DA1-A6FA-CDD9EC62336C, via the handbook).
 pub const POWER_LINES: [PowerLine; 4] = [
     PowerLine {
-        ship_type: Level1ShipType::BulkCarrier,
+        ship_type: ShipType::BulkCarrier,
         dwt_min_t: 0.0,
         dwt_max_t: 145_000.0,
         a_kw_per_t: 0.0763,
         b_kw: 3374.3,
     },
     PowerLine {
-        ship_type: Level1ShipType::BulkCarrier,
+        ship_type: ShipType::BulkCarrier,
         dwt_min_t: 145_000.0,
         dwt_max_t: f64::INFINITY,
         a_kw_per_t: 0.0490,
         b_kw: 7329.0,
     },
     PowerLine {
-        ship_type: Level1ShipType::Tanker,
+        ship_type: ShipType::Tanker,
         dwt_min_t: 0.0,
         dwt_max_t: f64::INFINITY,
         a_kw_per_t: 0.0652,
         b_kw: 5960.2,
     },
     PowerLine {
-        ship_type: Level1ShipType::CombinationCarrier,
+        ship_type: ShipType::CombinationCarrier,
         dwt_min_t: 0.0,
         dwt_max_t: f64::INFINITY,
         a_kw_per_t: 0.0652,
@@ -84,29 +64,106 @@ pub const POWER_LINES: [PowerLine; 4] = [
 pub struct Level1Result {
     /// Minimum power line value [kW].
     pub required_power_kw: f64,
-    /// Installed MCR [kW].
+    /// Available power [kW]: the installed MCR, or the limited power under an overridable
+    /// power limitation.
     pub available_power_kw: f64,
-    /// Installed MCR not less than the line (the guidelines' pass rule).
+    /// Available power not less than the line (the guidelines' pass rule).
     pub pass: bool,
     /// The line used.
     pub line: PowerLine,
 }
 
-/// The minimum power line value for `ship_type` at `deadweight_t`, against the installed
-/// `mcr_kw`.
-pub fn assess(ship_type: Level1ShipType, deadweight_t: f64, mcr_kw: f64) -> Level1Result {
-    let line = POWER_LINES
-        .iter()
-        .copied()
-        .find(|l| l.ship_type == ship_type && (l.dwt_min_t..l.dwt_max_t).contains(&deadweight_t))
-        .unwrap_or(POWER_LINES[2]);
+/// The minimum power line of `ship_type` at `deadweight_t` [t], if the type has one.
+pub fn power_line(ship_type: ShipType, deadweight_t: f64) -> Option<PowerLine> {
+    let mut lines = POWER_LINES.iter().filter(|l| l.ship_type == ship_type);
+    let first = *lines.clone().next()?;
+    // A deadweight outside every segment of its type (negative or NaN: resolution rejects
+    // both) keeps the type's first segment.
+    Some(
+        lines
+            .find(|l| (l.dwt_min_t..l.dwt_max_t).contains(&deadweight_t))
+            .copied()
+            .unwrap_or(first),
+    )
+}
+
+/// The minimum power line value for `ship_type` at `deadweight_t` [t], against the available
+/// power `available_kw` [kW]; `None` for a type without a line.
+pub fn assess(ship_type: ShipType, deadweight_t: f64, available_kw: f64) -> Option<Level1Result> {
+    let line = power_line(ship_type, deadweight_t)?;
     let required = line.a_kw_per_t * deadweight_t + line.b_kw;
-    Level1Result {
+    Some(Level1Result {
         required_power_kw: required,
-        available_power_kw: mcr_kw,
-        pass: mcr_kw >= required,
+        available_power_kw: available_kw,
+        pass: available_kw >= required,
         line,
+    })
+}
+
+/// Why a ship has no Level 1 verdict.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Level1Error {
+    /// The ship file gives no `ship.ship_type`.
+    #[error("Level 1 needs ship.ship_type")]
+    MissingShipType,
+    /// The ship type has no minimum power line.
+    #[error(
+        "ship.ship_type = \"{0}\": the Level 1 minimum power lines exist only for tanker, bulk_carrier and combination_carrier"
+    )]
+    NoPowerLine(ShipType),
+    /// The ship file gives no `ship.deadweight_t`.
+    #[error("Level 1 needs ship.deadweight_t")]
+    MissingDeadweight,
+    /// The ship file has no `[engine]` rating.
+    #[error("Level 1 needs [engine] mcr_kw")]
+    MissingEngine,
+}
+
+/// Level 1 of one ship, with what went into it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Level1Assessment {
+    /// Ship type.
+    pub ship_type: ShipType,
+    /// Deadweight [t].
+    pub deadweight_t: f64,
+    /// Installed MCR [kW].
+    pub mcr_kw: f64,
+    /// Overridable power limitation (EPL/ShaPoLi) [kW], if any.
+    pub power_limit_kw: Option<f64>,
+    /// The verdict; its available power is the limited one under a power limitation.
+    pub result: Level1Result,
+}
+
+/// Level 1 of a ship from its particulars and its engine: the one computation that the CLI
+/// and studies share. With an overridable power limitation (EPL/ShaPoLi, MEPC.335(76)) the
+/// limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4; a limit above MCR is capped at
+/// MCR).
+pub fn assess_ship(
+    particulars: &Particulars,
+    engine: Option<&Engine>,
+) -> Result<Level1Assessment, Level1Error> {
+    let ship_type = particulars
+        .ship_type
+        .ok_or(Level1Error::MissingShipType)?;
+    if power_line(ship_type, 0.0).is_none() {
+        return Err(Level1Error::NoPowerLine(ship_type));
     }
+    let deadweight_t = particulars
+        .deadweight_t
+        .ok_or(Level1Error::MissingDeadweight)?;
+    let engine = engine.ok_or(Level1Error::MissingEngine)?;
+    let mcr_kw = engine.mcr_w / 1e3;
+    let available_kw = mcr_kw * engine.power_limit_fraction.unwrap_or(1.0).min(1.0);
+    let result = assess(ship_type, deadweight_t, available_kw)
+        .ok_or(Level1Error::NoPowerLine(ship_type))?;
+    Ok(Level1Assessment {
+        ship_type,
+        deadweight_t,
+        mcr_kw,
+        power_limit_kw: engine.power_limit_fraction.map(|f| f.min(1.0) * mcr_kw),
+        result,
+    })
 }
 
 #[cfg(test)]
@@ -122,28 +179,74 @@ mod tests {
             (300_000.0, 25_520.2),
             (310_000.0, 26_172.2),
         ] {
-            let r = assess(Level1ShipType::Tanker, dwt, 25_000.0);
+            let r = assess(ShipType::Tanker, dwt, 25_000.0).unwrap();
             assert!(
                 (r.required_power_kw - kw).abs() < 1e-6,
                 "{dwt}: {}",
                 r.required_power_kw
             );
         }
-        assert!(assess(Level1ShipType::Tanker, 280_000.0, 24_216.2).pass);
-        assert!(!assess(Level1ShipType::Tanker, 280_000.0, 24_216.1).pass);
+        assert!(assess(ShipType::Tanker, 280_000.0, 24_216.2).unwrap().pass);
+        assert!(!assess(ShipType::Tanker, 280_000.0, 24_216.1).unwrap().pass);
     }
 
     #[test]
     fn bulk_carrier_segments_join() {
         // regulation.md §1.3 continuity check: at 145 000 t the lower segment gives 14 437.8 kW
         // and the upper 14 434.0 kW; the upper one applies from 145 000 t.
-        let below = assess(Level1ShipType::BulkCarrier, 144_999.999, 0.0).required_power_kw;
-        let at = assess(Level1ShipType::BulkCarrier, 145_000.0, 0.0).required_power_kw;
+        let below = assess(ShipType::BulkCarrier, 144_999.999, 0.0).unwrap().required_power_kw;
+        let at = assess(ShipType::BulkCarrier, 145_000.0, 0.0).unwrap().required_power_kw;
         assert!((below - 14_437.8).abs() < 0.01);
         assert!((at - 14_434.0).abs() < 1e-9);
         assert_eq!(
-            assess(Level1ShipType::CombinationCarrier, 1e5, 0.0).required_power_kw,
-            assess(Level1ShipType::Tanker, 1e5, 0.0).required_power_kw
+            assess(ShipType::CombinationCarrier, 1e5, 0.0)
+                .unwrap()
+                .required_power_kw,
+            assess(ShipType::Tanker, 1e5, 0.0).unwrap().required_power_kw
         );
+    }
+
+    #[test]
+    fn assess_ship_uses_the_power_limit() {
+        let engine = |power_limit_fraction| Engine {
+            mcr_w: 29.0e6,
+            rated_rps: 74.0 / 60.0,
+            line: crate::physics::engine::EnvelopeLine::Continuous,
+            power_limit_fraction,
+        };
+        let tanker = Particulars {
+            ship_type: Some(ShipType::Tanker),
+            deadweight_t: Some(300_000.0),
+            eedi: None,
+        };
+        // 0.0652 × 300 000 + 5960.2 = 25 520.2 kW against 29 000 kW, or 21 750 kW with an EPL.
+        let full = assess_ship(&tanker, Some(&engine(None))).unwrap();
+        assert_eq!(full.result.available_power_kw, 29_000.0);
+        assert!(full.result.pass && full.power_limit_kw.is_none());
+        let limited = assess_ship(&tanker, Some(&engine(Some(0.75)))).unwrap();
+        assert_eq!(limited.result.available_power_kw, 21_750.0);
+        assert_eq!(limited.power_limit_kw, Some(21_750.0));
+        assert_eq!(limited.mcr_kw, 29_000.0);
+        assert!(!limited.result.pass);
+        // The preconditions, in order.
+        let e = |p: &Particulars, engine: Option<&Engine>| assess_ship(p, engine).unwrap_err();
+        let no_type = Particulars {
+            ship_type: None,
+            ..tanker.clone()
+        };
+        assert_eq!(e(&no_type, None), Level1Error::MissingShipType);
+        let container = Particulars {
+            ship_type: Some(ShipType::ContainerShip),
+            ..tanker.clone()
+        };
+        let m = e(&container, None);
+        assert_eq!(m, Level1Error::NoPowerLine(ShipType::ContainerShip));
+        assert!(m.to_string().contains("\"container_ship\""), "{m}");
+        let no_dwt = Particulars {
+            deadweight_t: None,
+            ..tanker.clone()
+        };
+        assert_eq!(e(&no_dwt, None), Level1Error::MissingDeadweight);
+        assert_eq!(e(&tanker, None), Level1Error::MissingEngine);
     }
 }

@@ -1,6 +1,13 @@
 //! Regulatory rules as data: each constant with its source and verification tag, so that a
 //! rule-set version is a table, not code (handbook `regulation.md` §1.8).
+//!
+//! The rules take the physics' ship model and the ship's [`Particulars`]; quantities that need
+//! a manoeuvring solution (the EEDI's V_ref) are passed in by the caller, so that this layer
+//! uses nothing above the physics.
 
 pub mod eedi;
 pub mod level1;
 pub mod level2;
+pub mod particulars;
+
+pub use particulars::{Particulars, ShipType};

@@ -1,5 +1,6 @@
 //! Ship files (TOML): parse the raw file ([`raw`]), then resolve it into the validated SI
-//! [`ShipModel`] that the physics sees ([`resolve`]).
+//! [`ShipModel`] that the physics sees and the [`Particulars`] that the rules need besides
+//! ([`resolve`]).
 //!
 //! Every error names the file, the key, the value and what is allowed. The format is documented
 //! in the README ("Ship file format") and by the shipped files in `studies/ships/`.
@@ -7,6 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::physics::ship::ShipModel;
+use crate::rules::Particulars;
 
 pub mod drift;
 pub mod drift_csv;
@@ -50,17 +52,34 @@ pub enum ShipFileError {
     },
 }
 
-/// Reads, parses and resolves a ship file.
-pub fn load(path: &Path) -> Result<ShipModel, ShipFileError> {
+/// A resolved ship file: the physics' ship model and, beside it, the particulars the rules
+/// need (ship type, deadweight, EEDI data).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedShip {
+    /// What the equations of motion need.
+    pub model: ShipModel,
+    /// What the IMO rules need besides.
+    pub particulars: Particulars,
+}
+
+/// Reads, parses and resolves a ship file into its ship model and particulars.
+pub fn load_ship(path: &Path) -> Result<ResolvedShip, ShipFileError> {
     let text = std::fs::read_to_string(path).map_err(|source| ShipFileError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    parse_and_resolve(&text, path)
+    parse_and_resolve_ship(&text, path)
 }
 
-/// Parses and resolves ship-file text; `path` is only used in messages.
-pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, ShipFileError> {
+/// Reads, parses and resolves a ship file; the ship model only ([`load_ship`] gives the
+/// particulars too).
+pub fn load(path: &Path) -> Result<ShipModel, ShipFileError> {
+    load_ship(path).map(|s| s.model)
+}
+
+/// Parses and resolves ship-file text into its ship model and particulars; `path` is only
+/// used in messages.
+pub fn parse_and_resolve_ship(text: &str, path: &Path) -> Result<ResolvedShip, ShipFileError> {
     let raw: raw::RawShipFile = toml::from_str(text).map_err(|e| ShipFileError::Parse {
         path: path.to_path_buf(),
         message: e.to_string().trim_end().to_string(),
@@ -68,16 +87,21 @@ pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, ShipFileE
     resolve::resolve(&raw, path)
 }
 
+/// Parses and resolves ship-file text; the ship model only. `path` is only used in messages.
+pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, ShipFileError> {
+    parse_and_resolve_ship(text, path).map(|s| s.model)
+}
+
 /// Parses ship-file text, merges `overrides` into it (tables merge key by key, any other value
 /// replaces), and resolves the result; `path` is used in messages and for files named relative
-/// to the ship file. With empty overrides this is [`parse_and_resolve`].
+/// to the ship file. With empty overrides this is [`parse_and_resolve_ship`].
 pub fn parse_and_resolve_with_overrides(
     text: &str,
     path: &Path,
     overrides: &toml::Table,
-) -> Result<ShipModel, ShipFileError> {
+) -> Result<ResolvedShip, ShipFileError> {
     if overrides.is_empty() {
-        return parse_and_resolve(text, path);
+        return parse_and_resolve_ship(text, path);
     }
     let parse_error = |e: &dyn std::fmt::Display| ShipFileError::Parse {
         path: path.to_path_buf(),
@@ -116,6 +140,12 @@ mod tests {
 
     fn load_str(text: &str) -> Result<ShipModel, ShipFileError> {
         parse_and_resolve(text, Path::new("test.toml"))
+    }
+
+    fn particulars(text: &str) -> Particulars {
+        parse_and_resolve_ship(text, Path::new("test.toml"))
+            .unwrap()
+            .particulars
     }
 
     fn message(text: &str) -> String {
@@ -296,7 +326,9 @@ mod tests {
 
     #[test]
     fn eedi_section_resolves_with_defaults() {
-        let k = load_str(KVLCC2).unwrap();
+        let k = particulars(KVLCC2);
+        assert_eq!(k.ship_type, Some(crate::rules::ShipType::Tanker));
+        assert_eq!(k.deadweight_t, Some(300_000.0));
         let e = k.eedi.as_ref().expect("kvlcc2.toml has [eedi]");
         // Capacity defaults to the deadweight of a tanker; fuel = "hfo" sets C_F 3.114 and
         // cf_aux overrides the auxiliaries to diesel/gas oil.
@@ -309,7 +341,7 @@ mod tests {
         );
         assert_eq!((e.aux_power_kw, e.reference_speed_kn), (None, None));
         // A container ship's capacity is 70 % of its deadweight; `fuel` sets both C_F.
-        let c = load_str(
+        let c = particulars(
             &KVLCC2
                 .replace("ship_type = \"tanker\"", "ship_type = \"container_ship\"")
                 .replace("fuel = \"hfo\"", "fuel = \"lng\"")
@@ -317,8 +349,8 @@ mod tests {
                     "cf_aux = 3.206",
                     "reference_speed_kn = 14.0\naux_power_kw = 800.0",
                 ),
-        )
-        .unwrap();
+        );
+        assert_eq!(c.ship_type, Some(crate::rules::ShipType::ContainerShip));
         let e = c.eedi.unwrap();
         assert!((e.capacity_t - 210_000.0).abs() < 1e-9);
         assert_eq!((e.cf_main, e.cf_aux), (2.75, 2.75));
@@ -327,10 +359,21 @@ mod tests {
             (Some(800.0), Some(14.0))
         );
         // An explicit capacity wins.
-        let given =
-            load_str(&KVLCC2.replace("[eedi]\n", "[eedi]\ncapacity_t = 290000.0\n")).unwrap();
+        let given = particulars(&KVLCC2.replace("[eedi]\n", "[eedi]\ncapacity_t = 290000.0\n"));
         assert_eq!(given.eedi.unwrap().capacity_t, 290_000.0);
-        assert!(load_str(S175).unwrap().eedi.is_none());
+        assert_eq!(particulars(S175), Particulars::default());
+    }
+
+    #[test]
+    fn unknown_ship_type_names_file_key_and_allowed_values() {
+        let m = message(&KVLCC2.replace("ship_type = \"tanker\"", "ship_type = \"ro_ro\""));
+        assert!(
+            m.contains("test.toml")
+                && m.contains("ship.ship_type")
+                && m.contains("\"ro_ro\"")
+                && m.contains(&crate::rules::ShipType::names()),
+            "{m}"
+        );
     }
 
     #[test]

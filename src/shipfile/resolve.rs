@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::ShipFileError;
+use super::{ResolvedShip, ShipFileError};
 use super::raw::*;
 use crate::physics::equations::MassProperties;
 use crate::physics::hull::{
@@ -16,6 +16,7 @@ use crate::physics::propeller::{OpenWater, OpenWaterSource, Propeller, WakeModel
 use crate::physics::resistance::{Ittc1978Scaling, R0Law, Resistance};
 use crate::physics::rudder::{FlowStraightening, Rudder, Slipstream, fujii_lift_slope};
 use crate::physics::ship::ShipModel;
+use crate::rules::{Particulars, ShipType};
 use crate::physics::steering::SteeringGear;
 use crate::physics::wageningen::{self, BSeriesPropeller};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
@@ -52,8 +53,9 @@ impl Check<'_> {
     }
 }
 
-/// Resolves a parsed ship file. `path` is used in error messages.
-pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileError> {
+/// Resolves a parsed ship file into the physics' ship model and the rules' particulars.
+/// `path` is used in error messages.
+pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, ShipFileError> {
     let c = Check { path };
     let s = &raw.ship;
     if s.name.trim().is_empty() {
@@ -153,26 +155,16 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         None => None,
         Some(w) => Some(super::wind::resolve(w, path, beam, lpp)?),
     };
-    let ship_types = [
-        "tanker",
-        "bulk_carrier",
-        "combination_carrier",
-        "container_ship",
-        "gas_carrier",
-        "lng_carrier",
-        "general_cargo",
-        "refrigerated_cargo",
-        "other",
-    ];
-    if let Some(t) = &s.ship_type
-        && !ship_types.contains(&t.as_str())
-    {
-        return Err(c.err(
-            "ship.ship_type",
-            format!("\"{t}\""),
-            &format!("must be one of {}", ship_types.join(", ")),
-        ));
-    }
+    let ship_type = match &s.ship_type {
+        None => None,
+        Some(t) => Some(ShipType::parse(t).ok_or_else(|| {
+            c.err(
+                "ship.ship_type",
+                format!("\"{t}\""),
+                &format!("must be one of {}", ShipType::names()),
+            )
+        })?),
+    };
     let deadweight_t = match s.deadweight_t {
         Some(d) => Some(c.range("ship.deadweight_t", d, 1.0, 1.0e6)?),
         None => None,
@@ -184,15 +176,16 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         }
         None => (None, None),
     };
-    let rating = crate::physics::ship::Rating {
-        ship_type: s.ship_type.clone(),
-        deadweight_t,
-    };
     let eedi = match &raw.eedi {
-        Some(e) => Some(resolve_eedi(&c, e, &rating)?),
+        Some(e) => Some(resolve_eedi(&c, e, ship_type, deadweight_t)?),
         None => None,
     };
-    Ok(ShipModel {
+    let particulars = Particulars {
+        ship_type,
+        deadweight_t,
+        eedi,
+    };
+    let model = ShipModel {
         name: s.name.clone(),
         lpp_m: lpp,
         beam_m: beam,
@@ -216,11 +209,10 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
         added_mass,
         drift,
         wind,
-        rating,
         engine,
         machinery,
-        eedi,
-    })
+    };
+    Ok(ResolvedShip { model, particulars })
 }
 
 /// `rigid_roll_inertia_kgm2` is I_xx,G of the ship (0 for a 3-DOF ship).
@@ -814,24 +806,21 @@ fn resolve_engine(
 fn resolve_eedi(
     c: &Check,
     e: &RawEedi,
-    rating: &crate::physics::ship::Rating,
+    ship_type: Option<ShipType>,
+    deadweight_t: Option<f64>,
 ) -> Result<crate::rules::eedi::EediInputs, ShipFileError> {
-    use crate::rules::eedi::{self, EediInputs, EediShipType, Fuel};
+    use crate::rules::eedi::{self, EediInputs, Fuel};
     let capacity_t = match e.capacity_t {
         Some(v) => c.range("eedi.capacity_t", v, 1.0, 1.0e6)?,
         None => {
-            let dwt = rating.deadweight_t.ok_or_else(|| {
+            let dwt = deadweight_t.ok_or_else(|| {
                 c.err(
                     "eedi.capacity_t",
                     "(missing)",
                     "is required when ship.deadweight_t is not given",
                 )
             })?;
-            let kind = rating
-                .ship_type
-                .as_deref()
-                .and_then(|t| EediShipType::parse(t).ok());
-            eedi::capacity_t(kind, dwt)
+            eedi::capacity_t(ship_type, dwt)
         }
     };
     // SFC: two-stroke main engines run at about 155–185 g/kWh, four-stroke gensets at
@@ -844,8 +833,13 @@ fn resolve_eedi(
             Fuel::DieselGasOil.carbon_factor(),
         ),
         Some(name) => {
-            let f = Fuel::parse(name)
-                .map_err(|allowed| c.err("eedi.fuel", format!("\"{name}\""), &allowed))?;
+            let f = Fuel::parse(name).ok_or_else(|| {
+                c.err(
+                    "eedi.fuel",
+                    format!("\"{name}\""),
+                    &format!("must be one of {}", Fuel::names()),
+                )
+            })?;
             (f.carbon_factor(), f.carbon_factor())
         }
     };

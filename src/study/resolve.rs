@@ -137,6 +137,8 @@ pub struct Variant {
     pub name: String,
     /// The ship, overrides applied.
     pub ship: ShipModel,
+    /// The ship's particulars for the IMO rules, overrides applied.
+    pub particulars: crate::rules::Particulars,
     /// Where the ship came from, for reports.
     pub ship_source: String,
     /// MCR as resolved [W].
@@ -695,12 +697,15 @@ fn resolve_variants(
         )?;
         digest.add(ship_text.as_bytes());
         digest.add(toml::to_string(&overrides).unwrap_or_default().as_bytes());
-        let ship = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
+        let shipfile::ResolvedShip {
+            model: ship,
+            particulars,
+        } = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
             .map_err(|source| StudyError::Ship {
-            path: ctx.path.to_path_buf(),
-            variant: v.name.clone(),
-            source: Box::new(source),
-        })?;
+                path: ctx.path.to_path_buf(),
+                variant: v.name.clone(),
+                source: Box::new(source),
+            })?;
         let engine = ship.engine.as_ref().ok_or_else(|| {
             ctx.invalid(
                 &key("ship"),
@@ -720,6 +725,7 @@ fn resolve_variants(
             power_limit_fraction: engine.power_limit_fraction,
             search_range_w,
             ship,
+            particulars,
         });
     }
     Ok(out)

@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use crate::rules::level1::{self, Level1ShipType};
+use crate::rules::level1;
 use crate::rules::level2::{self, Level2Config};
 
 use super::evaluate::{grid_index, grid_power_w};
@@ -309,24 +309,15 @@ fn power_curve(
 /// check does not apply).
 pub fn imo_checks(variant: &Variant) -> Value {
     let ship = &variant.ship;
-    // With an EPL/ShaPoLi the limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4;
-    // regulation.md §1.7).
-    let mcr_kw = variant.mcr_w / 1e3 * variant.power_limit_fraction.unwrap_or(1.0).min(1.0);
-    let level1 = match (ship.rating.ship_type.as_deref(), ship.rating.deadweight_t) {
-        (Some(kind), Some(dwt)) => match Level1ShipType::from_ship_type(kind) {
-            Some(k) => {
-                let r = level1::assess(k, dwt, mcr_kw);
-                json!({
-                    "required_power_kw": r.required_power_kw,
-                    "available_power_kw": r.available_power_kw,
-                    "pass": r.pass,
-                })
-            }
-            None => {
-                json!({"error": "Level 1 lines exist only for tankers, bulk carriers and combination carriers"})
-            }
-        },
-        _ => json!({"error": "Level 1 needs ship.ship_type and ship.deadweight_t"}),
+    // The engine carries the MCR and any EPL/ShaPoLi, with which the limited power stands in
+    // for MCR.
+    let level1 = match level1::assess_ship(&variant.particulars, ship.engine.as_ref()) {
+        Ok(a) => json!({
+            "required_power_kw": a.result.required_power_kw,
+            "available_power_kw": a.result.available_power_kw,
+            "pass": a.result.pass,
+        }),
+        Err(e) => json!({"error": e.to_string()}),
     };
     let level2 = match ship.engine.as_ref() {
         Some(engine) => match level2::assess(ship, engine, &Level2Config::default()) {
@@ -342,9 +333,15 @@ pub fn imo_checks(variant: &Variant) -> Value {
         },
         None => json!({"error": "no [engine]"}),
     };
-    let eedi = match crate::rules::eedi::assess(ship, variant.mcr_w, variant.power_limit_fraction) {
+    let eedi = match crate::rules::eedi::assess(
+        &variant.particulars,
+        variant.mcr_w,
+        variant.power_limit_fraction,
+        crate::rules::eedi::shaft_efficiency(ship),
+        |p_d, range| crate::maneuver::calm_water::speed_at_delivered_power_kn(ship, p_d, range),
+    ) {
         Ok(a) => serde_json::to_value(a).unwrap_or_else(|e| json!({"error": e.to_string()})),
-        Err(e) => json!({"error": e}),
+        Err(e) => json!({"error": e.to_string()}),
     };
     json!({"level1": level1, "level2": level2, "eedi": eedi})
 }
