@@ -32,7 +32,7 @@
 //! (bases of fractional powers are clamped, see [`HoltropHull`]), and [`validity_warnings`] says
 //! what is out of range.
 
-use crate::physics::resistance::ittc1957_friction;
+use crate::physics::friction::ittc1957_friction;
 
 /// Gravity \[m/s²\] used by Holtrop & Mennen and by both worked examples (handbook §3.2:
 /// "g = 9.81 m/s²"). The crate's standard gravity is 9.80665; the 0.035 % difference changes Fn
@@ -244,7 +244,7 @@ pub struct HoltropComponents {
     /// Reynolds number Rn = VL/ν \[-\].
     pub reynolds_number: f64,
     /// ITTC-1957 friction coefficient C_F \[-\] (Rn clamped as in
-    /// [`crate::physics::resistance::ittc1957_friction`]).
+    /// [`crate::physics::friction::ittc1957_friction`]).
     pub friction_coefficient: f64,
     /// Correlation allowance C_A used \[-\].
     pub correlation_allowance: f64,

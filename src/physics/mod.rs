@@ -15,6 +15,7 @@ pub mod drift;
 pub mod drift_empirical;
 pub mod engine;
 pub mod equations;
+pub mod friction;
 pub mod holtrop;
 pub mod hull;
 pub mod hydrostatics;

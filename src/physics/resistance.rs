@@ -9,21 +9,11 @@
 //! All are odd in u: going astern the force points forward. Around u = 0 the sign is blended
 //! linearly over ±[`SIGN_RAMP_MPS`] so that the force is continuous when u changes sign.
 
+use super::friction::ittc1957_friction;
 use super::{ForceInput, ForceModel, Loads};
 
 /// Half-width [m/s] of the linear ramp that replaces sign(u) near u = 0.
 pub const SIGN_RAMP_MPS: f64 = 0.01;
-
-/// Reynolds numbers below this are clamped before the ITTC-1957 line is evaluated: the line
-/// has a pole at Rn = 100 and no meaning in laminar flow.
-pub const MIN_FRICTION_REYNOLDS: f64 = 1.0e5;
-
-/// ITTC-1957 model–ship correlation line C_F = 0.075/(log₁₀Rn − 2)² (handbook
-/// `propulsion.md` §3.1), with Rn clamped below at [`MIN_FRICTION_REYNOLDS`].
-pub fn ittc1957_friction(reynolds: f64) -> f64 {
-    let l = reynolds.max(MIN_FRICTION_REYNOLDS).log10() - 2.0;
-    0.075 / (l * l)
-}
 
 /// ITTC-1978 scaling of a model-scale MMG R'_0 to full scale:
 /// C_T,S = C_T,M − (1 + k)(C_F,M − C_F,S) + ΔC_F, with R' = C_T·S/(L d) on both scales and
@@ -186,12 +176,6 @@ impl ForceModel for Resistance {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ittc1957_reference_value() {
-        // handbook lowspeed.md §2.3: Re = 2.14e9 gives C_F = 1.395e-3.
-        assert!((ittc1957_friction(2.14e9) - 1.395e-3).abs() < 2e-6);
-    }
 
     #[test]
     fn ittc1978_scaling_by_hand() {

@@ -458,10 +458,7 @@ pub struct ReferenceLine {
 /// the full deadweight. Whether the two combine that way is an open point of the handbook
 /// (§3.2, last bullet); it is what the Table 2 transcription says. Errors: a deadweight that
 /// is not finite, or below the smallest size band of reg. 24 Table 1 (no required EEDI there).
-pub fn reference_line(
-    ship_type: ShipType,
-    deadweight_t: f64,
-) -> Result<ReferenceLine, EediError> {
+pub fn reference_line(ship_type: ShipType, deadweight_t: f64) -> Result<ReferenceLine, EediError> {
     let p = REFERENCE_LINES
         .iter()
         .find(|p| p.ship_type == ship_type)
@@ -1238,8 +1235,7 @@ mod tests {
             assert_eq!(r.reduction_percent, want, "{dwt}");
         }
         // The interpolated band joins the fixed one: bulk Phase 1 → 10 % at 20 000 t.
-        let below =
-            required_eedi(ShipType::BulkCarrier, 19_999.999, EediPhase::Phase1).unwrap();
+        let below = required_eedi(ShipType::BulkCarrier, 19_999.999, EediPhase::Phase1).unwrap();
         assert!((below.reduction_percent - 10.0).abs() < 1e-5);
         // LNG carriers have no Phase 0.
         assert!(required_eedi(ShipType::LngCarrier, 80_000.0, EediPhase::Phase0).is_err());

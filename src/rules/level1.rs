@@ -143,9 +143,7 @@ pub fn assess_ship(
     particulars: &Particulars,
     engine: Option<&Engine>,
 ) -> Result<Level1Assessment, Level1Error> {
-    let ship_type = particulars
-        .ship_type
-        .ok_or(Level1Error::MissingShipType)?;
+    let ship_type = particulars.ship_type.ok_or(Level1Error::MissingShipType)?;
     if power_line(ship_type, 0.0).is_none() {
         return Err(Level1Error::NoPowerLine(ship_type));
     }
@@ -155,8 +153,8 @@ pub fn assess_ship(
     let engine = engine.ok_or(Level1Error::MissingEngine)?;
     let mcr_kw = engine.mcr_w / 1e3;
     let available_kw = mcr_kw * engine.power_limit_fraction.unwrap_or(1.0).min(1.0);
-    let result = assess(ship_type, deadweight_t, available_kw)
-        .ok_or(Level1Error::NoPowerLine(ship_type))?;
+    let result =
+        assess(ship_type, deadweight_t, available_kw).ok_or(Level1Error::NoPowerLine(ship_type))?;
     Ok(Level1Assessment {
         ship_type,
         deadweight_t,
@@ -194,15 +192,21 @@ mod tests {
     fn bulk_carrier_segments_join() {
         // regulation.md §1.3 continuity check: at 145 000 t the lower segment gives 14 437.8 kW
         // and the upper 14 434.0 kW; the upper one applies from 145 000 t.
-        let below = assess(ShipType::BulkCarrier, 144_999.999, 0.0).unwrap().required_power_kw;
-        let at = assess(ShipType::BulkCarrier, 145_000.0, 0.0).unwrap().required_power_kw;
+        let below = assess(ShipType::BulkCarrier, 144_999.999, 0.0)
+            .unwrap()
+            .required_power_kw;
+        let at = assess(ShipType::BulkCarrier, 145_000.0, 0.0)
+            .unwrap()
+            .required_power_kw;
         assert!((below - 14_437.8).abs() < 0.01);
         assert!((at - 14_434.0).abs() < 1e-9);
         assert_eq!(
             assess(ShipType::CombinationCarrier, 1e5, 0.0)
                 .unwrap()
                 .required_power_kw,
-            assess(ShipType::Tanker, 1e5, 0.0).unwrap().required_power_kw
+            assess(ShipType::Tanker, 1e5, 0.0)
+                .unwrap()
+                .required_power_kw
         );
     }
 

@@ -312,11 +312,63 @@ pub enum Level2Error {
         /// Off-bow angle [deg].
         heading_off_bow_deg: f64,
         /// What went wrong.
-        reason: String,
+        reason: SelfPropulsionFailure,
     },
     /// A configuration or engine value out of range.
     #[error("Level 2 assessment: {0}")]
     InvalidInput(String),
+}
+
+/// Why a case has no self-propulsion point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SelfPropulsionFailure {
+    /// The resistance sum is not finite.
+    #[error("non-finite resistance (calm {calm_n}, waves {waves_n}, wind {wind_n} N)")]
+    NonFiniteResistance {
+        /// Calm-water resistance [N].
+        calm_n: f64,
+        /// Mean added resistance in waves [N].
+        waves_n: f64,
+        /// Wind resistance [N].
+        wind_n: f64,
+    },
+    /// K_T(0) is not positive: the propeller gives no thrust at the bollard condition.
+    #[error("the open-water curve gives no bollard thrust (K_T(0) = {kt0})")]
+    NoBollardThrust {
+        /// K_T at J = 0 [-].
+        kt0: f64,
+    },
+    /// No propeller rate up to the search's top delivers the thrust.
+    #[error(
+        "the required thrust {:.1} kN is not reached at any propeller rate up to {max_rate_rps:.3e} rev/s",
+        thrust_n / 1e3
+    )]
+    ThrustNotReached {
+        /// Required thrust [N].
+        thrust_n: f64,
+        /// Highest propeller rate tried [rev/s].
+        max_rate_rps: f64,
+    },
+    /// The curve gives the thrust only beyond the advance ratios of real propellers.
+    #[error(
+        "the open-water curve delivers the required thrust already at J > {SCAN_MAX_ADVANCE_RATIO}, outside any propeller's range"
+    )]
+    ThrustBeyondAdvanceRange,
+    /// The thrust is not finite at a propeller rate of the search.
+    #[error("non-finite thrust at n = {rate_rps} rev/s")]
+    NonFiniteThrust {
+        /// Propeller rate [rev/s].
+        rate_rps: f64,
+    },
+    /// K_Q is not positive at the self-propulsion point.
+    #[error("K_Q ≤ 0 at J = {advance_ratio:.4} (torque {torque_nm} N·m)")]
+    NonPositiveTorque {
+        /// Advance ratio J [-].
+        advance_ratio: f64,
+        /// Propeller torque [N·m].
+        torque_nm: f64,
+    },
 }
 
 /// Longitudinal resistance components [kN], positive opposing forward motion.
@@ -554,16 +606,18 @@ pub fn wind_resistance_n(
 /// The smallest propeller rate n [rev/s] at which the ship's propeller, at the straight-ahead
 /// kinematics `k`, delivers `thrust_n` (> 0). Thrust as in the simulator
 /// ([`crate::physics::propeller::Propeller::operating_point`]).
-fn solve_propeller_rate(ship: &ShipModel, k: &Kinematics, thrust_n: f64) -> Result<f64, String> {
+fn solve_propeller_rate(
+    ship: &ShipModel,
+    k: &Kinematics,
+    thrust_n: f64,
+) -> Result<f64, SelfPropulsionFailure> {
     let prop = &ship.propeller;
     let d = prop.diameter_m;
     let rho = prop.density_kg_m3;
     let f = |n: f64| prop.operating_point(k, n).thrust_n - thrust_n;
     let kt0 = prop.open_water.thrust_coefficient(0.0);
     if kt0.is_nan() || kt0 <= 0.0 {
-        return Err(format!(
-            "the open-water curve gives no bollard thrust (K_T(0) = {kt0})"
-        ));
+        return Err(SelfPropulsionFailure::NoBollardThrust { kt0 });
     }
     let inflow = k.u * (1.0 - prop.effective_wake(k));
     // J = 0 estimate: at J = 0 the thrust is ρ n² D⁴ K_T(0).
@@ -582,10 +636,10 @@ fn solve_propeller_rate(ship: &ShipModel, k: &Kinematics, thrust_n: f64) -> Resu
         hi *= 2.0;
     }
     if !found {
-        return Err(format!(
-            "the required thrust {:.1} kN is not reached at any propeller rate up to {hi:.3e} rev/s",
-            thrust_n / 1e3
-        ));
+        return Err(SelfPropulsionFailure::ThrustNotReached {
+            thrust_n,
+            max_rate_rps: hi,
+        });
     }
     let lo = inflow / (SCAN_MAX_ADVANCE_RATIO * d);
     if lo >= hi {
@@ -593,9 +647,7 @@ fn solve_propeller_rate(ship: &ShipModel, k: &Kinematics, thrust_n: f64) -> Resu
         return bisect(&f, 0.0, hi);
     }
     if f(lo) >= 0.0 {
-        return Err(format!(
-            "the open-water curve delivers the required thrust already at J > {SCAN_MAX_ADVANCE_RATIO}, outside any propeller's range"
-        ));
+        return Err(SelfPropulsionFailure::ThrustBeyondAdvanceRange);
     }
     // Geometric scan from lo to hi for the first sign change (the smallest root).
     let ratio = (hi / lo).powf(1.0 / SCAN_POINTS as f64);
@@ -616,7 +668,7 @@ fn solve_propeller_rate(ship: &ShipModel, k: &Kinematics, thrust_n: f64) -> Resu
 
 /// Bisection on [a, b] with f(a) < 0 ≤ f(b), to adjacent floating-point numbers; returns the
 /// end with the smaller |f|.
-fn bisect(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> Result<f64, String> {
+fn bisect(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> Result<f64, SelfPropulsionFailure> {
     let (mut fa, mut fb) = (f(a), f(b));
     for _ in 0..200 {
         let m = 0.5 * (a + b);
@@ -625,7 +677,7 @@ fn bisect(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> Result<f64, String
         }
         let fm = f(m);
         if !fm.is_finite() {
-            return Err(format!("non-finite thrust at n = {m} rev/s"));
+            return Err(SelfPropulsionFailure::NonFiniteThrust { rate_rps: m });
         }
         if fm >= 0.0 {
             b = m;
@@ -698,7 +750,7 @@ pub fn assess(
         let freq = frequency_nodes(&spectrum, tp, config.frequency_intervals);
         for &chi_deg in &config.headings_off_bow_deg {
             let chi = chi_deg.to_radians();
-            let fail = |reason: String| Level2Error::NoSelfPropulsion {
+            let fail = |reason: SelfPropulsionFailure| Level2Error::NoSelfPropulsion {
                 tp_s: tp,
                 heading_off_bow_deg: chi_deg,
                 reason,
@@ -714,9 +766,11 @@ pub fn assess(
                 wind_resistance_n(wind, adverse.wind_speed_mps, chi, u, config.wind_accounting);
             let total_n = calm_n + waves_n + wind_n;
             if !total_n.is_finite() {
-                return Err(fail(format!(
-                    "non-finite resistance (calm {calm_n}, waves {waves_n}, wind {wind_n} N)"
-                )));
+                return Err(fail(SelfPropulsionFailure::NonFiniteResistance {
+                    calm_n,
+                    waves_n,
+                    wind_n,
+                }));
             }
             let thrust_n = total_n.max(0.0) / (1.0 - t_ded);
             let (rate, torque, power) = if thrust_n > 0.0 {
@@ -727,10 +781,10 @@ pub fn assess(
                     .torque_and_power(&op)
                     .ok_or(Level2Error::NoTorqueCoefficient)?;
                 if !(q > 0.0 && pd.is_finite()) {
-                    return Err(fail(format!(
-                        "K_Q ≤ 0 at J = {:.4} (torque {q} N·m)",
-                        op.advance_ratio
-                    )));
+                    return Err(fail(SelfPropulsionFailure::NonPositiveTorque {
+                        advance_ratio: op.advance_ratio,
+                        torque_nm: q,
+                    }));
                 }
                 (n, q, pd / eta)
             } else {

@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use super::{ResolvedShip, ShipFileError};
 use super::raw::*;
+use super::{ResolvedShip, ShipFileError};
 use crate::physics::equations::MassProperties;
 use crate::physics::hull::{
     Hull, MmgDerivatives, MmgHull, MmgRoll, SonNomotoCoefficients, SonNomotoHull,
@@ -16,9 +16,9 @@ use crate::physics::propeller::{OpenWater, OpenWaterSource, Propeller, WakeModel
 use crate::physics::resistance::{Ittc1978Scaling, R0Law, Resistance};
 use crate::physics::rudder::{FlowStraightening, Rudder, Slipstream, fujii_lift_slope};
 use crate::physics::ship::ShipModel;
-use crate::rules::{Particulars, ShipType};
 use crate::physics::steering::SteeringGear;
 use crate::physics::wageningen::{self, BSeriesPropeller};
+use crate::rules::{Particulars, ShipType};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
 /// Validation helper that knows the file name.
