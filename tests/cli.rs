@@ -688,3 +688,73 @@ fn study_level1(path: &std::path::Path) -> Value {
     };
     weatherly::study::verdict::imo_checks(&variant)["level1"].clone()
 }
+
+#[test]
+fn fit_hull_write_keeps_the_ship_files_comments() {
+    let dir = temp_dir("fit-comments");
+    let text = std::fs::read_to_string(repo_path("studies/ships/dtc.toml")).unwrap();
+    // Comments on the table header, on a line of their own inside [hull], and after a key the
+    // fit does not write.
+    assert!(text.contains("\n[hull]\n"));
+    let commented = text
+        .replacen("\n[hull]\n", "\n[hull]  # the MMG hull\n", 1)
+        .replacen(
+            "\ny_v = ",
+            "\n# a note on Y'_v that must survive\ny_v = ",
+            1,
+        );
+    let commented = match commented.find("\nj_z = ") {
+        Some(i) => {
+            let end = i + 1 + commented[i + 1..].find('\n').unwrap();
+            format!("{}  # kept too{}", &commented[..end], &commented[end..])
+        }
+        None => panic!("dtc.toml has no j_z line"),
+    };
+    assert!(commented.contains("# a note on Y'_v that must survive\ny_v = "));
+    let ship = dir.join("dtc-commented.toml");
+    std::fs::write(&ship, &commented).unwrap();
+    let out = dir.join("dtc-fitted.toml");
+    let status = weatherly(&[
+        "fit",
+        "hull",
+        "--ship",
+        ship.to_str().unwrap(),
+        "--tests",
+        repo_path("studies/captive/dtc_static_drift_6kn_efd.csv")
+            .to_str()
+            .unwrap(),
+        "--write",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        written.contains("# a note on Y'_v that must survive\ny_v = "),
+        "{written}"
+    );
+    assert!(written.contains("  # kept too\n"), "{written}");
+    assert!(written.contains("\n[hull]  # the MMG hull\n"), "{written}");
+    // Every line but the written `key = value` lines is unchanged, in order.
+    let fitted = |l: &str| l.contains("# fitted: ±");
+    let kept_in: Vec<&str> = commented.lines().collect();
+    let kept_out: Vec<&str> = written.lines().filter(|l| !fitted(l)).collect();
+    let keys_out: Vec<&str> = written
+        .lines()
+        .filter(|l| fitted(l))
+        .map(|l| l.split('=').next().unwrap().trim())
+        .collect();
+    let kept_in: Vec<&str> = kept_in
+        .into_iter()
+        .filter(|l| {
+            let key = l.split('=').next().unwrap().trim();
+            !(l.contains('=') && keys_out.contains(&key) && !l.starts_with('#'))
+        })
+        .collect();
+    assert!(!keys_out.is_empty());
+    assert_eq!(kept_in, kept_out);
+}

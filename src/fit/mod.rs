@@ -10,9 +10,11 @@
 //! - [`grid_uncertainty`]: ITTC (2002) grid-convergence study as in the seed paper's eqs.
 //!   (31)–(35) (handbook `ships.md` §3.4).
 //!
-//! Pure computation; the CSV reader is [`captive_csv`].
+//! Pure computation; the CSV reader is [`captive_csv`]; [`ship_file`] turns a fit into a
+//! ship file's `[hull]` values (added-mass correction) and edits the file.
 
 pub mod captive_csv;
+pub mod ship_file;
 
 /// One captive-test point on the MMG L·d basis (forces ÷ ½ρLdU², moments ÷ ½ρL²dU²).
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,57 @@
+//! `weatherly drift table`: a ship's mean wave drift table as CSV.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Result, bail};
+use clap::{Args, Subcommand};
+
+use crate::shipfile;
+
+/// Runs `drift ...`.
+pub(super) fn run(cmd: &Drift) -> Result<ExitCode> {
+    match cmd {
+        Drift::Table(a) => run_drift_table(a),
+    }
+}
+
+/// `weatherly drift ...`.
+#[derive(Debug, Subcommand)]
+pub enum Drift {
+    /// Write the ship's mean-drift table (from its [drift] section) as CSV.
+    Table(DriftTableArgs),
+}
+
+/// `drift table`.
+#[derive(Debug, Args)]
+pub struct DriftTableArgs {
+    /// Ship file with a [drift] section.
+    #[arg(long)]
+    pub ship: PathBuf,
+    /// Output CSV.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
+    let ship = shipfile::load(&a.ship)?;
+    let Some(drift) = &ship.drift else {
+        bail!("ship file `{}` has no [drift] section", a.ship.display());
+    };
+    let comment = format!(
+        "weatherly {} mean wave drift table of {} ({}), source: {}",
+        env!("CARGO_PKG_VERSION"),
+        ship.name,
+        a.ship.display(),
+        drift.source
+    );
+    shipfile::drift_csv::write(&a.out, &drift.table, &comment).map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "wrote {} ({} speeds × {} headings × {} frequencies)",
+        a.out.display(),
+        drift.table.speeds_mps.len(),
+        drift.table.headings_rad.len(),
+        drift.table.omegas_rad_s.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,129 @@
+//! `weatherly imo level1|level2`: the IMO minimum propulsion power checks of
+//! [`crate::rules`].
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use serde_json::json;
+
+use crate::shipfile;
+
+/// Runs `imo ...`; the exit code is 1 if the check fails.
+pub(super) fn run(cmd: &Imo) -> Result<ExitCode> {
+    match cmd {
+        Imo::Level1(a) => run_level1(a),
+        Imo::Level2(a) => run_level2(a),
+    }
+}
+
+/// `weatherly imo ...`.
+#[derive(Debug, Subcommand)]
+pub enum Imo {
+    /// Level 1: minimum power lines (MEPC.232(65) as amended) against the installed MCR.
+    Level1(Level1Args),
+    /// Level 2: the quasi-steady minimum power assessment of MEPC.1/Circ.850/Rev.3 (2.0 kn
+    /// in the adverse conditions for the ship's Lpp, Tp 7–15 s, head to 30° off the bow,
+    /// against the engine's torque–speed envelope).
+    Level2(Level1Args),
+}
+
+/// `imo level1`.
+#[derive(Debug, Args)]
+pub struct Level1Args {
+    /// Ship file with `ship.ship_type`, `ship.deadweight_t` and `[engine] mcr_kw`.
+    #[arg(long)]
+    pub ship: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn run_level1(a: &Level1Args) -> Result<ExitCode> {
+    let shipfile::ResolvedShip { model, particulars } = shipfile::load_ship(&a.ship)?;
+    let file = a.ship.display();
+    let l1 = crate::rules::level1::assess_ship(&particulars, model.engine.as_ref())
+        .map_err(|e| anyhow::anyhow!("ship file `{file}`: {e}"))?;
+    let result = l1.result;
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        writeln!(
+            out,
+            "{}",
+            json!({
+                "ship": model.name,
+                "ship_type": l1.ship_type,
+                "deadweight_t": l1.deadweight_t,
+                "mcr_kw": l1.mcr_kw,
+                "power_limit_kw": l1.power_limit_kw,
+                "required_power_kw": result.required_power_kw,
+                "available_power_kw": result.available_power_kw,
+                "pass": result.pass,
+                "line_a_kw_per_t": result.line.a_kw_per_t,
+                "line_b_kw": result.line.b_kw,
+                "rule": "MEPC.232(65) as amended (MEPC.255(67), MEPC.262(68)), minimum power lines",
+            })
+        )?;
+    } else {
+        let available = match l1.power_limit_kw {
+            Some(limit) => format!(
+                "available {:.0} kW (MCR {:.0} kW limited to {limit:.0} kW)",
+                result.available_power_kw, l1.mcr_kw
+            ),
+            None => format!("installed MCR {:.0} kW", result.available_power_kw),
+        };
+        writeln!(
+            out,
+            "IMO Level 1 minimum power line, {}: {:.4} kW/t × {:.0} t + {:.1} kW = {:.0} kW required; {available}: {}",
+            model.name,
+            result.line.a_kw_per_t,
+            l1.deadweight_t,
+            result.line.b_kw,
+            result.required_power_kw,
+            if result.pass { "PASS" } else { "FAIL" }
+        )?;
+    }
+    Ok(if result.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn run_level2(a: &Level1Args) -> Result<ExitCode> {
+    use crate::rules::level2::{Level2Config, assess};
+    let ship = shipfile::load(&a.ship)?;
+    let file = a.ship.display();
+    // The engine with its envelope line and any EPL, simulated or not.
+    let engine = ship.engine.as_ref().ok_or_else(|| {
+        anyhow::anyhow!("ship file `{file}`: Level 2 needs [engine] mcr_kw and rated_rpm")
+    })?;
+    let result = assess(&ship, engine, &Level2Config::default())
+        .map_err(|e| anyhow::anyhow!("ship file `{file}`: Level 2: {e}"))?;
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        writeln!(out, "{}", serde_json::to_string(&result)?)?;
+    } else {
+        writeln!(
+            out,
+            "IMO Level 2 (Rev.3 minimum power assessment), {}: {:.0} kW required at {:.1} rpm \
+             (Tp {:.1} s, {:.0} deg off the bow; resistance {:.0} kN), {:.0} kW available at that \
+             speed: {}",
+            ship.name,
+            result.required_power_kw,
+            result.propeller_rpm,
+            result.tp_s,
+            result.heading_off_bow_deg,
+            result.resistance.total_kn,
+            result.available_power_kw,
+            if result.pass { "PASS" } else { "FAIL" }
+        )?;
+    }
+    Ok(if result.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,469 @@
+//! `weatherly maneuver turning|zigzag`: the IMO MSC.137(76) manoeuvres, in calm water or in
+//! the weather of an environment file.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Result, bail};
+use clap::{Args, Subcommand, ValueEnum};
+use serde_json::{Value, json};
+
+use super::{OutputArgs, check_flag, fmt_time, load_ship, write_timeseries};
+use crate::envfile;
+use crate::maneuver::simulate::{
+    DEFAULT_MAX_STEP_S, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice, RunStatus, Trajectory,
+};
+use crate::maneuver::{trim, turning, zigzag};
+use crate::physics::ship::ShipModel;
+use crate::physics::weather::Weather;
+use crate::units::*;
+
+/// Runs `maneuver ...`; the exit code is 1 if the run diverged.
+pub(super) fn run(cmd: &Maneuver) -> Result<ExitCode> {
+    match cmd {
+        Maneuver::Turning(a) => run_turning(a),
+        Maneuver::Zigzag(a) => run_zigzag(a),
+    }
+}
+
+/// Manoeuvres.
+#[derive(Debug, Subcommand)]
+pub enum Maneuver {
+    /// Turning circle (MSC.137(76)): advance, transfer, tactical and steady diameter.
+    Turning(TurningArgs),
+    /// Zig-zag (MSC.137(76)): overshoot angles, initial turning time, period.
+    Zigzag(ZigzagArgs),
+}
+
+/// Integrator selection.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum IntegratorName {
+    /// Adaptive Dormand–Prince 5(4).
+    Adaptive,
+    /// Fixed-step RK4.
+    Rk4,
+}
+
+/// Flags shared by all manoeuvres.
+#[derive(Debug, Args)]
+pub struct CommonArgs {
+    /// Ship file (TOML). Default: the embedded KVLCC2 (studies/ships/kvlcc2.toml).
+    #[arg(long)]
+    pub ship: Option<PathBuf>,
+    /// Environment file (TOML): sea state and wind. Default: calm water and calm air.
+    #[arg(long)]
+    pub env: Option<PathBuf>,
+    /// Approach speed through the water [kn].
+    #[arg(long, default_value_t = 15.5)]
+    pub speed_kn: f64,
+    /// Propeller rate [rpm]. Default: the self-propulsion point at the approach speed.
+    #[arg(long)]
+    pub propeller_rpm: Option<f64>,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorName::Adaptive)]
+    pub integrator: IntegratorName,
+    /// RK4 step [s].
+    #[arg(long, default_value_t = DEFAULT_RK4_STEP_S)]
+    pub step_s: f64,
+    /// Relative tolerance of the adaptive integrator.
+    #[arg(long, default_value_t = DEFAULT_RTOL)]
+    pub rtol: f64,
+    /// Output flags.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `maneuver turning`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct TurningArgs {
+    /// Shared flags.
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Rudder angle [deg]; negative turns to port.
+    #[arg(long, default_value_t = 35.0)]
+    pub rudder_deg: f64,
+    /// Simulated time after the execute [s].
+    #[arg(long, default_value_t = 3000.0)]
+    pub duration_s: f64,
+}
+
+/// `maneuver zigzag`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ZigzagArgs {
+    /// Shared flags.
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Rudder angle [deg]; negative starts to port.
+    #[arg(long, default_value_t = 20.0)]
+    pub rudder_deg: f64,
+    /// Heading change at which the rudder is reversed [deg].
+    #[arg(long, default_value_t = 20.0)]
+    pub switch_deg: f64,
+    /// Longest simulated time [s].
+    #[arg(long, default_value_t = 3000.0)]
+    pub duration_s: f64,
+}
+
+struct Prepared {
+    ship: ShipModel,
+    ship_label: String,
+    weather: Weather,
+    env_label: String,
+    speed_mps: f64,
+    rate_rps: f64,
+    rate_trimmed: bool,
+    integrator: IntegratorChoice,
+}
+
+/// Upper bound on RK4 steps and time-series rows of one run, to keep memory bounded.
+const MAX_SAMPLES: f64 = 1.0e7;
+
+impl Prepared {
+    fn rate_source(&self) -> &'static str {
+        if self.rate_trimmed {
+            "self-propulsion point"
+        } else {
+            "given"
+        }
+    }
+
+    /// Largest heel for the summary; a 3-DOF ship has none.
+    fn heel_text(&self, max_heel_rad: f64) -> String {
+        if self.ship.has_roll() {
+            format!("{:8.2} deg", rad_to_deg(max_heel_rad))
+        } else {
+            "(3-DOF ship, roll not simulated)".to_string()
+        }
+    }
+
+    /// Largest heel for JSON: null for a 3-DOF ship.
+    fn heel_json(&self, max_heel_rad: f64) -> Value {
+        if self.ship.has_roll() {
+            json!(rad_to_deg(max_heel_rad))
+        } else {
+            Value::Null
+        }
+    }
+}
+
+fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
+    let (ship, ship_label) = load_ship(c.ship.as_deref())?;
+    let speed_kn = check_flag("speed-kn", c.speed_kn, 0.1, 40.0)?;
+    let speed_mps = knots_to_mps(speed_kn);
+    check_flag("duration-s", duration_s, 1.0, 1.0e6)?;
+    check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
+    if duration_s / c.output.output_step_s > MAX_SAMPLES {
+        bail!(
+            "--output-step-s = {}: {duration_s} s would give more than {MAX_SAMPLES:e} rows; use a larger interval",
+            c.output.output_step_s
+        );
+    }
+    let integrator = match c.integrator {
+        IntegratorName::Rk4 => {
+            let step_s = check_flag("step-s", c.step_s, 1e-4, 60.0)?;
+            if duration_s / step_s > MAX_SAMPLES {
+                bail!(
+                    "--step-s = {step_s}: {duration_s} s would take more than {MAX_SAMPLES:e} steps; use a larger step"
+                );
+            }
+            IntegratorChoice::Rk4 { step_s }
+        }
+        IntegratorName::Adaptive => IntegratorChoice::Adaptive {
+            rtol: check_flag("rtol", c.rtol, 1e-13, 1e-2)?,
+            max_step_s: DEFAULT_MAX_STEP_S,
+        },
+    };
+    let (rate_rps, rate_trimmed) = match c.propeller_rpm {
+        Some(rpm) => (
+            rpm_to_rps(check_flag("propeller-rpm", rpm, 0.0, 3000.0)?),
+            false,
+        ),
+        None => match trim::self_propulsion_rate(&ship, speed_mps) {
+            Some(n) => (n, true),
+            None => bail!(
+                "{}: the propeller cannot balance the resistance at {speed_kn} kn at any rate up to {} rpm; give --propeller-rpm",
+                ship_label,
+                rps_to_rpm(trim::MAX_TRIM_RATE_RPS)
+            ),
+        },
+    };
+    let (weather, env_label) = match &c.env {
+        None => (Weather::calm(), "calm".to_string()),
+        Some(path) => {
+            let env = envfile::load(path)?;
+            (
+                env.weather_for(&ship, 0, duration_s)?,
+                path.display().to_string(),
+            )
+        }
+    };
+    Ok(Prepared {
+        ship,
+        ship_label,
+        weather,
+        env_label,
+        speed_mps,
+        rate_rps,
+        rate_trimmed,
+        integrator,
+    })
+}
+
+fn common_json(p: &Prepared, traj: &Trajectory) -> serde_json::Map<String, Value> {
+    let mut m = serde_json::Map::new();
+    m.insert("ship".into(), json!(p.ship.name));
+    m.insert("ship_file".into(), json!(p.ship_label));
+    m.insert("environment".into(), json!(p.env_label));
+    m.insert("lpp_m".into(), json!(p.ship.lpp_m));
+    m.insert("approach_speed_kn".into(), json!(mps_to_knots(p.speed_mps)));
+    m.insert("approach_speed_mps".into(), json!(p.speed_mps));
+    m.insert("propeller_rate_rpm".into(), json!(rps_to_rpm(p.rate_rps)));
+    m.insert(
+        "propeller_rate_source".into(),
+        json!(if p.rate_trimmed {
+            "self_propulsion"
+        } else {
+            "given"
+        }),
+    );
+    m.insert(
+        "degrees_of_freedom".into(),
+        json!(if p.ship.has_roll() { 4 } else { 3 }),
+    );
+    // Delivered power on the straight approach, where the ship's K_Q is known.
+    let approach = crate::physics::state::MotionState::straight_ahead(p.speed_mps, 0.0).to_vector();
+    let op = p
+        .ship
+        .propeller
+        .operating_point(&ShipModel::kinematics(&approach), p.rate_rps);
+    m.insert(
+        "approach_delivered_power_kw".into(),
+        p.ship
+            .propeller
+            .torque_and_power(&op)
+            .map_or(Value::Null, |(_, w)| json!(w / 1e3)),
+    );
+    m.insert(
+        "integrator".into(),
+        json!(match p.integrator {
+            IntegratorChoice::Rk4 { step_s } => format!("rk4 (step {step_s} s)"),
+            IntegratorChoice::Adaptive { rtol, .. } =>
+                format!("dormand-prince 5(4) (rtol {rtol:e})"),
+        }),
+    );
+    m.insert("steps".into(), json!(traj.samples.len() - 1));
+    m.insert("simulated_s".into(), json!(traj.end_time()));
+    m.insert(
+        "status".into(),
+        json!(match traj.status {
+            RunStatus::Completed => "ok".to_string(),
+            RunStatus::Diverged { t_s } => format!("diverged at t = {t_s:.1} s"),
+        }),
+    );
+    m
+}
+
+fn finish(
+    p: &Prepared,
+    c: &CommonArgs,
+    traj: &Trajectory,
+    kind: &str,
+    json_out: Value,
+    summary: String,
+) -> Result<ExitCode> {
+    if let Some(path) = &c.output.out {
+        write_timeseries(
+            path,
+            &p.ship,
+            &p.weather,
+            traj,
+            c.output.output_step_s,
+            ("maneuver", kind),
+            (&p.ship_label, &p.env_label),
+            &json_out,
+        )?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    if c.output.json {
+        writeln!(stdout, "{json_out}")?;
+    } else {
+        write!(stdout, "{summary}")?;
+    }
+    Ok(match traj.status {
+        RunStatus::Completed => ExitCode::SUCCESS,
+        RunStatus::Diverged { .. } => ExitCode::from(1),
+    })
+}
+
+fn opt_deg(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, |x| json!(rad_to_deg(x)))
+}
+
+fn fmt_len(v: Option<f64>, lpp: f64) -> String {
+    v.map_or("not reached".to_string(), |x| {
+        format!("{x:8.1} m  ({:.2} Lpp)", x / lpp)
+    })
+}
+
+fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
+    let p = prepare(&a.common, a.duration_s)?;
+    let rudder = deg_to_rad(check_flag("rudder-deg", a.rudder_deg, -90.0, 90.0)?);
+    let spec = turning::TurningSpec {
+        approach_speed_mps: p.speed_mps,
+        rudder_rad: rudder,
+        propeller_rate_rps: p.rate_rps,
+        duration_s: a.duration_s,
+        integrator: p.integrator,
+    };
+    let traj = turning::run_in(&p.ship, &p.weather, &spec);
+    let r = turning::indices(&traj);
+    let l = p.ship.lpp_m;
+    let mut m = common_json(&p, &traj);
+    let per_l = |v: Option<f64>| v.map_or(Value::Null, |x| json!(x / l));
+    m.insert("maneuver".into(), json!("turning"));
+    m.insert("rudder_deg".into(), json!(a.rudder_deg));
+    m.insert(
+        "turn".into(),
+        json!(if r.turn_to_starboard {
+            "starboard"
+        } else {
+            "port"
+        }),
+    );
+    m.insert("advance_m".into(), json!(r.advance_m));
+    m.insert("transfer_m".into(), json!(r.transfer_m));
+    m.insert("tactical_diameter_m".into(), json!(r.tactical_diameter_m));
+    m.insert("steady_diameter_m".into(), json!(r.steady_diameter_m));
+    m.insert("advance_lpp".into(), per_l(r.advance_m));
+    m.insert("transfer_lpp".into(), per_l(r.transfer_m));
+    m.insert("tactical_diameter_lpp".into(), per_l(r.tactical_diameter_m));
+    m.insert("steady_diameter_lpp".into(), per_l(r.steady_diameter_m));
+    m.insert("time_to_90_deg_s".into(), json!(r.time_to_90_deg_s));
+    m.insert("time_to_180_deg_s".into(), json!(r.time_to_180_deg_s));
+    m.insert(
+        "steady_speed_kn".into(),
+        json!(mps_to_knots(r.steady_speed_mps)),
+    );
+    m.insert(
+        "steady_yaw_rate_deg_s".into(),
+        json!(rad_to_deg(r.steady_yaw_rate_rad_s)),
+    );
+    m.insert(
+        "steady_drift_deg".into(),
+        json!(rad_to_deg(r.steady_drift_rad)),
+    );
+    m.insert("speed_loss_percent".into(), json!(100.0 * r.speed_loss));
+    m.insert("max_heel_deg".into(), p.heel_json(r.max_heel_rad));
+    let summary = format!(
+        "Turning circle, {ship}: {rudder:+.1} deg rudder at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n\
+         turn               {turn}\n\
+         advance            {adv}\n\
+         transfer           {tr}\n\
+         tactical diameter  {td}\n\
+         steady diameter    {sd}\n\
+         time to  90 deg    {t90}\n\
+         time to 180 deg    {t180}\n\
+         steady speed       {vs:8.2} kn  (speed loss {loss:.1} %)\n\
+         steady drift       {drift:8.2} deg\n\
+         max heel           {heel}\n\
+         {status}\n",
+        ship = p.ship.name,
+        rudder = a.rudder_deg,
+        speed = mps_to_knots(p.speed_mps),
+        rpm = rps_to_rpm(p.rate_rps),
+        src = p.rate_source(),
+        turn = if r.turn_to_starboard {
+            "starboard"
+        } else {
+            "port"
+        },
+        adv = fmt_len(r.advance_m, l),
+        tr = fmt_len(r.transfer_m, l),
+        td = fmt_len(r.tactical_diameter_m, l),
+        sd = fmt_len(r.steady_diameter_m, l),
+        t90 = fmt_time(r.time_to_90_deg_s),
+        t180 = fmt_time(r.time_to_180_deg_s),
+        vs = mps_to_knots(r.steady_speed_mps),
+        loss = 100.0 * r.speed_loss,
+        drift = rad_to_deg(r.steady_drift_rad),
+        heel = p.heel_text(r.max_heel_rad),
+        status = status_line(&traj),
+    );
+    finish(&p, &a.common, &traj, "turning", Value::Object(m), summary)
+}
+
+fn status_line(traj: &Trajectory) -> String {
+    match traj.status {
+        RunStatus::Completed => format!(
+            "simulated {:.0} s in {} steps",
+            traj.end_time(),
+            traj.samples.len() - 1
+        ),
+        RunStatus::Diverged { t_s } => format!("DIVERGED at t = {t_s:.1} s; results up to then"),
+    }
+}
+
+fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
+    let p = prepare(&a.common, a.duration_s)?;
+    let rudder = deg_to_rad(check_flag("rudder-deg", a.rudder_deg, -90.0, 90.0)?);
+    if rudder == 0.0 {
+        bail!("--rudder-deg = 0: a zig-zag needs a non-zero rudder angle");
+    }
+    let switch = deg_to_rad(check_flag("switch-deg", a.switch_deg, 0.1, 90.0)?);
+    let spec = zigzag::ZigzagSpec {
+        approach_speed_mps: p.speed_mps,
+        rudder_rad: rudder,
+        switch_rad: switch,
+        propeller_rate_rps: p.rate_rps,
+        duration_s: a.duration_s,
+        integrator: p.integrator,
+    };
+    let traj = zigzag::run_in(&p.ship, &p.weather, &spec);
+    let r = zigzag::indices(&traj, switch);
+    let mut m = common_json(&p, &traj);
+    m.insert("maneuver".into(), json!("zigzag"));
+    m.insert("rudder_deg".into(), json!(a.rudder_deg));
+    m.insert("switch_deg".into(), json!(a.switch_deg));
+    m.insert("first_overshoot_deg".into(), opt_deg(r.first_overshoot_rad));
+    m.insert(
+        "second_overshoot_deg".into(),
+        opt_deg(r.second_overshoot_rad),
+    );
+    m.insert(
+        "initial_turning_time_s".into(),
+        json!(r.initial_turning_time_s),
+    );
+    m.insert("period_s".into(), json!(r.period_s));
+    m.insert("execute_times_s".into(), json!(r.execute_times_s));
+    m.insert("max_heel_deg".into(), p.heel_json(r.max_heel_rad));
+    let fmt_deg = |v: Option<f64>| {
+        v.map_or("not reached".to_string(), |x| {
+            format!("{:8.2} deg", rad_to_deg(x))
+        })
+    };
+    let summary = format!(
+        "Zig-zag {rd:.0}/{sw:.0}, {ship}: at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n\
+         first overshoot       {os1}\n\
+         second overshoot      {os2}\n\
+         initial turning time  {itt}\n\
+         period                {per}\n\
+         max heel              {heel}\n\
+         {status}\n",
+        rd = a.rudder_deg,
+        sw = a.switch_deg,
+        ship = p.ship.name,
+        speed = mps_to_knots(p.speed_mps),
+        rpm = rps_to_rpm(p.rate_rps),
+        src = p.rate_source(),
+        os1 = fmt_deg(r.first_overshoot_rad),
+        os2 = fmt_deg(r.second_overshoot_rad),
+        itt = fmt_time(r.initial_turning_time_s),
+        per = fmt_time(r.period_s),
+        heel = p.heel_text(r.max_heel_rad),
+        status = status_line(&traj),
+    );
+    finish(&p, &a.common, &traj, "zigzag", Value::Object(m), summary)
+}

@@ -1,0 +1,310 @@
+//! `weatherly scenario advance|escape|course-keeping`: one adverse-weather scenario with the
+//! engine and the heading autopilot, scored against its criteria.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use serde_json::{Value, json};
+
+use super::{OutputArgs, check_flag, fmt_time, load_ship, write_timeseries};
+use crate::envfile;
+use crate::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
+use crate::physics::weather::Weather;
+use crate::units::*;
+
+/// `weatherly scenario ...`.
+#[derive(Debug, Subcommand)]
+pub enum ScenarioCommand {
+    /// Keep a heading with the weather up to 30° off the bow and make 2.0 kn through the water
+    /// (MEPC.1/Circ.850/Rev.3).
+    Advance(AdvanceArgs),
+    /// Turn from beam or quartering weather at low speed into head-to-bow weather and make
+    /// headway (the seed paper's storm escape).
+    Escape(EscapeArgs),
+    /// Hold a heading with the weather from any direction.
+    CourseKeeping(CourseKeepingArgs),
+}
+
+/// Flags shared by the scenarios. Directions are weather-on-bow angles: where the waves (or
+/// the wind) come from, from the bow, clockwise: 0 head, 90 beam from starboard, 180 following.
+#[derive(Debug, Args)]
+pub struct ScenarioCommon {
+    /// Ship file (TOML). Default: the embedded KVLCC2.
+    #[arg(long)]
+    pub ship: Option<PathBuf>,
+    /// Environment file (TOML). Default: calm.
+    #[arg(long)]
+    pub env: Option<PathBuf>,
+    /// Run index: the sea and gust realisation derive from (environment seed, run index).
+    #[arg(long, default_value_t = 0)]
+    pub run: u64,
+    /// Initial speed straight ahead [kn] (propeller at its calm-water self-propulsion rate).
+    #[arg(long, default_value_t = 5.0)]
+    pub speed_kn: f64,
+    /// Commanded propeller rate [rpm]. Default: the engine's MCR speed (full ahead).
+    #[arg(long)]
+    pub propeller_rpm: Option<f64>,
+    /// Simulated time [s].
+    #[arg(long, default_value_t = 3600.0)]
+    pub duration_s: f64,
+    /// Required speed [kn] (headway, or made good along the target heading for an escape).
+    #[arg(long)]
+    pub min_speed_kn: Option<f64>,
+    /// Largest heading error inside the evaluation window [deg].
+    #[arg(long, default_value_t = 15.0)]
+    pub max_heading_error_deg: f64,
+    /// Largest mean |rudder| inside the window [deg].
+    #[arg(long, default_value_t = 25.0)]
+    pub max_mean_rudder_deg: f64,
+    /// Length of the evaluation window at the end of the run [s].
+    #[arg(long, default_value_t = 1800.0)]
+    pub window_s: f64,
+    /// Autopilot proportional gain [deg rudder per deg heading error]. Defaults (3.0, 0.006
+    /// 1/s, 150 s, 1 s) are tuned for KVLCC2.
+    #[arg(long)]
+    pub autopilot_kp: Option<f64>,
+    /// Autopilot integral gain [1/s].
+    #[arg(long)]
+    pub autopilot_ki: Option<f64>,
+    /// Autopilot yaw-rate (derivative) gain [s].
+    #[arg(long)]
+    pub autopilot_kd: Option<f64>,
+    /// Autopilot sample interval [s].
+    #[arg(long)]
+    pub autopilot_sample_s: Option<f64>,
+    /// Relative tolerance of the adaptive integrator.
+    #[arg(long, default_value_t = DEFAULT_RTOL)]
+    pub rtol: f64,
+    /// Output flags.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// `scenario advance`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct AdvanceArgs {
+    /// Shared flags.
+    #[command(flatten)]
+    pub common: ScenarioCommon,
+    /// Weather off the bow [deg] (0 to 30 in the Rev.3 check).
+    #[arg(long, default_value_t = 0.0)]
+    pub off_bow_deg: f64,
+}
+
+/// `scenario escape`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EscapeArgs {
+    /// Shared flags.
+    #[command(flatten)]
+    pub common: ScenarioCommon,
+    /// Weather on the bow at the start [deg] (90 beam, 135 quartering).
+    #[arg(long, default_value_t = 90.0)]
+    pub initial_on_bow_deg: f64,
+    /// Weather on the bow to turn to [deg] (head to bow: 0 to 30).
+    #[arg(long, default_value_t = 0.0)]
+    pub target_on_bow_deg: f64,
+    /// Latest time by which the heading must be within 10° of the target [s].
+    #[arg(long, default_value_t = 900.0)]
+    pub max_turn_time_s: f64,
+}
+
+/// `scenario course-keeping`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct CourseKeepingArgs {
+    /// Shared flags.
+    #[command(flatten)]
+    pub common: ScenarioCommon,
+    /// Weather on the bow to hold [deg].
+    #[arg(long, default_value_t = 90.0)]
+    pub on_bow_deg: f64,
+}
+
+/// Runs `scenario ...`; the exit code is 1 unless the run completed.
+pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
+    use crate::scenario::{self, Propulsion, Scenario};
+    let c = match cmd {
+        ScenarioCommand::Advance(a) => &a.common,
+        ScenarioCommand::Escape(a) => &a.common,
+        ScenarioCommand::CourseKeeping(a) => &a.common,
+    };
+    let (ship, ship_label) = load_ship(c.ship.as_deref())?;
+    let angle =
+        |name: &str, v: f64| -> Result<f64> { Ok(deg_to_rad(check_flag(name, v, -180.0, 180.0)?)) };
+    let mut s = match cmd {
+        ScenarioCommand::Advance(a) => {
+            Scenario::advance_into_weather(&ship, angle("off-bow-deg", a.off_bow_deg)?)
+        }
+        ScenarioCommand::Escape(a) => {
+            let mut s = Scenario::escape(
+                &ship,
+                angle("initial-on-bow-deg", a.initial_on_bow_deg)?,
+                angle("target-on-bow-deg", a.target_on_bow_deg)?,
+            );
+            s.criteria.max_turn_time_s = Some(check_flag(
+                "max-turn-time-s",
+                a.max_turn_time_s,
+                1.0,
+                1.0e6,
+            )?);
+            s
+        }
+        ScenarioCommand::CourseKeeping(a) => {
+            Scenario::course_keeping(&ship, angle("on-bow-deg", a.on_bow_deg)?)
+        }
+    };
+    s.initial_speed_mps = knots_to_mps(check_flag("speed-kn", c.speed_kn, 0.0, 40.0)?);
+    s.duration_s = check_flag("duration-s", c.duration_s, 1.0, 1.0e6)?;
+    s.criteria.window_s = check_flag("window-s", c.window_s, 1.0, s.duration_s)?;
+    if let Some(v) = c.min_speed_kn {
+        s.criteria.min_speed_mps = knots_to_mps(check_flag("min-speed-kn", v, -40.0, 40.0)?);
+    }
+    s.criteria.max_heading_error_rad = deg_to_rad(check_flag(
+        "max-heading-error-deg",
+        c.max_heading_error_deg,
+        0.0,
+        180.0,
+    )?);
+    s.criteria.max_mean_rudder_rad = deg_to_rad(check_flag(
+        "max-mean-rudder-deg",
+        c.max_mean_rudder_deg,
+        0.0,
+        90.0,
+    )?);
+    s.integrator = IntegratorChoice::Adaptive {
+        rtol: check_flag("rtol", c.rtol, 1e-13, 1e-2)?,
+        max_step_s: DEFAULT_MAX_STEP_S,
+    };
+    check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
+    let gains = &mut s.autopilot;
+    if let Some(k) = c.autopilot_kp {
+        gains.proportional = check_flag("autopilot-kp", k, 0.0, 100.0)?;
+    }
+    if let Some(k) = c.autopilot_ki {
+        gains.integral = check_flag("autopilot-ki", k, 0.0, 10.0)?;
+    }
+    if let Some(k) = c.autopilot_kd {
+        gains.derivative = check_flag("autopilot-kd", k, 0.0, 1.0e4)?;
+    }
+    if let Some(dt) = c.autopilot_sample_s {
+        gains.sample_s = check_flag("autopilot-sample-s", dt, 0.01, 60.0)?;
+    }
+    if let Some(rpm) = c.propeller_rpm {
+        s.propulsion = Propulsion::Rate(rpm_to_rps(check_flag("propeller-rpm", rpm, 0.0, 3000.0)?));
+    }
+    let commanded = s
+        .commanded_rate_rps(&ship)
+        .map_err(|why| anyhow::anyhow!("{ship_label}: {why}"))?;
+    let (weather, env_label, from) = match &c.env {
+        None => (Weather::calm(), "calm".to_string(), 0.0),
+        Some(path) => {
+            let env = envfile::load(path)?;
+            (
+                env.weather_for(&ship, c.run, s.duration_s)?,
+                path.display().to_string(),
+                env.weather_from_rad(),
+            )
+        }
+    };
+    let result = scenario::run(&ship, &weather, from, &s, commanded);
+    let o = &result.outcome;
+    let json_out = json!({
+        "scenario": s.kind,
+        "ship": ship.name,
+        "ship_file": ship_label,
+        "environment": env_label,
+        "run_index": c.run,
+        "weather_from_deg": rad_to_deg(from),
+        "initial_heading_deg": rad_to_deg(result.initial_heading_rad),
+        "target_heading_deg": rad_to_deg(result.target_heading_rad),
+        "initial_speed_kn": mps_to_knots(s.initial_speed_mps),
+        "initial_propeller_rpm": rps_to_rpm(result.initial_rate_rps),
+        "commanded_propeller_rpm": rps_to_rpm(commanded),
+        "pass": o.pass,
+        "status": o.status,
+        "failed": o.failed,
+        "speed_kn": mps_to_knots(o.speed_mps),
+        "required_speed_kn": mps_to_knots(s.criteria.min_speed_mps),
+        "mean_headway_kn": mps_to_knots(o.mean_headway_mps),
+        "min_headway_kn": mps_to_knots(o.min_headway_mps),
+        "speed_made_good_kn": mps_to_knots(o.speed_made_good_mps),
+        "max_heading_error_deg": rad_to_deg(o.max_heading_error_rad),
+        "mean_abs_rudder_deg": rad_to_deg(o.mean_abs_rudder_rad),
+        "max_abs_rudder_deg": rad_to_deg(o.max_abs_rudder_rad),
+        "time_to_turn_s": o.time_to_turn_s,
+        "max_engine_load": o.max_engine_load,
+        "max_torque_utilisation": o.max_torque_utilisation,
+        "margins": {
+            "speed_kn": mps_to_knots(o.margins.speed_mps),
+            "heading_deg": rad_to_deg(o.margins.heading_rad),
+            "mean_rudder_deg": rad_to_deg(o.margins.mean_rudder_rad),
+            "peak_rudder_deg": rad_to_deg(o.margins.peak_rudder_rad),
+            "turn_time_s": o.margins.turn_time_s.map(|t| if t.is_finite() { json!(t) } else { Value::Null }),
+        },
+        "steps": result.trajectory.samples.len() - 1,
+        "simulated_s": result.trajectory.end_time(),
+    });
+    if let Some(path) = &c.output.out {
+        write_timeseries(
+            path,
+            &ship,
+            &weather,
+            &result.trajectory,
+            c.output.output_step_s,
+            ("scenario", &json_out["scenario"].to_string()),
+            (&ship_label, &env_label),
+            &json_out,
+        )?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    if c.output.json {
+        writeln!(stdout, "{json_out}")?;
+    } else {
+        writeln!(
+            stdout,
+            "{kind:?}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
+             speed            {speed:8.2} kn (required {req:.2} kn; headway mean {hw:.2}, min {hmin:.2} kn)\n\
+             heading error    {err:8.2} deg (max in the last {win:.0} s)\n\
+             rudder           {mr:8.2} deg mean, {pr:.2} deg peak\n\
+             time to turn     {turn}\n\
+             engine           {load}\n\
+             verdict          {verdict}",
+            kind = s.kind,
+            ship = ship.name,
+            v0 = mps_to_knots(s.initial_speed_mps),
+            h0 = rad_to_deg(result.initial_heading_rad),
+            h1 = rad_to_deg(result.target_heading_rad),
+            from = rad_to_deg(from),
+            rpm = rps_to_rpm(commanded),
+            speed = mps_to_knots(o.speed_mps),
+            req = mps_to_knots(s.criteria.min_speed_mps),
+            hw = mps_to_knots(o.mean_headway_mps),
+            hmin = mps_to_knots(o.min_headway_mps),
+            err = rad_to_deg(o.max_heading_error_rad),
+            win = s.criteria.window_s,
+            mr = rad_to_deg(o.mean_abs_rudder_rad),
+            pr = rad_to_deg(o.max_abs_rudder_rad),
+            turn = fmt_time(o.time_to_turn_s),
+            load = o
+                .max_engine_load
+                .map_or("not simulated".to_string(), |l| format!(
+                    "peak {:.1} % MCR",
+                    100.0 * l
+                )),
+            verdict = if o.pass {
+                "PASS".to_string()
+            } else {
+                format!("FAIL ({})", o.failed.join(", "))
+            },
+        )?;
+    }
+    Ok(match o.status {
+        "ok" => ExitCode::SUCCESS,
+        _ => ExitCode::from(1),
+    })
+}
