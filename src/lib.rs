@@ -11,15 +11,24 @@
 //! |---|---|---|
 //! | [`physics`] | force models (hull, resistance, propeller, rudder, hydrostatics, wave drift, wind), equations of motion, integrators | no, and cannot fail |
 //! | [`environment`] | sea spectra and realisations, wind and gusts, random streams (kinematics, no loads) | no |
-//! | [`shipfile`] | raw TOML ship files and their resolution into the validated SI [`physics::ship::ShipModel`]; drift tables, WAMIT files | reads files |
+//! | [`shipfile`] | raw TOML ship files and their resolution into the validated SI [`physics::ship::ShipModel`] and, beside it, the [`rules::Particulars`]; drift tables, WAMIT files | reads files |
 //! | [`envfile`] | environment files (sea state, wind) and their realisation into the loads of one run | reads files |
-//! | [`maneuver`] | IMO MSC.137(76) manoeuvres: turning circle, zig-zag; self-propulsion trim | no |
+//! | [`maneuver`] | IMO MSC.137(76) manoeuvres: turning circle, zig-zag; self-propulsion trim; calm-water speed at a delivered power (the EEDI's V_ref) | no |
 //! | [`output`] | Parquet time series with units | writes files |
-//! | [`rules`] | IMO Level 1 minimum power lines and the Rev.3 Level 2 minimum power assessment | no |
+//! | [`rules`] | the ship's particulars for the rules ([`rules::ShipType`], deadweight, EEDI data); IMO Level 1 minimum power lines, the Rev.3 Level 2 minimum power assessment, EEDI and EEXI | no |
 //! | [`study`] | Monte Carlo studies: study files, sampling designs (MC, Latin hypercube, scrambled Sobol'), the parallel and sharded runner, Parquet run tables, verdicts, Slurm scripts | reads and writes files; its per-run core [`study::evaluate`] does not |
 //! | [`report`] | deterministic, self-contained SVG charts (line charts with bands and markers, heatmaps) for study reports | no |
-//! | [`fit`] | hull derivatives from captive tests, CFD grid verification | no |
-//! | [`cli`] | the `weatherly` command line | yes |
+//! | [`fit`] | hull derivatives from captive tests and their ship-file values and edit, CFD grid verification | reads captive tests |
+//! | [`cli`] | the `weatherly` command line, one module per subcommand | yes |
+//!
+//! ## Layers
+//!
+//! Each layer uses only the layers before it (test modules may load ship files):
+//! [`units`] → [`environment`] → [`physics`] → [`maneuver`] → [`scenario`], [`rules`] →
+//! [`shipfile`], [`envfile`], [`output`], [`fit`] → [`study`] → [`report`] → [`cli`].
+//! The physics' ship model holds only what the equations of motion need; the rules take it
+//! with the ship's [`rules::Particulars`], and quantities that need a manoeuvring solution
+//! (the EEDI's V_ref) are computed by [`maneuver`] and passed in.
 //!
 //! ## Units and conventions (used everywhere)
 //!

@@ -22,7 +22,8 @@ pub(super) fn run(cmd: &Imo) -> Result<ExitCode> {
 /// `weatherly imo ...`.
 #[derive(Debug, Subcommand)]
 pub enum Imo {
-    /// Level 1: minimum power lines (MEPC.232(65) as amended) against the installed MCR.
+    /// Level 1: minimum power lines (MEPC.232(65) as amended) against the installed MCR, or
+    /// the limited power under `[engine] power_limit_kw` (EPL/ShaPoLi).
     Level1(Level1Args),
     /// Level 2: the quasi-steady minimum power assessment of MEPC.1/Circ.850/Rev.3 (2.0 kn
     /// in the adverse conditions for the ship's Lpp, Tp 7–15 s, head to 30° off the bow,

@@ -1,5 +1,5 @@
 //! The `weatherly` command line. `main.rs` only calls [`run`], which hands each subcommand to
-//! its module: [`maneuver`], [`sea`], [`drift`], [`fit`], [`imo`], [`scenario`], and `study` for
+//! its module: `maneuver`, `sea`, `drift`, `fit`, `imo`, `scenario`, and `study` for
 //! `study ...` and `report`.
 //!
 //! Flags carry their units (`--speed-kn`, `--rudder-deg`); everything is converted to SI here,
