@@ -144,7 +144,7 @@ pub fn assess_ship(
     engine: Option<&Engine>,
 ) -> Result<Level1Assessment, Level1Error> {
     let ship_type = particulars.ship_type.ok_or(Level1Error::MissingShipType)?;
-    if power_line(ship_type, 0.0).is_none() {
+    if !POWER_LINES.iter().any(|l| l.ship_type == ship_type) {
         return Err(Level1Error::NoPowerLine(ship_type));
     }
     let deadweight_t = particulars
