@@ -999,7 +999,7 @@ pub fn assess(
             .ok_or(EediError::NoReferenceSpeed { power_kw: p_kw })
     };
     // P_AE follows the unlimited MCR also for the EEXI: the limitation is overridable and
-    // leaves the rating (EIAPP MCR) unchanged (MEPC.335(76); regulation.md §4.3) [R].
+    // leaves the rating (EIAPP MCR) unchanged (MEPC.335(76)) [R].
     let p_ae = inputs.aux_power_kw.unwrap_or_else(|| p_ae_kw(mcr_kw));
 
     let p_me = p_me_eedi_kw(mcr_kw);
