@@ -639,3 +639,122 @@ fn scenario_escape_json_and_timeseries() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn imo_level1_uses_the_engine_power_limit_like_a_study() {
+    // An overridable power limitation (EPL/ShaPoLi) of 21 750 kW on the 29 000 kW KVLCC2: the
+    // limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4), in `imo level1` as in a
+    // study's Level 1. Tanker line: 0.0652 × 300 000 + 5960.2 = 25 520.2 kW > 21 750 kW: fail.
+    let dir = temp_dir("level1-epl");
+    let text = std::fs::read_to_string(repo_path("studies/ships/kvlcc2.toml")).unwrap();
+    let limited = text.replacen(
+        "envelope = \"continuous\"",
+        "envelope = \"continuous\"\npower_limit_kw = 21750.0",
+        1,
+    );
+    assert_ne!(limited, text, "the [engine] table of kvlcc2.toml moved");
+    let path = dir.join("kvlcc2-epl.toml");
+    std::fs::write(&path, &limited).unwrap();
+
+    let out = weatherly(&["imo", "level1", "--ship", path.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1), "a failing check exits 1");
+    let text = String::from_utf8(out.stdout).unwrap();
+    let cli: Value = serde_json::from_str(text.trim()).expect("valid JSON");
+    assert_eq!(cli["available_power_kw"], 21_750.0, "{cli}");
+    assert_eq!(cli["pass"], false);
+
+    // The study's Level 1 of the same ship.
+    let study = study_level1(&path);
+    assert_eq!(cli["available_power_kw"], study["available_power_kw"]);
+    assert_eq!(cli["required_power_kw"], study["required_power_kw"]);
+    assert_eq!(cli["pass"], study["pass"]);
+}
+
+/// The Level 1 entry of a study's IMO checks for the ship file at `path`.
+fn study_level1(path: &std::path::Path) -> Value {
+    let weatherly::shipfile::ResolvedShip {
+        model: ship,
+        particulars,
+    } = weatherly::shipfile::load_ship(path).unwrap();
+    let engine = ship.engine.clone().unwrap();
+    let variant = weatherly::study::resolve::Variant {
+        name: "epl".into(),
+        ship_source: path.display().to_string(),
+        mcr_w: engine.mcr_w,
+        power_limit_fraction: engine.power_limit_fraction,
+        search_range_w: None,
+        ship,
+        particulars,
+    };
+    weatherly::study::verdict::imo_checks(&variant)["level1"].clone()
+}
+
+#[test]
+fn fit_hull_write_keeps_the_ship_files_comments() {
+    let dir = temp_dir("fit-comments");
+    let text = std::fs::read_to_string(repo_path("studies/ships/dtc.toml")).unwrap();
+    // Comments on the table header, on a line of their own inside [hull], and after a key the
+    // fit does not write.
+    assert!(text.contains("\n[hull]\n"));
+    let commented = text
+        .replacen("\n[hull]\n", "\n[hull]  # the MMG hull\n", 1)
+        .replacen(
+            "\ny_v = ",
+            "\n# a note on Y'_v that must survive\ny_v = ",
+            1,
+        );
+    let commented = match commented.find("\nj_z = ") {
+        Some(i) => {
+            let end = i + 1 + commented[i + 1..].find('\n').unwrap();
+            format!("{}  # kept too{}", &commented[..end], &commented[end..])
+        }
+        None => panic!("dtc.toml has no j_z line"),
+    };
+    assert!(commented.contains("# a note on Y'_v that must survive\ny_v = "));
+    let ship = dir.join("dtc-commented.toml");
+    std::fs::write(&ship, &commented).unwrap();
+    let out = dir.join("dtc-fitted.toml");
+    let status = weatherly(&[
+        "fit",
+        "hull",
+        "--ship",
+        ship.to_str().unwrap(),
+        "--tests",
+        repo_path("studies/captive/dtc_static_drift_6kn_efd.csv")
+            .to_str()
+            .unwrap(),
+        "--write",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        written.contains("# a note on Y'_v that must survive\ny_v = "),
+        "{written}"
+    );
+    assert!(written.contains("  # kept too\n"), "{written}");
+    assert!(written.contains("\n[hull]  # the MMG hull\n"), "{written}");
+    // Every line but the written `key = value` lines is unchanged, in order.
+    let fitted = |l: &str| l.contains("# fitted: ±");
+    let kept_in: Vec<&str> = commented.lines().collect();
+    let kept_out: Vec<&str> = written.lines().filter(|l| !fitted(l)).collect();
+    let keys_out: Vec<&str> = written
+        .lines()
+        .filter(|l| fitted(l))
+        .map(|l| l.split('=').next().unwrap().trim())
+        .collect();
+    let kept_in: Vec<&str> = kept_in
+        .into_iter()
+        .filter(|l| {
+            let key = l.split('=').next().unwrap().trim();
+            !(l.contains('=') && keys_out.contains(&key) && !l.starts_with('#'))
+        })
+        .collect();
+    assert!(!keys_out.is_empty());
+    assert_eq!(kept_in, kept_out);
+}
