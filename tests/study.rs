@@ -153,22 +153,62 @@ fn thread_count_and_sharding_do_not_change_results() {
 #[test]
 fn diff_reports_known_shifts_and_fails_on_a_flip() {
     let dir = temp_dir("diff");
+    use weatherly::study::verdict::{
+        ImoChecks, ImoEntry, MinimumPowerStatus, VariantVerdict, Verdict,
+    };
     let write = |name: &str, variants: &[(&str, u64, bool)]| {
         let out = dir.join(name);
         std::fs::create_dir_all(&out).unwrap();
-        let v: Vec<Value> = variants
+        fn not_assessed<T>() -> ImoEntry<T> {
+            ImoEntry::NotAssessed {
+                error: "not in this test".to_string(),
+            }
+        }
+        let variants = variants
             .iter()
-            .map(|(n, k, meets)| {
-                serde_json::json!({"variant": n, "passes": k, "runs": 200,
-                    "pass_probability": *k as f64 / 200.0, "meets_target": meets,
-                    "minimum_power_kw": 20000.0, "scenarios": []})
+            .map(|&(n, k, meets)| VariantVerdict {
+                variant: n.to_string(),
+                ship: "ship".to_string(),
+                ship_file: "ship.toml".to_string(),
+                mcr_kw: 29000.0,
+                power_limit_kw: None,
+                available_power_kw: 29000.0,
+                runs: 200,
+                passes: k,
+                pass_probability: Some(k as f64 / 200.0),
+                ci_low: 0.0,
+                ci_high: 1.0,
+                meets_target: Some(meets),
+                minimum_power_kw: Some(20000.0),
+                minimum_power_limited_kw: Some(20000.0),
+                minimum_power_status: MinimumPowerStatus::Found,
+                search_range_kw: None,
+                above_search_range: 0,
+                monotonicity_violations: 0,
+                power_curve: Vec::new(),
+                scenarios: Vec::new(),
+                imo: ImoChecks {
+                    level1: not_assessed(),
+                    level2: not_assessed(),
+                    eedi: not_assessed(),
+                },
             })
             .collect();
-        std::fs::write(
-            out.join("verdict.json"),
-            serde_json::json!({"variants": v}).to_string(),
-        )
-        .unwrap();
+        let v = Verdict {
+            study: name.to_string(),
+            description: String::new(),
+            weatherly_version: String::new(),
+            seed: 0,
+            input_digest: String::new(),
+            runs: 200,
+            design: weatherly::study::sampling::Design::MonteCarlo,
+            interval: weatherly::study::stats::IntervalMethod::Wilson,
+            confidence: 0.95,
+            target_pass_probability: Some(0.8),
+            pass_rule: String::new(),
+            variants,
+        };
+        std::fs::write(out.join("verdict.json"), v.to_json().unwrap()).unwrap();
         out
     };
     // 180/200 → 150/200: pooled 0.825, z = 0.15 / sqrt(0.825·0.175·0.01) = 3.95, p = 7.9e-5.

@@ -290,7 +290,8 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
     }
     let mut stdout = std::io::stdout().lock();
     if shard == Shard::WHOLE {
-        let verdict = runner::read_verdict(&out)?;
+        let verdict = crate::study::verdict::read(&out)?;
+        let md = crate::report::verdict_md::write(&out, &verdict)?;
         if !a.no_report {
             let (_, html) = crate::report::build::write(&out)?;
             writeln!(stdout, "report: {}", html.display())?;
@@ -301,26 +302,21 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             summary.parts_written,
             summary.parts_skipped,
             summary.verdict_runs,
-            out.join("verdict.md").display()
+            md.display()
         )?;
-        for v in verdict["variants"].as_array().into_iter().flatten() {
+        for v in &verdict.variants {
+            let status = crate::report::cells::word(&v.minimum_power_status);
             writeln!(
                 stdout,
                 "  {}: pass probability {:.3} [{:.3}, {:.3}] at {:.0} kW; minimum power {}",
-                v["variant"].as_str().unwrap_or(""),
-                v["pass_probability"].as_f64().unwrap_or(f64::NAN),
-                v["ci_low"].as_f64().unwrap_or(f64::NAN),
-                v["ci_high"].as_f64().unwrap_or(f64::NAN),
-                v["mcr_kw"].as_f64().unwrap_or(f64::NAN),
-                match v["minimum_power_kw"].as_f64() {
-                    Some(p) => format!(
-                        "{p:.0} kW ({})",
-                        v["minimum_power_status"].as_str().unwrap_or("")
-                    ),
-                    None => v["minimum_power_status"]
-                        .as_str()
-                        .unwrap_or("")
-                        .replace('_', " "),
+                v.variant,
+                v.pass_probability.unwrap_or(f64::NAN),
+                v.ci_low,
+                v.ci_high,
+                v.mcr_kw,
+                match v.minimum_power_kw {
+                    Some(p) => format!("{p:.0} kW ({status})"),
+                    None => status.replace('_', " "),
                 }
             )?;
         }
@@ -353,13 +349,14 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
         },
     };
     let runs = runner::merge(&study, &a.dir)?;
-    crate::report::build::write(&a.dir)?;
+    let md = crate::report::verdict_md::write(&a.dir, &crate::study::verdict::read(&a.dir)?)?;
+    let (_, html) = crate::report::build::write(&a.dir)?;
     writeln!(
         std::io::stdout(),
         "merged {runs} runs of study `{}`: {} and {}",
         study.name,
-        a.dir.join("verdict.md").display(),
-        a.dir.join("report.html").display()
+        md.display(),
+        html.display()
     )?;
     Ok(ExitCode::SUCCESS)
 }
@@ -422,8 +419,8 @@ fn diff(a: &DiffArgs) -> Result<ExitCode> {
     if !(a.level > 0.0 && a.level < 1.0) {
         bail!("--level = {}: must be in (0, 1)", a.level);
     }
-    let old = runner::read_verdict(&a.old)?;
-    let new = runner::read_verdict(&a.new)?;
+    let old = crate::study::verdict::read(&a.old)?;
+    let new = crate::study::verdict::read(&a.new)?;
     let d = crate::study::diff::diff(&old, &new, a.level);
     let mut out = std::io::stdout().lock();
     if a.json {

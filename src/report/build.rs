@@ -9,11 +9,15 @@ use std::path::{Path, PathBuf};
 
 use arrow_array::{Array, Float64Array, RecordBatch};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use serde_json::Value;
 
+use super::cells::{
+    counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
+};
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
 use crate::output::write_text_atomic;
-use crate::study::verdict::{counts_cell, imo_cell, minimum_power_cell, number_cell as num};
+use crate::study::verdict::{
+    self, ImoEntry, PhaseEntry, PowerCurvePoint, ScenarioVerdict, VariantVerdict, VerdictError,
+};
 use crate::units::MPS_PER_KNOT;
 
 /// An error building the report.
@@ -168,22 +172,21 @@ fn chart(title: &str, x: Axis, y: Axis, series: Vec<Series>) -> LineChart {
 }
 
 /// The power curve of a variant with its band and the reference powers.
-fn power_figure(v: &Value, target: Option<f64>) -> Option<LineChart> {
-    let curve = v["power_curve"].as_array()?;
+fn power_figure(v: &VariantVerdict, target: Option<f64>) -> Option<LineChart> {
+    let curve = &v.power_curve;
     if curve.is_empty() {
         return None;
     }
-    let pt = |key: &str| -> Vec<(f64, f64)> {
+    // Points whose value is not finite (no runs) are left out, as JSON nulls were.
+    let pt = |value: &dyn Fn(&PowerCurvePoint) -> f64| -> Vec<(f64, f64)> {
         curve
             .iter()
-            .filter_map(|c| Some((c["mcr_kw"].as_f64()?, c[key].as_f64()?)))
+            .map(|c| (c.mcr_kw, value(c)))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect()
     };
     let mut c = chart(
-        &format!(
-            "{}: pass probability against MCR",
-            v["variant"].as_str().unwrap_or("")
-        ),
+        &format!("{}: pass probability against MCR", v.variant),
         axis("MCR [kW]"),
         Axis {
             label: "pass probability [-]".to_string(),
@@ -192,14 +195,14 @@ fn power_figure(v: &Value, target: Option<f64>) -> Option<LineChart> {
         },
         vec![line(
             "pass probability",
-            pt("pass_probability"),
+            pt(&|c| c.pass_probability),
             Style::Step,
         )],
     );
     c.bands.push(Band {
         name: "confidence interval".to_string(),
-        lower: pt("ci_low"),
-        upper: pt("ci_high"),
+        lower: pt(&|c| c.ci_low),
+        upper: pt(&|c| c.ci_high),
     });
     let mut vline = |label: String, at: Option<f64>| {
         if let Some(at) = at.filter(|x| x.is_finite()) {
@@ -207,27 +210,25 @@ fn power_figure(v: &Value, target: Option<f64>) -> Option<LineChart> {
         }
     };
     vline(
-        format!("minimum power {} kW", num(&v["minimum_power_kw"], 0)),
-        v["minimum_power_kw"].as_f64(),
+        format!("minimum power {} kW", num(v.minimum_power_kw, 0)),
+        v.minimum_power_kw,
     );
     vline(
-        format!("installed MCR {} kW", num(&v["mcr_kw"], 0)),
-        v["mcr_kw"].as_f64(),
+        format!("installed MCR {} kW", num(v.mcr_kw, 0)),
+        Some(v.mcr_kw),
     );
-    let l1 = &v["imo"]["level1"];
-    vline(
-        format!("IMO Level 1: {} kW", num(&l1["required_power_kw"], 0)),
-        l1["required_power_kw"].as_f64(),
-    );
-    let l2 = &v["imo"]["level2"];
+    let l1 = v.imo.level1.assessed().map(|l| l.required_power_kw);
+    vline(format!("IMO Level 1: {} kW", num(l1, 0)), l1);
     // Level 2 compares the required power with the envelope at the required rpm, which
     // scales with MCR: the MCR that would just pass is MCR × required / available.
-    let l2_mcr = match (
-        l2["required_power_kw"].as_f64(),
-        l2["available_power_kw"].as_f64(),
-        v["mcr_kw"].as_f64(),
-    ) {
-        (Some(r), Some(a), Some(m)) if a > 0.0 => Some(m * r / a),
+    let l2_mcr = match v.imo.level2.assessed() {
+        Some(l2)
+            if l2.required_power_kw.is_finite()
+                && l2.available_power_kw > 0.0
+                && v.mcr_kw.is_finite() =>
+        {
+            Some(v.mcr_kw * l2.required_power_kw / l2.available_power_kw)
+        }
         _ => None,
     };
     vline(
@@ -246,24 +247,15 @@ fn power_figure(v: &Value, target: Option<f64>) -> Option<LineChart> {
     Some(c)
 }
 
-fn failure_figure(variant: &str, s: &Value) -> Option<Heatmap> {
-    let cells = s["failure_map"].as_array()?;
+fn failure_figure(variant: &str, s: &ScenarioVerdict) -> Option<Heatmap> {
+    let cells = &s.failure_map;
     if cells.is_empty() {
         return None;
     }
-    let edge = |c: &Value, key: &str, i: usize| c[key][i].as_f64().unwrap_or(f64::NAN);
-    let mut xs: Vec<f64> = cells
-        .iter()
-        .flat_map(|c| [edge(c, "tp_s", 0), edge(c, "tp_s", 1)])
-        .collect();
+    let mut xs: Vec<f64> = cells.iter().flat_map(|c| c.tp_s).collect();
     let mut ys: Vec<f64> = cells
         .iter()
-        .flat_map(|c| {
-            [
-                edge(c, "initial_weather_on_bow_deg", 0),
-                edge(c, "initial_weather_on_bow_deg", 1),
-            ]
-        })
+        .flat_map(|c| c.initial_weather_on_bow_deg)
         .collect();
     for v in [&mut xs, &mut ys] {
         v.retain(|x| x.is_finite());
@@ -296,13 +288,13 @@ fn failure_figure(variant: &str, s: &Value) -> Option<Heatmap> {
     };
     for c in cells {
         let (Some(i), Some(j)) = (
-            find(&x_edges, edge(c, "tp_s", 0)),
-            find(&y_edges, edge(c, "initial_weather_on_bow_deg", 0)),
+            find(&x_edges, c.tp_s[0]),
+            find(&y_edges, c.initial_weather_on_bow_deg[0]),
         ) else {
             continue;
         };
-        let n = c["runs"].as_f64().unwrap_or(0.0);
-        let f = c["failures"].as_f64().unwrap_or(0.0);
+        let n = c.runs as f64;
+        let f = c.failures as f64;
         if n > 0.0 {
             values[j][i] = Some(f / n);
             annotations[j][i] = format!("{f:.0}/{n:.0}");
@@ -311,7 +303,7 @@ fn failure_figure(variant: &str, s: &Value) -> Option<Heatmap> {
     Some(Heatmap {
         title: format!(
             "{variant}, {}: failed fraction by peak period and initial weather on the bow",
-            s["scenario"].as_str().unwrap_or("")
+            s.scenario
         ),
         x_label: "peak period Tp [s]".to_string(),
         y_label: "initial weather on the bow [deg]".to_string(),
@@ -439,20 +431,35 @@ fn run_figures(runs: &[RunSeries], variant: &str) -> Vec<(String, String, String
     out
 }
 
+/// The required index of an EEDI phase or the EEXI with its verdict, or why there is none.
+fn phase_cell(p: Option<&PhaseEntry>) -> String {
+    let Some(p) = p else {
+        return "–".to_string();
+    };
+    let required = p
+        .required
+        .as_ref()
+        .map(|r| r.required_g_per_t_nm)
+        .filter(|r| r.is_finite());
+    match (required, p.pass) {
+        (Some(r), Some(pass)) => format!("{r:.3} {}", if pass { "pass" } else { "FAIL" }),
+        _ => p
+            .error
+            .as_ref()
+            .map_or("–".to_string(), |m| format!("n/a ({m})")),
+    }
+}
+
 /// Builds the report of the study in `dir`.
 pub fn build(dir: &Path) -> Result<Document, ReportError> {
     let err = |message: String| ReportError {
         dir: dir.to_path_buf(),
         message,
     };
-    let path = dir.join("verdict.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        err(format!(
-            "cannot read `{}`: {e} (run the study first)",
-            path.display()
-        ))
+    let v = verdict::read(dir).map_err(|e| match e {
+        e @ VerdictError::Read { .. } => err(format!("{e} (run the study first)")),
+        e => err(e.to_string()),
     })?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| err(format!("verdict.json: {e}")))?;
     let mut runs = Vec::new();
     if let Ok(entries) = std::fs::read_dir(dir.join("timeseries")) {
         let mut files: Vec<PathBuf> = entries
@@ -465,8 +472,8 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
             runs.push(read_series(&f).map_err(|m| err(format!("`{}`: {m}", f.display())))?);
         }
     }
-    let target = v["target_pass_probability"].as_f64();
-    let description = v["description"].as_str().unwrap_or("").trim();
+    let target = v.target_pass_probability;
+    let description = v.description.trim();
     let description = if description.is_empty() || description.ends_with('.') {
         description.to_string()
     } else {
@@ -475,15 +482,15 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
     let mut blocks = vec![Block::Paragraph(format!(
         "{} {} runs per variant ({} design, seed {}), {} intervals at {} confidence. A run passes when every scenario meets every criterion. weatherly {}, inputs {}.",
         description,
-        v["runs"],
-        v["design"].as_str().unwrap_or(""),
-        v["seed"],
-        v["interval"].as_str().unwrap_or(""),
-        num(&v["confidence"], 3),
-        v["weatherly_version"].as_str().unwrap_or(""),
-        v["input_digest"].as_str().unwrap_or(""),
+        v.runs,
+        word(&v.design),
+        v.seed,
+        word(&v.interval),
+        num(v.confidence, 3),
+        v.weatherly_version,
+        v.input_digest,
     ))];
-    let variants = v["variants"].as_array().cloned().unwrap_or_default();
+    let variants = &v.variants;
     blocks.push(Block::Heading(2, "Verdict".to_string()));
     if let Some(t) = target {
         blocks.push(Block::Paragraph(format!(
@@ -509,20 +516,16 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
             .iter()
             .map(|x| {
                 vec![
-                    x["variant"].as_str().unwrap_or("").to_string(),
-                    num(&x["mcr_kw"], 0),
-                    num(&x["power_limit_kw"], 0),
-                    x["runs"].to_string(),
-                    num(&x["pass_probability"], 3),
-                    format!("[{}, {}]", num(&x["ci_low"], 3), num(&x["ci_high"], 3)),
-                    match x["meets_target"].as_bool() {
-                        Some(true) => "yes".to_string(),
-                        Some(false) => "NO".to_string(),
-                        None => "–".to_string(),
-                    },
+                    x.variant.clone(),
+                    num(x.mcr_kw, 0),
+                    num(x.power_limit_kw, 0),
+                    x.runs.to_string(),
+                    num(x.pass_probability, 3),
+                    format!("[{}, {}]", num(x.ci_low, 3), num(x.ci_high, 3)),
+                    meets_target_cell(x.meets_target),
                     minimum_power_cell(x),
-                    imo_cell(&x["imo"]["level1"]),
-                    imo_cell(&x["imo"]["level2"]),
+                    imo_cell(&x.imo.level1),
+                    imo_cell(&x.imo.level2),
                 ]
             })
             .collect(),
@@ -534,18 +537,6 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
     blocks.push(Block::Paragraph(
         "Attained EEDI (MEPC.364(79): P_ME = 0.75 MCR, V_ref at that power in calm water) and EEXI (0.83 of a power limit), against the required values by phase, beside the minimum MCR the simulations need. The designer's trade-off: a lower MCR or a power limit lowers the attained index, and the minimum power says how far it may go.".to_string(),
     ));
-    let phase = |e: &Value, i: usize| {
-        let p = &e["phases"][i];
-        match (
-            p["required"]["required_g_per_t_nm"].as_f64(),
-            p["pass"].as_bool(),
-        ) {
-            (Some(r), Some(pass)) => format!("{r:.3} {}", if pass { "pass" } else { "FAIL" }),
-            _ => p["error"]
-                .as_str()
-                .map_or("–".to_string(), |m| format!("n/a ({m})")),
-        }
-    };
     blocks.push(Block::Table {
         header: [
             "variant",
@@ -565,59 +556,46 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
         rows: variants
             .iter()
             .map(|x| {
-                let e = &x["imo"]["eedi"];
-                if let Some(m) = e["error"].as_str() {
-                    let mut row = vec![
-                        x["variant"].as_str().unwrap_or("").to_string(),
-                        num(&x["mcr_kw"], 0),
-                        num(&x["power_limit_kw"], 0),
-                    ];
-                    row.push(format!("n/a: {m}"));
-                    row.extend(std::iter::repeat_n("–".to_string(), 5));
-                    row.push(num(&x["minimum_power_kw"], 0));
-                    row.push(
-                        x["meets_target"]
-                            .as_bool()
-                            .map_or("–".into(), |b| if b { "yes".into() } else { "NO".into() }),
-                    );
-                    return row;
-                }
-                let eexi = &e["eexi"];
+                let e = match &x.imo.eedi {
+                    ImoEntry::Assessed(e) => e,
+                    ImoEntry::NotAssessed { error } => {
+                        let mut row = vec![
+                            x.variant.clone(),
+                            num(x.mcr_kw, 0),
+                            num(x.power_limit_kw, 0),
+                        ];
+                        row.push(format!("n/a: {error}"));
+                        row.extend(std::iter::repeat_n("–".to_string(), 5));
+                        row.push(num(x.minimum_power_kw, 0));
+                        row.push(meets_target_cell(x.meets_target));
+                        return row;
+                    }
+                };
                 vec![
-                    x["variant"].as_str().unwrap_or("").to_string(),
-                    num(&x["mcr_kw"], 0),
-                    num(&x["power_limit_kw"], 0),
-                    num(&e["v_ref_kn"], 2),
-                    num(&e["attained_eedi"]["index_g_per_t_nm"], 3),
-                    phase(e, 2),
-                    phase(e, 3),
-                    num(&e["attained_eexi"]["index_g_per_t_nm"], 3),
-                    match (
-                        eexi["required"]["required_g_per_t_nm"].as_f64(),
-                        eexi["pass"].as_bool(),
-                    ) {
-                        (Some(r), Some(p)) => format!("{r:.3} {}", if p { "pass" } else { "FAIL" }),
-                        _ => eexi["error"]
-                            .as_str()
-                            .map_or("–".to_string(), |m| format!("n/a ({m})")),
-                    },
-                    num(&x["minimum_power_kw"], 0),
-                    x["meets_target"]
-                        .as_bool()
-                        .map_or("–".into(), |b| if b { "yes".into() } else { "NO".into() }),
+                    x.variant.clone(),
+                    num(x.mcr_kw, 0),
+                    num(x.power_limit_kw, 0),
+                    num(e.v_ref_kn, 2),
+                    num(e.attained_eedi.index_g_per_t_nm, 3),
+                    phase_cell(e.phases.get(2)),
+                    phase_cell(e.phases.get(3)),
+                    num(e.attained_eexi.index_g_per_t_nm, 3),
+                    phase_cell(Some(&e.eexi)),
+                    num(x.minimum_power_kw, 0),
+                    meets_target_cell(x.meets_target),
                 ]
             })
             .collect(),
     });
-    for x in &variants {
-        let name = x["variant"].as_str().unwrap_or("").to_string();
+    for x in variants {
+        let name = x.variant.clone();
         blocks.push(Block::Heading(2, format!("Variant {name}")));
         blocks.push(Block::Paragraph(format!(
             "Ship {} from {}; MCR {} kW{}.",
-            x["ship"].as_str().unwrap_or(""),
-            x["ship_file"].as_str().unwrap_or(""),
-            num(&x["mcr_kw"], 0),
-            match x["power_limit_kw"].as_f64() {
+            x.ship,
+            x.ship_file,
+            num(x.mcr_kw, 0),
+            match x.power_limit_kw {
                 Some(p) => format!(", power limited to {p:.0} kW"),
                 None => String::new(),
             }
@@ -634,19 +612,18 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
             ]
             .map(String::from)
             .to_vec(),
-            rows: x["scenarios"]
-                .as_array()
-                .into_iter()
-                .flatten()
+            rows: x
+                .scenarios
+                .iter()
                 .map(|s| {
                     vec![
-                        s["scenario"].as_str().unwrap_or("").to_string(),
-                        s["runs"].to_string(),
-                        num(&s["pass_probability"], 3),
-                        format!("[{}, {}]", num(&s["ci_low"], 3), num(&s["ci_high"], 3)),
-                        num(&s["minimum_power_kw"], 0),
-                        counts_cell(&s["status_counts"]),
-                        counts_cell(&s["failed_criteria_counts"]),
+                        s.scenario.clone(),
+                        s.runs.to_string(),
+                        num(s.pass_probability, 3),
+                        format!("[{}, {}]", num(s.ci_low, 3), num(s.ci_high, 3)),
+                        num(s.minimum_power_kw, 0),
+                        counts_cell(&s.status_counts),
+                        counts_cell(&s.failed_criteria_counts),
                     ]
                 })
                 .collect(),
@@ -658,10 +635,10 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
                 svg: c.to_svg(),
             });
         }
-        for s in x["scenarios"].as_array().into_iter().flatten() {
+        for s in &x.scenarios {
             if let Some(h) = failure_figure(&name, s) {
                 blocks.push(Block::Figure {
-                    name: format!("{name}-{}-failures", s["scenario"].as_str().unwrap_or("")),
+                    name: format!("{name}-{}-failures", s.scenario),
                     caption: "Where failures concentrate: failed fraction (failures/runs) at the nominal MCR by peak period and initial weather-on-bow angle; grey cells had no runs.".to_string(),
                     svg: h.to_svg(),
                 });
@@ -676,7 +653,7 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
         }
     }
     Ok(Document {
-        title: format!("Study {}", v["study"].as_str().unwrap_or("")),
+        title: format!("Study {}", v.study),
         blocks,
     })
 }

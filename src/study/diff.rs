@@ -8,9 +8,9 @@
 //! numbers (their change is reported, not tested). Variants are matched by name.
 
 use serde::Serialize;
-use serde_json::Value;
 
 use super::stats::two_proportion_p_value;
+use super::verdict::Verdict;
 
 /// One variant (or scenario) present in both studies.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -72,43 +72,27 @@ pub struct Diff {
     pub any_flip: bool,
 }
 
-fn counts(v: &Value) -> (u64, u64) {
-    (
-        v["passes"].as_u64().unwrap_or(0),
-        v["runs"].as_u64().unwrap_or(0),
-    )
-}
-
-fn shift(name: String, old: &Value, new: &Value, level: f64) -> Shift {
-    let (k1, n1) = counts(old);
-    let (k2, n2) = counts(new);
+fn shift(
+    name: String,
+    (k1, n1, old_probability): (u64, u64, Option<f64>),
+    (k2, n2, new_probability): (u64, u64, Option<f64>),
+    level: f64,
+) -> Shift {
     let p_value = two_proportion_p_value(k1, n1, k2, n2);
     Shift {
         name,
         old: (k1, n1),
         new: (k2, n2),
-        old_probability: old["pass_probability"].as_f64(),
-        new_probability: new["pass_probability"].as_f64(),
+        old_probability,
+        new_probability,
         p_value,
         significant: p_value < level,
     }
 }
 
-fn variants(v: &Value) -> Vec<&Value> {
-    v["variants"]
-        .as_array()
-        .map(|a| a.iter().collect())
-        .unwrap_or_default()
-}
-
-fn name(v: &Value) -> &str {
-    v["variant"].as_str().unwrap_or("")
-}
-
-/// Compares two `verdict.json` documents at significance `level`.
-pub fn diff(old: &Value, new: &Value, level: f64) -> Diff {
-    let old_v = variants(old);
-    let new_v = variants(new);
+/// Compares two verdicts at significance `level`.
+pub fn diff(old: &Verdict, new: &Verdict, level: f64) -> Diff {
+    let (old_v, new_v) = (&old.variants, &new.variants);
     let mut out = Diff {
         level,
         variants: Vec::new(),
@@ -116,42 +100,42 @@ pub fn diff(old: &Value, new: &Value, level: f64) -> Diff {
         verdicts: Vec::new(),
         removed: old_v
             .iter()
-            .filter(|o| !new_v.iter().any(|n| name(n) == name(o)))
-            .map(|o| name(o).to_string())
+            .filter(|o| !new_v.iter().any(|n| n.variant == o.variant))
+            .map(|o| o.variant.clone())
             .collect(),
         added: new_v
             .iter()
-            .filter(|n| !old_v.iter().any(|o| name(o) == name(n)))
-            .map(|n| name(n).to_string())
+            .filter(|n| !old_v.iter().any(|o| o.variant == n.variant))
+            .map(|n| n.variant.clone())
             .collect(),
         any_flip: false,
     };
-    for o in &old_v {
-        let Some(n) = new_v.iter().find(|n| name(n) == name(o)) else {
+    for o in old_v {
+        let Some(n) = new_v.iter().find(|n| n.variant == o.variant) else {
             continue;
         };
-        out.variants.push(shift(name(o).to_string(), o, n, level));
-        let empty = Vec::new();
-        let new_scenarios = n["scenarios"].as_array().unwrap_or(&empty);
-        for os in o["scenarios"].as_array().into_iter().flatten() {
-            if let Some(ns) = new_scenarios
-                .iter()
-                .find(|s| s["scenario"] == os["scenario"])
-            {
+        out.variants.push(shift(
+            o.variant.clone(),
+            (o.passes, o.runs, o.pass_probability),
+            (n.passes, n.runs, n.pass_probability),
+            level,
+        ));
+        for os in &o.scenarios {
+            if let Some(ns) = n.scenarios.iter().find(|s| s.scenario == os.scenario) {
                 out.scenarios.push(shift(
-                    format!("{}/{}", name(o), os["scenario"].as_str().unwrap_or("")),
-                    os,
-                    ns,
+                    format!("{}/{}", o.variant, os.scenario),
+                    (os.passes, os.runs, os.pass_probability),
+                    (ns.passes, ns.runs, ns.pass_probability),
                     level,
                 ));
             }
         }
         out.verdicts.push(VerdictChange {
-            variant: name(o).to_string(),
-            old: o["meets_target"].as_bool(),
-            new: n["meets_target"].as_bool(),
-            old_minimum_power_kw: o["minimum_power_kw"].as_f64(),
-            new_minimum_power_kw: n["minimum_power_kw"].as_f64(),
+            variant: o.variant.clone(),
+            old: o.meets_target,
+            new: n.meets_target,
+            old_minimum_power_kw: o.minimum_power_kw,
+            new_minimum_power_kw: n.minimum_power_kw,
         });
     }
     out.any_flip = out.verdicts.iter().any(VerdictChange::flipped);
@@ -215,15 +199,75 @@ pub fn text(d: &Diff) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
+    use crate::study::verdict::{
+        ImoChecks, ImoEntry, MinimumPowerStatus, ScenarioVerdict, VariantVerdict,
+    };
 
-    fn verdict(variants: &[(&str, u64, u64, bool)]) -> Value {
-        json!({ "variants": variants.iter().map(|(n, k, runs, meets)| json!({
-            "variant": n, "passes": k, "runs": runs,
-            "pass_probability": *k as f64 / *runs as f64,
-            "meets_target": meets, "minimum_power_kw": 20000.0,
-            "scenarios": [{"scenario": "escape", "passes": k, "runs": runs, "pass_probability": *k as f64 / *runs as f64}],
-        })).collect::<Vec<_>>() })
+    fn verdict(variants: &[(&str, u64, u64, bool)]) -> Verdict {
+        fn not_assessed<T>() -> ImoEntry<T> {
+            ImoEntry::NotAssessed {
+                error: "not in this test".to_string(),
+            }
+        }
+        let variants = variants
+            .iter()
+            .map(|&(n, k, runs, meets)| {
+                let p = k as f64 / runs as f64;
+                VariantVerdict {
+                    variant: n.to_string(),
+                    ship: "ship".to_string(),
+                    ship_file: "ship.toml".to_string(),
+                    mcr_kw: 29000.0,
+                    power_limit_kw: None,
+                    available_power_kw: 29000.0,
+                    runs,
+                    passes: k,
+                    pass_probability: Some(p),
+                    ci_low: p,
+                    ci_high: p,
+                    meets_target: Some(meets),
+                    minimum_power_kw: Some(20000.0),
+                    minimum_power_limited_kw: Some(20000.0),
+                    minimum_power_status: MinimumPowerStatus::Found,
+                    search_range_kw: None,
+                    above_search_range: 0,
+                    monotonicity_violations: 0,
+                    power_curve: Vec::new(),
+                    scenarios: vec![ScenarioVerdict {
+                        scenario: "escape".to_string(),
+                        kind: crate::scenario::ScenarioKind::Escape,
+                        runs,
+                        passes: k,
+                        pass_probability: Some(p),
+                        ci_low: p,
+                        ci_high: p,
+                        minimum_power_kw: None,
+                        status_counts: Default::default(),
+                        failed_criteria_counts: Default::default(),
+                        failure_map: Vec::new(),
+                    }],
+                    imo: ImoChecks {
+                        level1: not_assessed(),
+                        level2: not_assessed(),
+                        eedi: not_assessed(),
+                    },
+                }
+            })
+            .collect();
+        Verdict {
+            study: "test".to_string(),
+            description: String::new(),
+            weatherly_version: String::new(),
+            seed: 0,
+            input_digest: String::new(),
+            runs: 0,
+            design: crate::study::sampling::Design::MonteCarlo,
+            interval: crate::study::stats::IntervalMethod::Wilson,
+            confidence: 0.95,
+            target_pass_probability: Some(0.9),
+            pass_rule: String::new(),
+            variants,
+        }
     }
 
     #[test]

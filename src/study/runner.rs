@@ -16,7 +16,6 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use crate::output::parquet::write_table_atomic;
 use crate::output::timeseries;
@@ -25,7 +24,7 @@ use crate::output::write_text_atomic;
 use super::evaluate::{RunRow, evaluate, run_scenario, weather_of};
 use super::parts::{self, RUNS_DIR, part_count, part_path, part_runs, read_part};
 use super::resolve::{RunCount, Study};
-use super::verdict::{Tally, imo_checks_all, markdown, verdict};
+use super::verdict::{ImoChecks, Tally, VERDICT_FILE, imo_checks_all, verdict};
 
 /// Errors of running or merging a study.
 #[derive(Debug, thiserror::Error)]
@@ -311,9 +310,8 @@ fn run_parts(
     }
 }
 
-/// Runs `study` (or this shard of it) into `opts.out`. Without shards the verdict, its
-/// Markdown and the requested time series are written at the end; a shard leaves that to
-/// [`merge`].
+/// Runs `study` (or this shard of it) into `opts.out`. Without shards the verdict and the
+/// requested time series are written at the end; a shard leaves that to [`merge`].
 pub fn run(study: &Study, opts: &RunOptions, stop: &AtomicBool) -> Result<RunSummary, RunError> {
     prepare_output(study, opts)?;
     remove_stale_temporaries(&opts.out, opts.shard);
@@ -435,8 +433,10 @@ fn add_part(tally: &mut Tally, path: &Path) -> Result<(), RunError> {
 }
 
 /// Computes the verdict from the parts in `out` (all of them must exist), writes
-/// `verdict.json`, `verdict.md` and the requested time series; returns the runs counted.
-pub fn finish(study: &Study, out: &Path, imo: Option<Vec<Value>>) -> Result<u64, RunError> {
+/// `verdict.json` and the requested time series; returns the runs counted. Its Markdown
+/// rendering, `verdict.md`, belongs to the report layer (`report::verdict_md`), which the
+/// command line calls after this.
+pub fn finish(study: &Study, out: &Path, imo: Option<Vec<ImoChecks>>) -> Result<u64, RunError> {
     let max_runs = study.sampling.runs.max();
     let mut n_parts = part_count(study, max_runs);
     if matches!(study.sampling.runs, RunCount::Adaptive { .. })
@@ -477,9 +477,8 @@ pub fn finish(study: &Study, out: &Path, imo: Option<Vec<Value>>) -> Result<u64,
     let imo = imo.unwrap_or_else(|| imo_checks_all(study));
     let v = verdict(study, &tally, runs, &imo);
     write_timeseries(study, out, &tally)?;
-    let json = serde_json::to_string_pretty(&v).map_err(|e| RunError::Io(e.to_string()))?;
-    write_atomic(&out.join("verdict.md"), &markdown(&v))?;
-    write_atomic(&out.join("verdict.json"), &json)?;
+    let json = v.to_json().map_err(|e| RunError::Io(e.to_string()))?;
+    write_atomic(&out.join(VERDICT_FILE), &json)?;
     Ok(runs)
 }
 
@@ -558,11 +557,4 @@ pub fn merge(study: &Study, out: &Path) -> Result<u64, RunError> {
         });
     }
     finish(study, out, None)
-}
-
-/// The verdict document of a finished output folder.
-pub fn read_verdict(out: &Path) -> Result<Value, RunError> {
-    let path = out.join("verdict.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| io_error("reading", &path, e))?;
-    serde_json::from_str(&text).map_err(|e| io_error("reading", &path, e))
 }

@@ -12,9 +12,6 @@
 //! lower bound reaches the target.
 
 use std::collections::{BTreeMap, HashMap};
-use std::fmt::Write as _;
-
-use serde_json::{Value, json};
 
 use crate::rules::level1::{self, Level1ShipType};
 use crate::rules::level2::{self, Level2Config};
@@ -23,6 +20,14 @@ use super::evaluate::{grid_index, grid_power_w};
 use super::parts::RowSummary;
 use super::resolve::{Study, Variant};
 use super::stats::{IntervalMethod, interval};
+
+mod schema;
+
+pub use schema::{
+    AttainedIndex, EediEntry, FailureCell, ImoChecks, ImoEntry, Level1Entry, Level2Entry,
+    MinimumPowerStatus, PhaseEntry, PowerCurvePoint, ReferenceLineEntry, RequiredIndex,
+    ScenarioVerdict, VERDICT_FILE, VariantVerdict, Verdict, VerdictError, read,
+};
 
 /// Counts per scenario of one variant.
 #[derive(Debug, Clone, Default)]
@@ -259,7 +264,7 @@ fn power_curve(
     method: IntervalMethod,
     confidence: f64,
     target: f64,
-) -> (Vec<Value>, Option<f64>, &'static str) {
+) -> (Vec<PowerCurvePoint>, Option<f64>, MinimumPowerStatus) {
     let top = 1u64 << steps;
     // Curve points: 16 evenly spaced grid levels plus every level where the count changes.
     let stride = (top / 16).max(1);
@@ -281,22 +286,26 @@ fn power_curve(
             minimum = Some(k);
         }
         if k % stride == 0 || thresholds.contains_key(&k) || minimum == Some(k) {
-            curve.push(json!({
-                "mcr_kw": grid_power_w(range, steps, k) / 1e3,
-                "passes": cumulative,
-                "pass_probability": if runs > 0 { cumulative as f64 / runs as f64 } else { f64::NAN },
-                "ci_low": i.low,
-                "ci_high": i.high,
-            }));
+            curve.push(PowerCurvePoint {
+                mcr_kw: grid_power_w(range, steps, k) / 1e3,
+                passes: cumulative,
+                pass_probability: if runs > 0 {
+                    cumulative as f64 / runs as f64
+                } else {
+                    f64::NAN
+                },
+                ci_low: i.low,
+                ci_high: i.high,
+            });
         }
         if k >= top {
             break;
         }
     }
     let status = match minimum {
-        Some(0) => "at_or_below_range_minimum",
-        Some(_) => "found",
-        None => "not_reached_in_range",
+        Some(0) => MinimumPowerStatus::AtOrBelowRangeMinimum,
+        Some(_) => MinimumPowerStatus::Found,
+        None => MinimumPowerStatus::NotReachedInRange,
     };
     (
         curve,
@@ -305,66 +314,75 @@ fn power_curve(
     )
 }
 
-/// IMO Level 1 and Level 2, and the EEDI and EEXI, of a variant (an `error` entry where a
-/// check does not apply).
-pub fn imo_checks(variant: &Variant) -> Value {
+/// IMO Level 1 and Level 2, and the EEDI and EEXI, of a variant (a "not assessed" entry with
+/// the reason where a check does not apply). The only place the verdict calls the rules.
+pub fn imo_checks(variant: &Variant) -> ImoChecks {
     let ship = &variant.ship;
-    // With an EPL/ShaPoLi the limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4;
-    // regulation.md §1.7).
+    // With an EPL/ShaPoLi the limited power stands in for MCR (MEPC.1/Circ.850/Rev.3 §4).
     let mcr_kw = variant.mcr_w / 1e3 * variant.power_limit_fraction.unwrap_or(1.0).min(1.0);
     let level1 = match (ship.rating.ship_type.as_deref(), ship.rating.deadweight_t) {
         (Some(kind), Some(dwt)) => match Level1ShipType::from_ship_type(kind) {
             Some(k) => {
                 let r = level1::assess(k, dwt, mcr_kw);
-                json!({
-                    "required_power_kw": r.required_power_kw,
-                    "available_power_kw": r.available_power_kw,
-                    "pass": r.pass,
+                ImoEntry::Assessed(Level1Entry {
+                    required_power_kw: r.required_power_kw,
+                    available_power_kw: r.available_power_kw,
+                    pass: r.pass,
                 })
             }
-            None => {
-                json!({"error": "Level 1 lines exist only for tankers, bulk carriers and combination carriers"})
-            }
+            None => not_assessed(
+                "Level 1 lines exist only for tankers, bulk carriers and combination carriers"
+                    .to_string(),
+            ),
         },
-        _ => json!({"error": "Level 1 needs ship.ship_type and ship.deadweight_t"}),
+        _ => not_assessed("Level 1 needs ship.ship_type and ship.deadweight_t".to_string()),
     };
     let level2 = match ship.engine.as_ref() {
         Some(engine) => match level2::assess(ship, engine, &Level2Config::default()) {
-            Ok(r) => json!({
-                "required_power_kw": r.required_power_kw,
-                "available_power_kw": r.available_power_kw,
-                "pass": r.pass,
-                "tp_s": r.tp_s,
-                "heading_off_bow_deg": r.heading_off_bow_deg,
-                "propeller_rpm": r.propeller_rpm,
+            Ok(r) => ImoEntry::Assessed(Level2Entry {
+                required_power_kw: r.required_power_kw,
+                available_power_kw: r.available_power_kw,
+                pass: r.pass,
+                tp_s: r.tp_s,
+                heading_off_bow_deg: r.heading_off_bow_deg,
+                propeller_rpm: r.propeller_rpm,
             }),
-            Err(e) => json!({"error": e.to_string()}),
+            Err(e) => not_assessed(e.to_string()),
         },
-        None => json!({"error": "no [engine]"}),
+        None => not_assessed("no [engine]".to_string()),
     };
+    // The assessment goes through its own JSON form, so that the verdict's EEDI entry is that
+    // form field for field (the golden test pins it).
     let eedi = match crate::rules::eedi::assess(ship, variant.mcr_w, variant.power_limit_fraction) {
-        Ok(a) => serde_json::to_value(a).unwrap_or_else(|e| json!({"error": e.to_string()})),
-        Err(e) => json!({"error": e}),
+        Ok(a) => serde_json::to_value(a)
+            .and_then(serde_json::from_value)
+            .map_or_else(|e| not_assessed(e.to_string()), ImoEntry::Assessed),
+        Err(e) => not_assessed(e),
     };
-    json!({"level1": level1, "level2": level2, "eedi": eedi})
+    ImoChecks {
+        level1,
+        level2,
+        eedi,
+    }
 }
 
 /// The IMO checks of every variant (in parallel: Level 2 is a few hundred milliseconds each).
-pub fn imo_checks_all(study: &Study) -> Vec<Value> {
+pub fn imo_checks_all(study: &Study) -> Vec<ImoChecks> {
     use rayon::prelude::*;
     study.variants.par_iter().map(imo_checks).collect()
 }
 
-/// The verdict of a finished tally: the `verdict.json` document; `imo` holds
-/// [`imo_checks_all`] of the study.
-pub fn verdict(study: &Study, tally: &Tally, runs: u64, imo: &[Value]) -> Value {
+/// The verdict of a finished tally (`verdict.json`); `imo` holds [`imo_checks_all`] of the
+/// study.
+pub fn verdict(study: &Study, tally: &Tally, runs: u64, imo: &[ImoChecks]) -> Verdict {
     let method = study.sampling.interval;
     let confidence = study.sampling.confidence;
     let target = study
         .power_search
         .as_ref()
         .map(|p| p.target_pass_probability);
-    let variants: Vec<Value> = study
+    let (tp_bin_s, heading_bin_rad) = (study.output.tp_bin_s, study.output.heading_bin_rad);
+    let variants = study
         .variants
         .iter()
         .zip(&tally.variants)
@@ -382,249 +400,107 @@ pub fn verdict(study: &Study, tally: &Tally, runs: u64, imo: &[Value]) -> Value 
                     confidence,
                     p.target_pass_probability,
                 ),
-                _ => (Vec::new(), None, "no_search"),
+                _ => (Vec::new(), None, MinimumPowerStatus::NoSearch),
             };
-            let scenarios: Vec<Value> = study
+            let scenarios = study
                 .scenarios
                 .iter()
                 .zip(&t.scenarios)
                 .map(|(s, st)| {
                     let i = interval(method, st.passes, st.runs, confidence);
                     let minimum = match (&study.power_search, v.search_range_w) {
-                        (Some(p), Some(range)) => power_curve(
-                            &st.thresholds,
-                            st.runs,
-                            range,
-                            p.steps,
-                            method,
-                            confidence,
-                            p.target_pass_probability,
-                        )
-                        .1,
+                        (Some(p), Some(range)) => {
+                            power_curve(
+                                &st.thresholds,
+                                st.runs,
+                                range,
+                                p.steps,
+                                method,
+                                confidence,
+                                p.target_pass_probability,
+                            )
+                            .1
+                        }
                         _ => None,
                     };
-                    json!({
-                        "scenario": s.name,
-                        "kind": s.templates[0].kind,
-                        "runs": st.runs,
-                        "passes": st.passes,
-                        "pass_probability": ratio(st.passes, st.runs),
-                        "ci_low": i.low,
-                        "ci_high": i.high,
-                        "minimum_power_kw": minimum,
-                        "status_counts": st.status,
-                        "failed_criteria_counts": st.failed_criteria,
-                        "failure_map": st.failure_map.iter().map(|((tp, h), (n, f))| json!({
-                            "tp_s": [*tp as f64 * study.output.tp_bin_s, (*tp + 1) as f64 * study.output.tp_bin_s],
-                            "initial_weather_on_bow_deg": [(*h as f64 * study.output.heading_bin_rad).to_degrees(), ((*h + 1) as f64 * study.output.heading_bin_rad).to_degrees()],
-                            "runs": n,
-                            "failures": f,
-                        })).collect::<Vec<_>>(),
-                    })
+                    ScenarioVerdict {
+                        scenario: s.name.clone(),
+                        kind: s.templates[0].kind,
+                        runs: st.runs,
+                        passes: st.passes,
+                        pass_probability: ratio(st.passes, st.runs),
+                        ci_low: i.low,
+                        ci_high: i.high,
+                        minimum_power_kw: minimum,
+                        status_counts: st.status.clone(),
+                        failed_criteria_counts: st.failed_criteria.clone(),
+                        failure_map: st
+                            .failure_map
+                            .iter()
+                            .map(|(&(tp, h), &(n, f))| FailureCell {
+                                tp_s: [tp as f64 * tp_bin_s, (tp + 1) as f64 * tp_bin_s],
+                                initial_weather_on_bow_deg: [
+                                    (h as f64 * heading_bin_rad).to_degrees(),
+                                    ((h + 1) as f64 * heading_bin_rad).to_degrees(),
+                                ],
+                                runs: n,
+                                failures: f,
+                            })
+                            .collect(),
+                    }
                 })
                 .collect();
-            json!({
-                "variant": v.name,
-                "ship": v.ship.name,
-                "ship_file": v.ship_source,
-                "mcr_kw": v.mcr_w / 1e3,
-                "power_limit_kw": v.power_limit_fraction.map(|f| f * v.mcr_w / 1e3),
-                "available_power_kw": limit * v.mcr_w / 1e3,
-                "runs": t.runs,
-                "passes": t.passes,
-                "pass_probability": ratio(t.passes, t.runs),
-                "ci_low": i.low,
-                "ci_high": i.high,
-                "meets_target": target.map(|p| i.low >= p),
+            VariantVerdict {
+                variant: v.name.clone(),
+                ship: v.ship.name.clone(),
+                ship_file: v.ship_source.clone(),
+                mcr_kw: v.mcr_w / 1e3,
+                power_limit_kw: v.power_limit_fraction.map(|f| f * v.mcr_w / 1e3),
+                available_power_kw: limit * v.mcr_w / 1e3,
+                runs: t.runs,
+                passes: t.passes,
+                pass_probability: ratio(t.passes, t.runs),
+                ci_low: i.low,
+                ci_high: i.high,
+                meets_target: target.map(|p| i.low >= p),
                 // The search scales MCR with any power limitation kept as the same fraction
                 // of it. The minimum power is that MCR; the limited power it implies is given
                 // beside it (at low speed the engine is mostly torque-limited, so a power cap
                 // alone moves the minimum MCR little).
-                "minimum_power_kw": minimum,
-                "minimum_power_limited_kw": minimum.map(|m| m * limit),
-                "minimum_power_status": min_status,
-                "search_range_kw": v.search_range_w.map(|(a, b)| [a / 1e3, b / 1e3]),
-                "above_search_range": t.above_range,
-                "monotonicity_violations": t.monotonicity_violations,
-                "power_curve": curve,
-                "scenarios": scenarios,
-                "imo": imo,
-            })
+                minimum_power_kw: minimum,
+                minimum_power_limited_kw: minimum.map(|m| m * limit),
+                minimum_power_status: min_status,
+                search_range_kw: v.search_range_w.map(|(a, b)| [a / 1e3, b / 1e3]),
+                above_search_range: t.above_range,
+                monotonicity_violations: t.monotonicity_violations,
+                power_curve: curve,
+                scenarios,
+                imo: imo.clone(),
+            }
         })
         .collect();
-    json!({
-        "study": study.name,
-        "description": study.description,
-        "weatherly_version": env!("CARGO_PKG_VERSION"),
-        "seed": study.seed,
-        "input_digest": study.input_digest,
-        "runs": runs,
-        "design": study.sampling.design,
-        "interval": method,
-        "confidence": confidence,
-        "target_pass_probability": target,
-        "pass_rule": "a run passes when every scenario meets every criterion",
-        "variants": variants,
-    })
+    Verdict {
+        study: study.name.clone(),
+        description: study.description.clone(),
+        weatherly_version: env!("CARGO_PKG_VERSION").to_string(),
+        seed: study.seed,
+        input_digest: study.input_digest.clone(),
+        runs,
+        design: study.sampling.design,
+        interval: method,
+        confidence,
+        target_pass_probability: target,
+        pass_rule: "a run passes when every scenario meets every criterion".to_string(),
+        variants,
+    }
+}
+
+fn not_assessed<T>(error: String) -> ImoEntry<T> {
+    ImoEntry::NotAssessed { error }
 }
 
 fn ratio(k: u64, n: u64) -> Option<f64> {
     (n > 0).then(|| k as f64 / n as f64)
-}
-
-/// The verdict as Markdown.
-pub fn markdown(v: &Value) -> String {
-    let mut md = String::new();
-    let f = number_cell;
-    let _ = writeln!(md, "# Verdict: {}\n", v["study"].as_str().unwrap_or(""));
-    if let Some(d) = v["description"].as_str().filter(|d| !d.is_empty()) {
-        let _ = writeln!(md, "{d}\n");
-    }
-    let _ = writeln!(
-        md,
-        "{} runs per variant ({} design, seed {}); {} intervals at {} confidence. A run passes when every scenario meets every criterion.\n",
-        v["runs"],
-        v["design"].as_str().unwrap_or(""),
-        v["seed"],
-        v["interval"].as_str().unwrap_or(""),
-        f(&v["confidence"], 3)
-    );
-    if let Some(t) = v["target_pass_probability"].as_f64() {
-        let _ = writeln!(
-            md,
-            "Minimum power: the lowest MCR whose pass-probability interval's lower bound reaches {t} (a variant's power limit is kept as the same fraction of MCR). It is searched by bisection over MCR for every sea state, with its wave and gust realisation unchanged (common random numbers).\n"
-        );
-    }
-    let _ = writeln!(
-        md,
-        "| variant | MCR [kW] | power limit [kW] | runs | pass probability | interval | minimum power [kW] | IMO Level 1 | IMO Level 2 |"
-    );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|---|---:|---|---|");
-    for var in v["variants"].as_array().into_iter().flatten() {
-        let minimum = minimum_power_cell(var);
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | [{}, {}] | {} | {} | {} |",
-            var["variant"].as_str().unwrap_or(""),
-            f(&var["mcr_kw"], 0),
-            f(&var["power_limit_kw"], 0),
-            var["runs"],
-            f(&var["pass_probability"], 3),
-            f(&var["ci_low"], 3),
-            f(&var["ci_high"], 3),
-            minimum,
-            imo_cell(&var["imo"]["level1"]),
-            imo_cell(&var["imo"]["level2"]),
-        );
-    }
-    for var in v["variants"].as_array().into_iter().flatten() {
-        let _ = writeln!(md, "\n## {}\n", var["variant"].as_str().unwrap_or(""));
-        let _ = writeln!(
-            md,
-            "| scenario | runs | pass probability | interval | minimum power [kW] | statuses | failed criteria |"
-        );
-        let _ = writeln!(md, "|---|---:|---:|---|---:|---|---|");
-        for s in var["scenarios"].as_array().into_iter().flatten() {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | [{}, {}] | {} | {} | {} |",
-                s["scenario"].as_str().unwrap_or(""),
-                s["runs"],
-                f(&s["pass_probability"], 3),
-                f(&s["ci_low"], 3),
-                f(&s["ci_high"], 3),
-                f(&s["minimum_power_kw"], 0),
-                counts_cell(&s["status_counts"]),
-                counts_cell(&s["failed_criteria_counts"]),
-            );
-        }
-        let mut worst: Vec<(f64, String)> = Vec::new();
-        for s in var["scenarios"].as_array().into_iter().flatten() {
-            for c in s["failure_map"].as_array().into_iter().flatten() {
-                let (n, k) = (
-                    c["runs"].as_f64().unwrap_or(0.0),
-                    c["failures"].as_f64().unwrap_or(0.0),
-                );
-                if k > 0.0 {
-                    worst.push((
-                        k,
-                        format!(
-                            "{}: Tp {}–{} s, weather {}–{}° on the bow: {k} of {n} failed",
-                            s["scenario"].as_str().unwrap_or(""),
-                            f(&c["tp_s"][0], 1),
-                            f(&c["tp_s"][1], 1),
-                            f(&c["initial_weather_on_bow_deg"][0], 0),
-                            f(&c["initial_weather_on_bow_deg"][1], 0),
-                        ),
-                    ));
-                }
-            }
-        }
-        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-        if !worst.is_empty() {
-            let _ = writeln!(md, "\nWhere failures concentrate (most first):\n");
-            for (_, line) in worst.iter().take(5) {
-                let _ = writeln!(md, "- {line}");
-            }
-        }
-        if var["monotonicity_violations"].as_u64().unwrap_or(0) > 0 {
-            let _ = writeln!(
-                md,
-                "\nNote: {} scenario runs pass or fail at the nominal MCR against their bisection threshold (pass is not monotone in MCR there; the minimum power assumes it is).",
-                var["monotonicity_violations"]
-            );
-        }
-    }
-    md
-}
-
-/// A verdict number with `digits` decimals, or "–" when it is missing (null).
-pub fn number_cell(v: &Value, digits: usize) -> String {
-    v.as_f64()
-        .map_or("–".to_string(), |x| format!("{x:.digits$}"))
-}
-
-/// An `{name: count}` object as "name count, …".
-pub fn counts_cell(v: &Value) -> String {
-    v.as_object()
-        .map(|m| {
-            m.iter()
-                .map(|(k, n)| format!("{k} {n}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        })
-        .unwrap_or_default()
-}
-
-/// An IMO Level 1 or Level 2 entry of a variant: "pass (required of available kW)", or why
-/// it does not apply.
-pub fn imo_cell(x: &Value) -> String {
-    if let Some(e) = x["error"].as_str() {
-        format!("n/a ({e})")
-    } else {
-        format!(
-            "{} ({} of {} kW)",
-            if x["pass"].as_bool() == Some(true) {
-                "pass"
-            } else {
-                "FAIL"
-            },
-            number_cell(&x["required_power_kw"], 0),
-            number_cell(&x["available_power_kw"], 0)
-        )
-    }
-}
-
-/// A variant's minimum power with its status ("≤ x" at the bottom of the range).
-pub fn minimum_power_cell(var: &Value) -> String {
-    match var["minimum_power_status"].as_str() {
-        Some("no_search") => "no search".to_string(),
-        Some("not_reached_in_range") => "not reached in range".to_string(),
-        Some("at_or_below_range_minimum") => {
-            format!("≤ {}", number_cell(&var["minimum_power_kw"], 0))
-        }
-        _ => number_cell(&var["minimum_power_kw"], 0),
-    }
 }
 
 #[cfg(test)]
@@ -649,12 +525,9 @@ mod tests {
         );
         // Wilson 95 % for 90/100 is [0.8256, 0.9448]: reaches 0.8 at level 2 = 14 MW.
         assert!((wilson(90, 100, 0.95).low - 0.8256).abs() < 1e-3);
-        assert_eq!(status, "found");
+        assert_eq!(status, MinimumPowerStatus::Found);
         assert_eq!(minimum, Some(14_000.0));
-        let p: Vec<f64> = curve
-            .iter()
-            .map(|c| c["pass_probability"].as_f64().unwrap())
-            .collect();
+        let p: Vec<f64> = curve.iter().map(|c| c.pass_probability).collect();
         assert_eq!(p, vec![0.1, 0.1, 0.9, 0.9, 0.9]);
         // A target the interval cannot reach with 100 runs.
         let (_, minimum, status) = power_curve(
@@ -666,7 +539,10 @@ mod tests {
             0.95,
             0.95,
         );
-        assert_eq!((minimum, status), (None, "not_reached_in_range"));
+        assert_eq!(
+            (minimum, status),
+            (None, MinimumPowerStatus::NotReachedInRange)
+        );
         // Everything passes at the bottom.
         let (_, minimum, status) = power_curve(
             &BTreeMap::from([(0, 100)]),
@@ -679,7 +555,7 @@ mod tests {
         );
         assert_eq!(
             (minimum, status),
-            (Some(10_000.0), "at_or_below_range_minimum")
+            (Some(10_000.0), MinimumPowerStatus::AtOrBelowRangeMinimum)
         );
     }
 

@@ -1,0 +1,105 @@
+//! Table cells shared by `verdict.md` and the report, so that both print a verdict the same
+//! way: numbers, counts, IMO entries and the minimum power.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::study::verdict::{
+    ImoEntry, Level1Entry, Level2Entry, MinimumPowerStatus, VariantVerdict,
+};
+
+/// A verdict number with `digits` decimals, or "–" when it is missing or not finite (JSON
+/// holds a NaN or infinite number as null).
+pub fn number_cell(x: impl Into<Option<f64>>, digits: usize) -> String {
+    match x.into() {
+        Some(x) if x.is_finite() => format!("{x:.digits$}"),
+        _ => "–".to_string(),
+    }
+}
+
+/// A `{name: count}` map as "name count, …".
+pub fn counts_cell(counts: &BTreeMap<String, u64>) -> String {
+    counts
+        .iter()
+        .map(|(k, n)| format!("{k} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The word a closed choice is written with in the files (its serde name), e.g. `sobol`.
+pub fn word(x: &impl Serialize) -> String {
+    serde_json::to_value(x)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// An IMO check of required against available power (Level 1, Level 2).
+pub trait PowerCheck {
+    /// Available ≥ required.
+    fn pass(&self) -> bool;
+    /// Required power [kW].
+    fn required_power_kw(&self) -> f64;
+    /// Available power [kW].
+    fn available_power_kw(&self) -> f64;
+}
+
+impl PowerCheck for Level1Entry {
+    fn pass(&self) -> bool {
+        self.pass
+    }
+    fn required_power_kw(&self) -> f64 {
+        self.required_power_kw
+    }
+    fn available_power_kw(&self) -> f64 {
+        self.available_power_kw
+    }
+}
+
+impl PowerCheck for Level2Entry {
+    fn pass(&self) -> bool {
+        self.pass
+    }
+    fn required_power_kw(&self) -> f64 {
+        self.required_power_kw
+    }
+    fn available_power_kw(&self) -> f64 {
+        self.available_power_kw
+    }
+}
+
+/// An IMO Level 1 or Level 2 entry of a variant: "pass (required of available kW)", or why
+/// it does not apply.
+pub fn imo_cell<T: PowerCheck>(entry: &ImoEntry<T>) -> String {
+    match entry {
+        ImoEntry::NotAssessed { error } => format!("n/a ({error})"),
+        ImoEntry::Assessed(x) => format!(
+            "{} ({} of {} kW)",
+            if x.pass() { "pass" } else { "FAIL" },
+            number_cell(x.required_power_kw(), 0),
+            number_cell(x.available_power_kw(), 0)
+        ),
+    }
+}
+
+/// A variant's minimum power with its status ("≤ x" at the bottom of the range).
+pub fn minimum_power_cell(var: &VariantVerdict) -> String {
+    match var.minimum_power_status {
+        MinimumPowerStatus::NoSearch => "no search".to_string(),
+        MinimumPowerStatus::NotReachedInRange => "not reached in range".to_string(),
+        MinimumPowerStatus::AtOrBelowRangeMinimum => {
+            format!("≤ {}", number_cell(var.minimum_power_kw, 0))
+        }
+        MinimumPowerStatus::Found => number_cell(var.minimum_power_kw, 0),
+    }
+}
+
+/// "yes", "NO", or "–" without a target.
+pub fn meets_target_cell(meets: Option<bool>) -> String {
+    match meets {
+        Some(true) => "yes".to_string(),
+        Some(false) => "NO".to_string(),
+        None => "–".to_string(),
+    }
+}

@@ -1,0 +1,427 @@
+//! `verdict.json` as types: what [`super::verdict`] writes and what the report, the diff and
+//! the command line read, so that a renamed or missing key is a compile error on the writing
+//! side and an error naming the file on the reading side, never a silent "" or NaN.
+//!
+//! JSON has no NaN or infinity: serde_json writes a non-finite number as `null`. Plain `f64`
+//! fields therefore read `null` back as NaN ([`nan_if_null`]); the renderers show a
+//! non-finite number as "–", as they show a missing one.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::scenario::ScenarioKind;
+use crate::study::sampling::Design;
+use crate::study::stats::IntervalMethod;
+
+/// The file name of the verdict inside a study's output folder.
+pub const VERDICT_FILE: &str = "verdict.json";
+
+/// Reads an `f64` that serde_json may have written as `null` (NaN or infinite) as NaN.
+fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// The verdict of a finished study (`verdict.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    /// Study name.
+    pub study: String,
+    /// The study file's description ("" when it has none).
+    pub description: String,
+    /// Version of weatherly that wrote the verdict.
+    pub weatherly_version: String,
+    /// Master seed of the random streams.
+    pub seed: u64,
+    /// Digest of the resolved inputs (study, ship and environment files).
+    pub input_digest: String,
+    /// Runs per variant counted in the verdict.
+    pub runs: u64,
+    /// Sampling design.
+    pub design: Design,
+    /// Binomial interval method.
+    pub interval: IntervalMethod,
+    /// Confidence level of the intervals [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub confidence: f64,
+    /// Target pass probability of the minimum-power search [-] (none without a search).
+    pub target_pass_probability: Option<f64>,
+    /// The pass rule in words.
+    pub pass_rule: String,
+    /// One entry per design variant, in study order.
+    pub variants: Vec<VariantVerdict>,
+}
+
+/// Why a variant's minimum power is what it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MinimumPowerStatus {
+    /// The lowest grid MCR whose interval's lower bound reaches the target.
+    Found,
+    /// Already the bottom of the search range reaches the target: the minimum is at most that.
+    AtOrBelowRangeMinimum,
+    /// No MCR of the search range reaches the target.
+    NotReachedInRange,
+    /// The study has no power search (or the variant no search range).
+    NoSearch,
+}
+
+/// The verdict of one design variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantVerdict {
+    /// Variant name.
+    pub variant: String,
+    /// Ship name.
+    pub ship: String,
+    /// Ship file, as the study names it.
+    pub ship_file: String,
+    /// Nominal MCR [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub mcr_kw: f64,
+    /// EPL/ShaPoLi power limit [kW], if any.
+    pub power_limit_kw: Option<f64>,
+    /// Power available at nominal MCR: the limit where there is one, else MCR [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub available_power_kw: f64,
+    /// Runs counted.
+    pub runs: u64,
+    /// Runs that pass every scenario.
+    pub passes: u64,
+    /// passes / runs (none without runs).
+    pub pass_probability: Option<f64>,
+    /// Lower bound of the pass probability's interval [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_low: f64,
+    /// Upper bound [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_high: f64,
+    /// Whether the interval's lower bound reaches the target (none without a target).
+    pub meets_target: Option<bool>,
+    /// Minimum MCR [kW] (see `minimum_power_status`).
+    pub minimum_power_kw: Option<f64>,
+    /// The limited power that minimum MCR implies (the limit kept as the same fraction) [kW].
+    pub minimum_power_limited_kw: Option<f64>,
+    /// What the minimum power means.
+    pub minimum_power_status: MinimumPowerStatus,
+    /// MCR range of the search [kW].
+    pub search_range_kw: Option<[f64; 2]>,
+    /// Runs that pass at no MCR of the search range.
+    pub above_search_range: u64,
+    /// Scenario runs whose nominal result contradicts their bisection threshold.
+    pub monotonicity_violations: u64,
+    /// Pass probability against MCR (empty without a search).
+    pub power_curve: Vec<PowerCurvePoint>,
+    /// One entry per scenario, in study order.
+    pub scenarios: Vec<ScenarioVerdict>,
+    /// The IMO checks of the variant.
+    pub imo: ImoChecks,
+}
+
+/// One point of a variant's pass probability against MCR.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PowerCurvePoint {
+    /// Grid MCR [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub mcr_kw: f64,
+    /// Runs passing at this MCR.
+    pub passes: u64,
+    /// passes / runs [-] (NaN, written null, without runs).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub pass_probability: f64,
+    /// Lower bound of its interval [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_low: f64,
+    /// Upper bound [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_high: f64,
+}
+
+/// The verdict of one scenario of a variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioVerdict {
+    /// Scenario name.
+    pub scenario: String,
+    /// Scenario kind.
+    pub kind: ScenarioKind,
+    /// Runs counted.
+    pub runs: u64,
+    /// Runs passing.
+    pub passes: u64,
+    /// passes / runs (none without runs).
+    pub pass_probability: Option<f64>,
+    /// Lower bound of the interval [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_low: f64,
+    /// Upper bound [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub ci_high: f64,
+    /// Minimum MCR for this scenario alone [kW].
+    pub minimum_power_kw: Option<f64>,
+    /// Runs by status (`ok`, `diverged`, `failed`).
+    pub status_counts: BTreeMap<String, u64>,
+    /// Runs by failed criterion.
+    pub failed_criteria_counts: BTreeMap<String, u64>,
+    /// Failures by peak period and initial weather on the bow.
+    pub failure_map: Vec<FailureCell>,
+}
+
+/// One cell of a scenario's failure map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailureCell {
+    /// Peak-period bin [s]: lower and upper edge.
+    pub tp_s: [f64; 2],
+    /// Initial weather-on-bow bin [deg]: lower and upper edge.
+    pub initial_weather_on_bow_deg: [f64; 2],
+    /// Runs in the cell.
+    pub runs: u64,
+    /// Failed runs in the cell.
+    pub failures: u64,
+}
+
+/// An IMO check: its result, or why it does not apply (written `{"error": "..."}`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ImoEntry<T> {
+    /// The check does not apply or could not be made.
+    NotAssessed {
+        /// Why.
+        error: String,
+    },
+    /// The result.
+    Assessed(T),
+}
+
+impl<T> ImoEntry<T> {
+    /// The result, if assessed.
+    pub fn assessed(&self) -> Option<&T> {
+        match self {
+            ImoEntry::Assessed(t) => Some(t),
+            ImoEntry::NotAssessed { .. } => None,
+        }
+    }
+}
+
+/// The IMO checks of a variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImoChecks {
+    /// Minimum power lines (MEPC.232(65) as amended).
+    pub level1: ImoEntry<Level1Entry>,
+    /// Simplified assessment (MEPC.1/Circ.850/Rev.3 Level 2).
+    pub level2: ImoEntry<Level2Entry>,
+    /// EEDI (MARPOL Annex VI reg. 24) and EEXI (reg. 25).
+    pub eedi: ImoEntry<EediEntry>,
+}
+
+/// IMO Level 1: the minimum power line against the available power.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Level1Entry {
+    /// Minimum power line value [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub required_power_kw: f64,
+    /// Available power (the limited power with an EPL) [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub available_power_kw: f64,
+    /// available ≥ required.
+    pub pass: bool,
+}
+
+/// IMO Level 2: the governing case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Level2Entry {
+    /// Required brake power [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub required_power_kw: f64,
+    /// Available brake power at the required speed [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub available_power_kw: f64,
+    /// Required ≤ available in every case.
+    pub pass: bool,
+    /// Governing peak period [s].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub tp_s: f64,
+    /// Governing off-bow angle [deg].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub heading_off_bow_deg: f64,
+    /// Propeller speed at the governing case [rpm].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub propeller_rpm: f64,
+}
+
+/// EEDI and EEXI of a variant: the JSON form of `rules::eedi::EediAssessment`, field for field
+/// (the rules' words, such as ship types and phases, are kept as written).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EediEntry {
+    /// Ship type as written in the ship file.
+    pub ship_type: Option<String>,
+    /// Deadweight [t].
+    pub deadweight_t: Option<f64>,
+    /// Capacity [t].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub capacity_t: f64,
+    /// MCR [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub mcr_kw: f64,
+    /// Overridable power limitation MCR_lim [kW], if any.
+    pub power_limit_kw: Option<f64>,
+    /// Shaft efficiency used for V_ref [-].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub shaft_efficiency: f64,
+    /// P_AE [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub p_ae_kw: f64,
+    /// P_ME for the EEDI [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub p_me_kw: f64,
+    /// V_ref for the EEDI [kn].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub v_ref_kn: f64,
+    /// Where V_ref came from (`computed`, `ship_file`, `ship_file_scaled`).
+    pub v_ref_source: String,
+    /// Attained EEDI with its breakdown.
+    pub attained_eedi: AttainedIndex,
+    /// Required EEDI and verdict for phases 0, 1, 2, 3 (in order).
+    pub phases: Vec<PhaseEntry>,
+    /// P_ME for the EEXI [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub eexi_p_me_kw: f64,
+    /// V_ref for the EEXI [kn].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub eexi_v_ref_kn: f64,
+    /// Where the EEXI V_ref came from.
+    pub eexi_v_ref_source: String,
+    /// Attained EEXI with its breakdown.
+    pub attained_eexi: AttainedIndex,
+    /// Required EEXI and verdict.
+    pub eexi: PhaseEntry,
+}
+
+/// An attained EEDI or EEXI and its parts (MEPC.364(79) §2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AttainedIndex {
+    /// Attained index [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub index_g_per_t_nm: f64,
+    /// Main-engine term [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub main_term_g_per_t_nm: f64,
+    /// Auxiliary term [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub aux_term_g_per_t_nm: f64,
+    /// Main-engine CO₂ [g/h].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub main_co2_g_per_h: f64,
+    /// Auxiliary CO₂ [g/h].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub aux_co2_g_per_h: f64,
+    /// Transport work, the denominator [t·nm/h].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub transport_work_t_nm_per_h: f64,
+    /// P_ME used [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub p_me_kw: f64,
+    /// P_AE used [kW].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub p_ae_kw: f64,
+    /// V_ref used [kn].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub v_ref_kn: f64,
+}
+
+/// The required index of one EEDI phase (or the EEXI) against the attained one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhaseEntry {
+    /// The phase (`phase_0` … `phase_3`; none for the EEXI).
+    pub phase: Option<String>,
+    /// The required index, when the phase applies.
+    pub required: Option<RequiredIndex>,
+    /// Why there is no required index.
+    pub error: Option<String>,
+    /// Attained ≤ required, when there is a required index.
+    pub pass: Option<bool>,
+}
+
+/// A required EEDI or EEXI (MARPOL Annex VI reg. 24 and 25).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequiredIndex {
+    /// The phase (none for the EEXI).
+    pub phase: Option<String>,
+    /// The reference line.
+    pub reference_line: ReferenceLineEntry,
+    /// Reduction factor X (EEDI) or y (EEXI) [%].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub reduction_percent: f64,
+    /// Required index [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub required_g_per_t_nm: f64,
+    /// Size band [t]: lower (inclusive) and upper (exclusive, none = open).
+    pub band_t: (f64, Option<f64>),
+    /// Confirmation tag of the reduction factor.
+    pub tag: String,
+}
+
+/// A reference line value a × b^(−c) (MARPOL Annex VI reg. 24 Table 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceLineEntry {
+    /// Ship type.
+    pub ship_type: String,
+    /// a.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub a: f64,
+    /// b used [t] (deadweight, capped).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub b_t: f64,
+    /// c.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub c: f64,
+    /// a × b^(−c) [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub value_g_per_t_nm: f64,
+    /// Confirmation tag of the line.
+    pub tag: String,
+}
+
+/// A verdict that cannot be read.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum VerdictError {
+    /// The file cannot be read.
+    #[error("cannot read `{path}`: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not a verdict (of this version).
+    #[error("`{path}` is not a verdict this version of weatherly reads: {source}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// The verdict cannot be written as JSON.
+    #[error("cannot write the verdict as JSON: {0}")]
+    Write(serde_json::Error),
+}
+
+/// Reads `verdict.json` of the study output folder `out`.
+pub fn read(out: &Path) -> Result<Verdict, VerdictError> {
+    let path = out.join(VERDICT_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|source| VerdictError::Read {
+        path: path.clone(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|source| VerdictError::Parse { path, source })
+}
+
+impl Verdict {
+    /// The verdict as `verdict.json` text: pretty-printed, keys sorted at every level (the
+    /// order of every verdict.json so far, which was written from a sorted JSON map).
+    pub fn to_json(&self) -> Result<String, VerdictError> {
+        serde_json::to_value(self)
+            .and_then(|v| serde_json::to_string_pretty(&v))
+            .map_err(VerdictError::Write)
+    }
+}
