@@ -1,0 +1,169 @@
+//! What a line chart draws: [`Series`] in a [`Style`], [`Band`]s and [`Marker`]s, and the
+//! drawing of one series.
+
+use std::fmt::Write as _;
+
+use super::axis::Scale;
+use super::text::px;
+
+/// How a [`Series`] is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Solid line through the points in order.
+    Line,
+    /// A dot per point, no line.
+    Points,
+    /// Step line: each value holds until the next point's x (an empirical CDF, a running
+    /// estimate over runs).
+    Step,
+    /// Dashed line through the points in order.
+    LineDashed,
+}
+
+/// A named sequence of `(x, y)` points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// Points in plot units, drawn in order; non-finite points break the line.
+    pub points: Vec<(f64, f64)>,
+    /// How the points are drawn.
+    pub style: Style,
+}
+
+impl Series {
+    /// A series drawn with `style`.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+
+    /// A solid line.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Line)
+    }
+
+    /// Dots.
+    pub fn points(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Points)
+    }
+
+    /// A step line.
+    pub fn step(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Step)
+    }
+
+    /// A dashed line.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::LineDashed)
+    }
+}
+
+/// A translucent filled area between two curves, e.g. a confidence band. Drawn as the polygon
+/// along `upper` forwards and `lower` backwards; non-finite points are skipped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Legend entry, e.g. `"95 % confidence"`.
+    pub name: String,
+    /// Lower curve, ascending x.
+    pub lower: Vec<(f64, f64)>,
+    /// Upper curve, ascending x.
+    pub upper: Vec<(f64, f64)>,
+}
+
+impl Band {
+    /// A band between `lower` and `upper`.
+    pub fn new(name: impl Into<String>, lower: Vec<(f64, f64)>, upper: Vec<(f64, f64)>) -> Self {
+        Band {
+            name: name.into(),
+            lower,
+            upper,
+        }
+    }
+}
+
+/// A labelled reference line: vertical at x = `at` in [`LineChart::vlines`] (e.g.
+/// `"IMO Level 1 25,520 kW"`), horizontal at y = `at` in [`LineChart::hlines`] (e.g. a target
+/// probability). Markers outside the axis range are omitted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Label, drawn beside the line and listed in the legend.
+    pub label: String,
+    /// Position in plot units of the axis it crosses.
+    pub at: f64,
+}
+
+impl Marker {
+    /// A marker at `at`.
+    pub fn new(label: impl Into<String>, at: f64) -> Self {
+        Marker {
+            label: label.into(),
+            at,
+        }
+    }
+}
+
+pub(super) fn draw_series(s: &mut String, series: &Series, colour: &str, x: &Scale, y: &Scale) {
+    // Runs of consecutive finite points, in pixels.
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut run = Vec::new();
+    for &(a, b) in &series.points {
+        if a.is_finite() && b.is_finite() {
+            run.push((x.map(a), y.map(b)));
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    let dots = |s: &mut String, pts: &mut dyn Iterator<Item = &(f64, f64)>, r: f64| {
+        for &(a, b) in pts {
+            out!(s, r#"<circle cx="{}" cy="{}" r="{r}"/>"#, px(a), px(b));
+        }
+    };
+    match series.style {
+        Style::Points => {
+            out!(s, r#"<g fill="{colour}" stroke="none">"#);
+            dots(s, &mut runs.iter().flatten(), 2.5);
+            out!(s, "</g>");
+        }
+        Style::Line | Style::LineDashed | Style::Step => {
+            let mut d = String::new();
+            for run in runs.iter().filter(|r| r.len() >= 2) {
+                for (k, &(a, b)) in run.iter().enumerate() {
+                    if !d.is_empty() {
+                        d.push(' ');
+                    }
+                    if k == 0 {
+                        let _ = write!(d, "M{} {}", px(a), px(b));
+                    } else if series.style == Style::Step {
+                        let _ = write!(d, "H{} V{}", px(a), px(b));
+                    } else {
+                        let _ = write!(d, "L{} {}", px(a), px(b));
+                    }
+                }
+            }
+            if !d.is_empty() {
+                let dash = if series.style == Style::LineDashed {
+                    r#" stroke-dasharray="7 4""#
+                } else {
+                    ""
+                };
+                out!(
+                    s,
+                    r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="1.8" stroke-linejoin="round"{dash}/>"#
+                );
+            }
+            // Isolated points would be invisible as lines: draw them as dots.
+            if runs.iter().any(|r| r.len() == 1) {
+                out!(s, r#"<g fill="{colour}" stroke="none">"#);
+                dots(s, &mut runs.iter().filter(|r| r.len() == 1).flatten(), 2.0);
+                out!(s, "</g>");
+            }
+        }
+    }
+}
