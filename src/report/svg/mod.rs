@@ -37,9 +37,9 @@
 //!
 //! ## Layout of this module
 //!
-//! [`palette`] colours, [`text`] fonts, escaping and pixel numbers, [`ticks`] nice ticks,
-//! [`axis`] scales and axes, [`series`] what a line chart draws, [`legend`] its legend,
-//! [`line_chart`] and [`heatmap`] the two charts.
+//! `palette.rs` colours, `text.rs` fonts, escaping and pixel numbers, `ticks.rs` nice ticks,
+//! `axis.rs` scales and axes, `series.rs` what a line chart draws, `legend.rs` its legend,
+//! `line_chart.rs` and `heatmap.rs` the two charts.
 
 /// `writeln!` into a `String`, which cannot fail.
 macro_rules! out {
