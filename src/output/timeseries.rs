@@ -8,6 +8,73 @@ use crate::physics::ship::{LoadBreakdown, ShipModel};
 use crate::physics::state::*;
 use crate::physics::weather::Weather;
 
+/// Names of the fixed columns of a time series, shared by its writer ([`columns`]) and its
+/// readers (the study report). The loads of each force model follow as `{model}_x_n`,
+/// `{model}_y_n`, `{model}_k_nm` and `{model}_n_nm`.
+pub mod column {
+    /// Time since the first execute [s].
+    pub const T_S: &str = "t_s";
+    /// North position of midship [m].
+    pub const X_NORTH_M: &str = "x_north_m";
+    /// East position of midship [m].
+    pub const Y_EAST_M: &str = "y_east_m";
+    /// Heading, clockwise from north, not wrapped [rad].
+    pub const PSI_RAD: &str = "psi_rad";
+    /// Heel, starboard down positive [rad].
+    pub const PHI_RAD: &str = "phi_rad";
+    /// Surge velocity of midship [m/s].
+    pub const U_MPS: &str = "u_mps";
+    /// Sway velocity of midship, to starboard [m/s].
+    pub const V_MPS: &str = "v_mps";
+    /// Yaw rate [rad/s].
+    pub const R_RAD_S: &str = "r_rad_s";
+    /// Roll rate [rad/s].
+    pub const P_RAD_S: &str = "p_rad_s";
+    /// Speed U of midship [m/s].
+    pub const SPEED_MPS: &str = "speed_mps";
+    /// Drift angle atan2(-v, u) [rad].
+    pub const DRIFT_RAD: &str = "drift_rad";
+    /// Rudder angle, positive to starboard [rad].
+    pub const RUDDER_ANGLE_RAD: &str = "rudder_angle_rad";
+    /// Propeller revolutions per second [1/s].
+    pub const PROPELLER_RATE_RPS: &str = "propeller_rate_rps";
+    /// Propeller advance ratio J [-].
+    pub const ADVANCE_RATIO: &str = "advance_ratio";
+    /// Propeller open-water thrust T [N].
+    pub const THRUST_N: &str = "thrust_n";
+    /// Propeller open-water torque Q [N*m].
+    pub const TORQUE_NM: &str = "torque_nm";
+    /// Delivered power 2 pi n Q [W].
+    pub const DELIVERED_POWER_W: &str = "delivered_power_w";
+    /// Governor set point n_c [1/s].
+    pub const COMMANDED_RATE_RPS: &str = "commanded_rate_rps";
+    /// Engine brake torque Q_E [N*m].
+    pub const ENGINE_TORQUE_NM: &str = "engine_torque_nm";
+    /// Engine envelope torque limit Q_max(n) [N*m].
+    pub const ENGINE_TORQUE_LIMIT_NM: &str = "engine_torque_limit_nm";
+    /// Engine brake power 2 pi n Q_E [W].
+    pub const BRAKE_POWER_W: &str = "brake_power_w";
+}
+
+/// File metadata keys of a study's time series (`timeseries/*.parquet`), shared by the study
+/// runner that writes them and the report that reads them.
+pub mod meta {
+    /// weatherly version.
+    pub const VERSION: &str = "weatherly.version";
+    /// Study name.
+    pub const STUDY: &str = "weatherly.study";
+    /// Run index.
+    pub const RUN_INDEX: &str = "weatherly.run_index";
+    /// Variant name.
+    pub const VARIANT: &str = "weatherly.variant";
+    /// Scenario name.
+    pub const SCENARIO: &str = "weatherly.scenario";
+    /// Why the run was kept: `worst` or `chosen`.
+    pub const SELECTED: &str = "weatherly.selected";
+    /// `true` when the run passes at nominal power, else `false`.
+    pub const PASS: &str = "weatherly.pass";
+}
+
 /// Selects one force model's loads from a breakdown.
 type LoadPicker = fn(&LoadBreakdown) -> Loads;
 
@@ -36,64 +103,80 @@ pub fn columns(
     };
     let state = |index: usize| move |i: usize| rows[i].0[index];
     let mut out = vec![
-        Column::f64("t_s", "s", "time since the first execute", times.clone()),
+        Column::f64(
+            column::T_S,
+            "s",
+            "time since the first execute",
+            times.clone(),
+        ),
         col(
-            "x_north_m",
+            column::X_NORTH_M,
             "m",
             "north position of midship",
             &state(IX_NORTH),
         ),
-        col("y_east_m", "m", "east position of midship", &state(IX_EAST)),
         col(
-            "psi_rad",
+            column::Y_EAST_M,
+            "m",
+            "east position of midship",
+            &state(IX_EAST),
+        ),
+        col(
+            column::PSI_RAD,
             "rad",
             "heading, clockwise from north, not wrapped",
             &state(IX_HEADING),
         ),
         col(
-            "phi_rad",
+            column::PHI_RAD,
             "rad",
             "heel, starboard down positive",
             &state(IX_HEEL),
         ),
         col(
-            "u_mps",
+            column::U_MPS,
             "m/s",
             "surge velocity of midship",
             &state(IX_SURGE),
         ),
         col(
-            "v_mps",
+            column::V_MPS,
             "m/s",
             "sway velocity of midship, to starboard",
             &state(IX_SWAY),
         ),
-        col("r_rad_s", "rad/s", "yaw rate", &state(IX_YAW_RATE)),
-        col("p_rad_s", "rad/s", "roll rate", &state(IX_ROLL_RATE)),
-        col("speed_mps", "m/s", "speed U of midship", &|i| {
+        col(column::R_RAD_S, "rad/s", "yaw rate", &state(IX_YAW_RATE)),
+        col(column::P_RAD_S, "rad/s", "roll rate", &state(IX_ROLL_RATE)),
+        col(column::SPEED_MPS, "m/s", "speed U of midship", &|i| {
             rows[i].0[IX_SURGE].hypot(rows[i].0[IX_SWAY])
         }),
-        col("drift_rad", "rad", "drift angle atan2(-v, u)", &|i| {
+        col(column::DRIFT_RAD, "rad", "drift angle atan2(-v, u)", &|i| {
             (-rows[i].0[IX_SWAY]).atan2(rows[i].0[IX_SURGE])
         }),
         col(
-            "rudder_angle_rad",
+            column::RUDDER_ANGLE_RAD,
             "rad",
             "rudder angle, positive to starboard",
             &|i| rows[i].1.rudder_angle_rad,
         ),
         col(
-            "propeller_rate_rps",
+            column::PROPELLER_RATE_RPS,
             "1/s",
             "propeller revolutions per second",
             &state(IX_SHAFT_RATE),
         ),
-        col("advance_ratio", "1", "propeller advance ratio J", &|i| {
-            rows[i].2.propeller.advance_ratio
-        }),
-        col("thrust_n", "N", "propeller open-water thrust T", &|i| {
-            rows[i].2.propeller.thrust_n
-        }),
+        col(
+            column::ADVANCE_RATIO,
+            "1",
+            "propeller advance ratio J",
+            &|i| rows[i].2.propeller.advance_ratio,
+        ),
+        col(
+            column::THRUST_N,
+            "N",
+            "propeller open-water thrust T",
+            &|i| rows[i].2.propeller.thrust_n,
+        ),
     ];
     // Torque and delivered power, where the ship's K_Q is known.
     if ship.propeller.open_water.kq_coefficients.is_some() {
@@ -103,13 +186,13 @@ pub fn columns(
                 .unwrap_or((0.0, 0.0))
         };
         out.push(col(
-            "torque_nm",
+            column::TORQUE_NM,
             "N*m",
             "propeller open-water torque Q",
             &|i| tp(i).0,
         ));
         out.push(col(
-            "delivered_power_w",
+            column::DELIVERED_POWER_W,
             "W",
             "delivered power 2 pi n Q",
             &|i| tp(i).1,
@@ -118,25 +201,25 @@ pub fn columns(
     if ship.machinery.is_some() {
         let engine = |i: usize| rows[i].2.engine.unwrap_or_default();
         out.push(col(
-            "commanded_rate_rps",
+            column::COMMANDED_RATE_RPS,
             "1/s",
             "governor set point n_c",
             &|i| rows[i].1.commanded_rate_rps,
         ));
         out.push(col(
-            "engine_torque_nm",
+            column::ENGINE_TORQUE_NM,
             "N*m",
             "engine brake torque Q_E",
             &|i| engine(i).torque_nm,
         ));
         out.push(col(
-            "engine_torque_limit_nm",
+            column::ENGINE_TORQUE_LIMIT_NM,
             "N*m",
             "engine envelope torque limit Q_max(n)",
             &|i| engine(i).torque_limit_nm,
         ));
         out.push(col(
-            "brake_power_w",
+            column::BRAKE_POWER_W,
             "W",
             "engine brake power 2 pi n Q_E",
             &|i| engine(i).brake_power_w,

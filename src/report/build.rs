@@ -14,6 +14,7 @@ use super::cells::{
     counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
 };
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
+use crate::output::timeseries::{column, meta};
 use crate::output::write_text_atomic;
 use crate::study::verdict::{
     self, ImoEntry, PhaseEntry, PowerCurvePoint, ScenarioVerdict, VariantVerdict, VerdictError,
@@ -119,24 +120,24 @@ fn read_series(path: &Path) -> Result<RunSeries, String> {
     Ok(RunSeries {
         label: format!(
             "run {} {} ({})",
-            get("weatherly.run_index"),
-            get("weatherly.scenario"),
-            if get("weatherly.pass") == "true" {
+            get(meta::RUN_INDEX),
+            get(meta::SCENARIO),
+            if get(meta::PASS) == "true" {
                 "pass"
             } else {
                 "fail"
             }
         ),
-        variant: get("weatherly.variant"),
-        t_s: need("t_s")?,
-        north_m: need("x_north_m")?,
-        east_m: need("y_east_m")?,
-        psi_rad: need("psi_rad")?,
-        speed_mps: need("speed_mps")?,
-        rudder_rad: need("rudder_angle_rad")?,
-        rate_rps: need("propeller_rate_rps")?,
-        torque_nm: column("engine_torque_nm"),
-        torque_limit_nm: column("engine_torque_limit_nm"),
+        variant: get(meta::VARIANT),
+        t_s: need(column::T_S)?,
+        north_m: need(column::X_NORTH_M)?,
+        east_m: need(column::Y_EAST_M)?,
+        psi_rad: need(column::PSI_RAD)?,
+        speed_mps: need(column::SPEED_MPS)?,
+        rudder_rad: need(column::RUDDER_ANGLE_RAD)?,
+        rate_rps: need(column::PROPELLER_RATE_RPS)?,
+        torque_nm: column(column::ENGINE_TORQUE_NM),
+        torque_limit_nm: column(column::ENGINE_TORQUE_LIMIT_NM),
     })
 }
 

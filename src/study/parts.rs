@@ -11,7 +11,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::output::parquet::{Column, ColumnValues, ParquetOutputError, write_table_atomic};
 
-use super::evaluate::{RowStatus, RunRow, SearchResult};
+use super::evaluate::{Evaluation, RowStatus, RunRow, SearchResult};
 use super::resolve::Study;
 
 /// Version of the run-table layout, in the file metadata.
@@ -36,6 +36,89 @@ pub fn part_count(study: &Study, total_runs: u64) -> u64 {
     total_runs.div_ceil(study.sampling.runs_per_part)
 }
 
+/// Column names of the run table, shared by its writer ([`columns`]) and its readers
+/// ([`read_part`], the tests); `studies/README.md` documents each.
+pub mod column {
+    /// Global run index: every random stream derives from (seed, run_index).
+    pub const RUN_INDEX: &str = "run_index";
+    /// Design variant.
+    pub const VARIANT: &str = "variant";
+    /// Scenario.
+    pub const SCENARIO: &str = "scenario";
+    /// Nominal: at the variant's MCR; search: a level of the minimum-power bisection.
+    pub const EVALUATION: &str = "evaluation";
+    /// MCR of this run (the envelope scales with it) [kW].
+    pub const MCR_KW: &str = "mcr_kw";
+    /// EPL/ShaPoLi cap (NaN: none) [kW].
+    pub const POWER_LIMIT_KW: &str = "power_limit_kw";
+    /// Significant wave height [m].
+    pub const HS_M: &str = "hs_m";
+    /// Peak period [s].
+    pub const TP_S: &str = "tp_s";
+    /// Zero-crossing period of the scatter cell (NaN: not from a scatter diagram) [s].
+    pub const TZ_S: &str = "tz_s";
+    /// JONSWAP peak enhancement (1: Pierson-Moskowitz) [-].
+    pub const GAMMA: &str = "gamma";
+    /// Directional spreading exponent (NaN: long-crested) [-].
+    pub const SPREADING_EXPONENT: &str = "spreading_exponent";
+    /// True direction the waves come from, clockwise from north [rad].
+    pub const WAVE_FROM_RAD: &str = "wave_from_rad";
+    /// 1-hour mean wind speed at 10 m [m/s].
+    pub const WIND_SPEED_MPS: &str = "wind_speed_mps";
+    /// True direction the wind comes from [rad].
+    pub const WIND_FROM_RAD: &str = "wind_from_rad";
+    /// Scatter-diagram cell (-1: none).
+    pub const SCATTER_CELL: &str = "scatter_cell";
+    /// Weather-on-bow angle at the start (0 head, pi/2 beam from starboard) [rad].
+    pub const INITIAL_WEATHER_ON_BOW_RAD: &str = "initial_weather_on_bow_rad";
+    /// Weather-on-bow angle to hold or reach [rad].
+    pub const TARGET_WEATHER_ON_BOW_RAD: &str = "target_weather_on_bow_rad";
+    /// Initial speed [m/s].
+    pub const INITIAL_SPEED_MPS: &str = "initial_speed_mps";
+    /// Ok, diverged or failed.
+    pub const STATUS: &str = "status";
+    /// Why a run failed (empty otherwise).
+    pub const REASON: &str = "reason";
+    /// Every criterion met.
+    pub const PASS: &str = "pass";
+    /// Criteria not met, comma-separated.
+    pub const FAILED_CRITERIA: &str = "failed_criteria";
+    /// The speed criterion's measure (headway or speed made good) [m/s].
+    pub const SPEED_MPS: &str = "speed_mps";
+    /// Least headway through the water in the window [m/s].
+    pub const MIN_HEADWAY_MPS: &str = "min_headway_mps";
+    /// Mean headway in the window [m/s].
+    pub const MEAN_HEADWAY_MPS: &str = "mean_headway_mps";
+    /// Speed made good along the target heading in the window [m/s].
+    pub const SPEED_MADE_GOOD_MPS: &str = "speed_made_good_mps";
+    /// Largest heading error in the window [rad].
+    pub const MAX_HEADING_ERROR_RAD: &str = "max_heading_error_rad";
+    /// Mean |rudder angle| in the window [rad].
+    pub const MEAN_ABS_RUDDER_RAD: &str = "mean_abs_rudder_rad";
+    /// Largest |rudder angle| in the window [rad].
+    pub const MAX_ABS_RUDDER_RAD: &str = "max_abs_rudder_rad";
+    /// First time within the turn tolerance of the target (NaN: never, or no turn) [s].
+    pub const TIME_TO_TURN_S: &str = "time_to_turn_s";
+    /// Largest brake power / MCR (NaN: engine not simulated) [-].
+    pub const MAX_ENGINE_LOAD: &str = "max_engine_load";
+    /// Largest engine torque / envelope torque [-].
+    pub const MAX_TORQUE_UTILISATION: &str = "max_torque_utilisation";
+    /// Speed measure minus its criterion (> 0 passes) [m/s].
+    pub const MARGIN_SPEED_MPS: &str = "margin_speed_mps";
+    /// Heading-error limit minus the error [rad].
+    pub const MARGIN_HEADING_RAD: &str = "margin_heading_rad";
+    /// Mean-rudder limit minus the mean [rad].
+    pub const MARGIN_MEAN_RUDDER_RAD: &str = "margin_mean_rudder_rad";
+    /// Peak-rudder limit minus the peak [rad].
+    pub const MARGIN_PEAK_RUDDER_RAD: &str = "margin_peak_rudder_rad";
+    /// Turn-time limit minus the time to turn (NaN: no turn criterion) [s].
+    pub const MARGIN_TURN_TIME_S: &str = "margin_turn_time_s";
+    /// Nominal rows: the lowest MCR of the bisection grid that passes (inf: none in the range; NaN: no search) [kW].
+    pub const MIN_PASSING_MCR_KW: &str = "min_passing_mcr_kw";
+    /// Accepted integrator steps.
+    pub const STEPS: &str = "steps";
+}
+
 fn nan_or(x: Option<f64>) -> f64 {
     x.unwrap_or(f64::NAN)
 }
@@ -55,30 +138,30 @@ pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
     }
     vec![
         Column::u64(
-            "run_index",
+            column::RUN_INDEX,
             "",
             "global run index: every random stream derives from (seed, run_index)",
             rows.iter().map(|r| r.run_index).collect(),
         ),
-        s("variant", "design variant", &|r| {
+        s(column::VARIANT, "design variant", &|r| {
             study.variants[r.variant].name.clone()
         }),
-        s("scenario", "scenario", &|r| {
+        s(column::SCENARIO, "scenario", &|r| {
             study.scenarios[r.scenario].name.clone()
         }),
         s(
-            "evaluation",
+            column::EVALUATION,
             "nominal: at the variant's MCR; search: a level of the minimum-power bisection",
             &|r| r.evaluation.name().to_string(),
         ),
         f(
-            "mcr_kw",
+            column::MCR_KW,
             "kW",
             "MCR of this run (the envelope scales with it)",
             &|r| r.mcr_w / 1e3,
         ),
         f(
-            "power_limit_kw",
+            column::POWER_LIMIT_KW,
             "kW",
             "EPL/ShaPoLi cap (NaN: none)",
             &|r| {
@@ -87,70 +170,72 @@ pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
                     .map_or(f64::NAN, |p| p * r.mcr_w / 1e3)
             },
         ),
-        f("hs_m", "m", "significant wave height", &|r| r.sea.hs_m),
-        f("tp_s", "s", "peak period", &|r| r.sea.tp_s),
+        f(column::HS_M, "m", "significant wave height", &|r| {
+            r.sea.hs_m
+        }),
+        f(column::TP_S, "s", "peak period", &|r| r.sea.tp_s),
         f(
-            "tz_s",
+            column::TZ_S,
             "s",
             "zero-crossing period of the scatter cell (NaN: not from a scatter diagram)",
             &|r| r.sea.tz_s,
         ),
         f(
-            "gamma",
+            column::GAMMA,
             "1",
             "JONSWAP peak enhancement (1: Pierson-Moskowitz)",
             &|r| r.sea.gamma,
         ),
         f(
-            "spreading_exponent",
+            column::SPREADING_EXPONENT,
             "1",
             "directional spreading exponent (NaN: long-crested)",
             &|r| r.sea.spreading_exponent,
         ),
         f(
-            "wave_from_rad",
+            column::WAVE_FROM_RAD,
             "rad",
             "true direction the waves come from, clockwise from north",
             &|r| r.sea.wave_from_rad,
         ),
         f(
-            "wind_speed_mps",
+            column::WIND_SPEED_MPS,
             "m/s",
             "1-hour mean wind speed at 10 m",
             &|r| r.sea.wind_speed_mps,
         ),
         f(
-            "wind_from_rad",
+            column::WIND_FROM_RAD,
             "rad",
             "true direction the wind comes from",
             &|r| r.sea.wind_from_rad,
         ),
         Column::new(
-            "scatter_cell",
+            column::SCATTER_CELL,
             "",
             "scatter-diagram cell (-1: none)",
             ColumnValues::I64(rows.iter().map(|r| r.sea.scatter_cell).collect()),
         ),
         f(
-            "initial_weather_on_bow_rad",
+            column::INITIAL_WEATHER_ON_BOW_RAD,
             "rad",
             "weather-on-bow angle at the start (0 head, pi/2 beam from starboard)",
             &|r| r.start.initial_on_bow_rad,
         ),
         f(
-            "target_weather_on_bow_rad",
+            column::TARGET_WEATHER_ON_BOW_RAD,
             "rad",
             "weather-on-bow angle to hold or reach",
             &|r| r.start.target_on_bow_rad,
         ),
-        f("initial_speed_mps", "m/s", "initial speed", &|r| {
+        f(column::INITIAL_SPEED_MPS, "m/s", "initial speed", &|r| {
             r.start.initial_speed_mps
         }),
-        s("status", "ok, diverged or failed", &|r| {
+        s(column::STATUS, "ok, diverged or failed", &|r| {
             r.status.name().to_string()
         }),
         s(
-            "reason",
+            column::REASON,
             "why a run failed (empty otherwise)",
             &|r| match &r.status {
                 RowStatus::Failed(m) => m.clone(),
@@ -158,13 +243,13 @@ pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
             },
         ),
         Column::bool(
-            "pass",
+            column::PASS,
             "",
             "every criterion met",
             rows.iter().map(|r| r.pass).collect(),
         ),
         s(
-            "failed_criteria",
+            column::FAILED_CRITERIA,
             "criteria not met, comma-separated",
             &|r| {
                 r.outcome
@@ -173,97 +258,97 @@ pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
             },
         ),
         f(
-            "speed_mps",
+            column::SPEED_MPS,
             "m/s",
             "the speed criterion's measure (headway or speed made good)",
             &out(&|o| o.speed_mps),
         ),
         f(
-            "min_headway_mps",
+            column::MIN_HEADWAY_MPS,
             "m/s",
             "least headway through the water in the window",
             &out(&|o| o.min_headway_mps),
         ),
         f(
-            "mean_headway_mps",
+            column::MEAN_HEADWAY_MPS,
             "m/s",
             "mean headway in the window",
             &out(&|o| o.mean_headway_mps),
         ),
         f(
-            "speed_made_good_mps",
+            column::SPEED_MADE_GOOD_MPS,
             "m/s",
             "speed made good along the target heading in the window",
             &out(&|o| o.speed_made_good_mps),
         ),
         f(
-            "max_heading_error_rad",
+            column::MAX_HEADING_ERROR_RAD,
             "rad",
             "largest heading error in the window",
             &out(&|o| o.max_heading_error_rad),
         ),
         f(
-            "mean_abs_rudder_rad",
+            column::MEAN_ABS_RUDDER_RAD,
             "rad",
             "mean |rudder angle| in the window",
             &out(&|o| o.mean_abs_rudder_rad),
         ),
         f(
-            "max_abs_rudder_rad",
+            column::MAX_ABS_RUDDER_RAD,
             "rad",
             "largest |rudder angle| in the window",
             &out(&|o| o.max_abs_rudder_rad),
         ),
         f(
-            "time_to_turn_s",
+            column::TIME_TO_TURN_S,
             "s",
             "first time within the turn tolerance of the target (NaN: never, or no turn)",
             &out(&|o| nan_or(o.time_to_turn_s)),
         ),
         f(
-            "max_engine_load",
+            column::MAX_ENGINE_LOAD,
             "1",
             "largest brake power / MCR (NaN: engine not simulated)",
             &out(&|o| nan_or(o.max_engine_load)),
         ),
         f(
-            "max_torque_utilisation",
+            column::MAX_TORQUE_UTILISATION,
             "1",
             "largest engine torque / envelope torque",
             &out(&|o| nan_or(o.max_torque_utilisation)),
         ),
         f(
-            "margin_speed_mps",
+            column::MARGIN_SPEED_MPS,
             "m/s",
             "speed measure minus its criterion (> 0 passes)",
             &out(&|o| o.margins.speed_mps),
         ),
         f(
-            "margin_heading_rad",
+            column::MARGIN_HEADING_RAD,
             "rad",
             "heading-error limit minus the error",
             &out(&|o| o.margins.heading_rad),
         ),
         f(
-            "margin_mean_rudder_rad",
+            column::MARGIN_MEAN_RUDDER_RAD,
             "rad",
             "mean-rudder limit minus the mean",
             &out(&|o| o.margins.mean_rudder_rad),
         ),
         f(
-            "margin_peak_rudder_rad",
+            column::MARGIN_PEAK_RUDDER_RAD,
             "rad",
             "peak-rudder limit minus the peak",
             &out(&|o| o.margins.peak_rudder_rad),
         ),
         f(
-            "margin_turn_time_s",
+            column::MARGIN_TURN_TIME_S,
             "s",
             "turn-time limit minus the time to turn (NaN: no turn criterion)",
             &out(&|o| nan_or(o.margins.turn_time_s)),
         ),
         f(
-            "min_passing_mcr_kw",
+            column::MIN_PASSING_MCR_KW,
             "kW",
             "nominal rows: the lowest MCR of the bisection grid that passes (inf: none in the range; NaN: no search)",
             &|r| match r.search {
@@ -273,7 +358,7 @@ pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
             },
         ),
         Column::u64(
-            "steps",
+            column::STEPS,
             "",
             "accepted integrator steps",
             rows.iter().map(|r| r.steps).collect(),
@@ -376,23 +461,23 @@ fn col<'a, T: 'static>(batch: &'a RecordBatch, name: &str) -> Result<&'a T, Stri
 }
 
 fn read_batch(batch: &RecordBatch, each: &mut impl FnMut(RowSummary)) -> Result<u64, String> {
-    let run = col::<UInt64Array>(batch, "run_index")?;
-    let variant = col::<StringArray>(batch, "variant")?;
-    let scenario = col::<StringArray>(batch, "scenario")?;
-    let evaluation = col::<StringArray>(batch, "evaluation")?;
-    let status = col::<StringArray>(batch, "status")?;
-    let pass = col::<BooleanArray>(batch, "pass")?;
-    let failed = col::<StringArray>(batch, "failed_criteria")?;
-    let tp = col::<Float64Array>(batch, "tp_s")?;
-    let on_bow = col::<Float64Array>(batch, "initial_weather_on_bow_rad")?;
-    let margin = col::<Float64Array>(batch, "margin_speed_mps")?;
-    let min_mcr = col::<Float64Array>(batch, "min_passing_mcr_kw")?;
+    let run = col::<UInt64Array>(batch, column::RUN_INDEX)?;
+    let variant = col::<StringArray>(batch, column::VARIANT)?;
+    let scenario = col::<StringArray>(batch, column::SCENARIO)?;
+    let evaluation = col::<StringArray>(batch, column::EVALUATION)?;
+    let status = col::<StringArray>(batch, column::STATUS)?;
+    let pass = col::<BooleanArray>(batch, column::PASS)?;
+    let failed = col::<StringArray>(batch, column::FAILED_CRITERIA)?;
+    let tp = col::<Float64Array>(batch, column::TP_S)?;
+    let on_bow = col::<Float64Array>(batch, column::INITIAL_WEATHER_ON_BOW_RAD)?;
+    let margin = col::<Float64Array>(batch, column::MARGIN_SPEED_MPS)?;
+    let min_mcr = col::<Float64Array>(batch, column::MIN_PASSING_MCR_KW)?;
     for i in 0..batch.num_rows() {
         each(RowSummary {
             run_index: run.value(i),
             variant: variant.value(i).to_string(),
             scenario: scenario.value(i).to_string(),
-            nominal: evaluation.value(i) == "nominal",
+            nominal: evaluation.value(i) == Evaluation::Nominal.name(),
             status: status.value(i).to_string(),
             pass: pass.value(i),
             failed_criteria: failed.value(i).to_string(),

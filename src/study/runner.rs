@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::output::parquet::write_table_atomic;
-use crate::output::timeseries;
+use crate::output::timeseries::{self, meta};
 use crate::output::write_text_atomic;
 
 use super::evaluate::{RunRow, evaluate, run_scenario, weather_of};
@@ -523,18 +523,15 @@ fn write_timeseries(study: &Study, out: &Path, tally: &Tally) -> Result<(), RunE
             .join(format!("{}-run{r:06}-{}.parquet", variant.name, sc.name));
         let metadata = vec![
             (
-                "weatherly.version".to_string(),
+                meta::VERSION.to_string(),
                 env!("CARGO_PKG_VERSION").to_string(),
             ),
-            ("weatherly.study".to_string(), study.name.clone()),
-            ("weatherly.run_index".to_string(), r.to_string()),
-            ("weatherly.variant".to_string(), variant.name.clone()),
-            ("weatherly.scenario".to_string(), sc.name.clone()),
-            ("weatherly.selected".to_string(), why.to_string()),
-            (
-                "weatherly.pass".to_string(),
-                result.outcome.pass.to_string(),
-            ),
+            (meta::STUDY.to_string(), study.name.clone()),
+            (meta::RUN_INDEX.to_string(), r.to_string()),
+            (meta::VARIANT.to_string(), variant.name.clone()),
+            (meta::SCENARIO.to_string(), sc.name.clone()),
+            (meta::SELECTED.to_string(), why.to_string()),
+            (meta::PASS.to_string(), result.outcome.pass.to_string()),
         ];
         write_table_atomic(&path, &columns, &metadata).map_err(|e| RunError::Io(e.to_string()))
     })
