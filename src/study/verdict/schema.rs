@@ -425,3 +425,63 @@ impl Verdict {
             .map_err(VerdictError::Write)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn imo_entries_are_a_result_or_an_error_object() {
+        let error: ImoEntry<Level1Entry> = ImoEntry::NotAssessed {
+            error: "no [engine]".to_string(),
+        };
+        let text = serde_json::to_string(&error).unwrap();
+        assert_eq!(text, r#"{"error":"no [engine]"}"#);
+        assert_eq!(
+            serde_json::from_str::<ImoEntry<Level1Entry>>(&text).unwrap(),
+            error
+        );
+        let result = ImoEntry::Assessed(Level1Entry {
+            required_power_kw: 25_520.0,
+            available_power_kw: 29_000.0,
+            pass: true,
+        });
+        let text = serde_json::to_string(&result).unwrap();
+        assert_eq!(
+            text,
+            r#"{"required_power_kw":25520.0,"available_power_kw":29000.0,"pass":true}"#
+        );
+        assert_eq!(
+            serde_json::from_str::<ImoEntry<Level1Entry>>(&text).unwrap(),
+            result
+        );
+    }
+
+    #[test]
+    fn non_finite_numbers_are_written_null_and_read_back_as_nan() {
+        let p = PowerCurvePoint {
+            mcr_kw: 10_000.0,
+            passes: 0,
+            pass_probability: f64::NAN,
+            ci_low: 0.0,
+            ci_high: 1.0,
+        };
+        let text = serde_json::to_string(&p).unwrap();
+        assert!(text.contains(r#""pass_probability":null"#), "{text}");
+        let back: PowerCurvePoint = serde_json::from_str(&text).unwrap();
+        assert!(back.pass_probability.is_nan() && back.ci_high == 1.0);
+    }
+
+    #[test]
+    fn a_verdict_with_a_missing_key_is_an_error_naming_the_file() {
+        let dir = std::env::temp_dir().join(format!("weatherly-verdict-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(VERDICT_FILE), r#"{"variants": []}"#).unwrap();
+        let e = read(&dir).unwrap_err();
+        assert!(matches!(e, VerdictError::Parse { .. }), "{e}");
+        assert!(e.to_string().contains("verdict.json"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+        let e = read(&dir).unwrap_err();
+        assert!(matches!(e, VerdictError::Read { .. }), "{e}");
+    }
+}
