@@ -686,7 +686,8 @@ fn study_level1(path: &std::path::Path) -> Value {
         ship,
         particulars,
     };
-    weatherly::study::verdict::imo_checks(&variant)["level1"].clone()
+    let checks = weatherly::study::verdict::imo_checks(&variant);
+    serde_json::to_value(&checks).unwrap()["level1"].clone()
 }
 
 #[test]
