@@ -1,0 +1,334 @@
+//! Resolution of a raw study file into the validated SI [`Study`] that the runner sees.
+//!
+//! Every check names the file, the key, the value and what is allowed; nothing is written
+//! before a study resolves. Ship files are resolved here, once per variant, with the
+//! variant's overrides merged in, so a bad override is reported like a bad ship file.
+//!
+//! [`types`] holds the resolved study, [`embedded`] the compiled-in files, [`digest`] the input
+//! digest; one file per section of the study file does the resolving.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use crate::shipfile;
+
+use super::raw::RawStudy;
+
+mod check;
+mod digest;
+mod embedded;
+mod environment;
+mod sampling;
+mod scenarios;
+mod types;
+mod variants;
+
+pub use digest::Fnv1a;
+pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
+pub use types::*;
+
+use check::Ctx;
+
+/// Everything that can be wrong with a study file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// A file could not be read.
+    #[error("cannot read `{path}`: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Not TOML, or a wrong type, an unknown or a missing key (message from the parser, with
+    /// line and column).
+    #[error("study file `{path}`: {message}")]
+    Parse {
+        /// The study file.
+        path: PathBuf,
+        /// Parser message.
+        message: String,
+    },
+    /// A value out of range or inconsistent with another.
+    #[error("study file `{path}`: key `{key}` = {value}: {allowed}")]
+    Invalid {
+        /// The study file.
+        path: PathBuf,
+        /// Dotted key.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A variant's ship file (with its overrides) does not resolve.
+    #[error("study file `{path}`: variant `{variant}`: {source}")]
+    Ship {
+        /// The study file.
+        path: PathBuf,
+        /// The variant.
+        variant: String,
+        /// What is wrong with the ship file (boxed: it is large and rare).
+        source: Box<shipfile::ShipFileError>,
+    },
+}
+
+/// Bisection steps are at most this many (2^20 grid cells is far below any useful MCR
+/// resolution).
+const MAX_SEARCH_STEPS: u32 = 20;
+
+/// Reads and resolves a study file.
+pub fn load(path: &Path) -> Result<Study, StudyError> {
+    let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    resolve_text(&text, path, &FileSource::Disk(base))
+}
+
+/// The embedded default study.
+pub fn embedded_default() -> Result<Study, StudyError> {
+    let (name, text) = EMBEDDED_DEFAULT_STUDY;
+    resolve_text(
+        text,
+        Path::new(&format!("<embedded {name}>")),
+        &FileSource::Embedded,
+    )
+}
+
+/// Resolves study-file text; `path` names it in messages.
+pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study, StudyError> {
+    let raw: RawStudy = toml::from_str(text).map_err(|e| StudyError::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    let ctx = Ctx { path };
+    let mut digest = Fnv1a::default();
+    digest.add(text.as_bytes());
+
+    let name = match &raw.name {
+        Some(n) => n.clone(),
+        // `<embedded x.toml>` or `dir/x.toml`: the file name without `.toml`.
+        None => path
+            .to_string_lossy()
+            .trim_start_matches("<embedded ")
+            .trim_end_matches('>')
+            .rsplit('/')
+            .next()
+            .unwrap_or("study")
+            .trim_end_matches(".toml")
+            .to_string(),
+    };
+    check_name(&ctx, "name", &name)?;
+
+    let sampling_power = raw.power_search.as_ref();
+    let variants = variants::resolve_variants(&raw, &ctx, files, &mut digest, sampling_power)?;
+    let environment = environment::resolve_environment(&raw.environment, &ctx, files, &mut digest)?;
+    if raw.scenarios.is_empty() {
+        return Err(ctx.invalid("scenarios", "[]", "give at least one [[scenarios]]"));
+    }
+    let mut scenarios = Vec::new();
+    let mut names = BTreeSet::new();
+    for (i, s) in raw.scenarios.iter().enumerate() {
+        let sc = scenarios::resolve_scenario(s, i, &ctx, &variants)?;
+        if !names.insert(sc.name.clone()) {
+            return Err(ctx.invalid(
+                &format!("scenarios[{i}].name"),
+                &sc.name,
+                "scenario names must be unique",
+            ));
+        }
+        scenarios.push(sc);
+    }
+    environment::check_environment_needs(&environment, &variants, &ctx)?;
+
+    let sampling = sampling::resolve_sampling(&raw, &ctx, scenarios.len())?;
+    let power_search = match &raw.power_search {
+        None => None,
+        Some(p) => Some(variants::resolve_search_target(p, &ctx)?),
+    };
+    let output = sampling::resolve_output(&raw, &ctx, sampling.runs.max())?;
+    Ok(Study {
+        name,
+        description: raw.description.clone(),
+        source: path.to_path_buf(),
+        text: text.to_string(),
+        seed: raw.seed,
+        variants,
+        environment,
+        scenarios,
+        sampling,
+        power_search,
+        output,
+        input_digest: digest.hex(),
+    })
+}
+
+/// Names become folder and file names: keep them to a portable character set.
+fn check_name(ctx: &Ctx, key: &str, name: &str) -> Result<(), StudyError> {
+    if name.is_empty()
+        || name.len() > 100
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        || name.starts_with('.')
+    {
+        return Err(ctx.invalid(
+            key,
+            format!("\"{name}\""),
+            "1 to 100 letters, digits, '-', '_' and '.', not starting with '.' (it names files)",
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::ScenarioKind;
+    use crate::units::MPS_PER_KNOT;
+
+    fn studies_dir() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies")
+    }
+
+    fn resolve(text: &str) -> Result<Study, StudyError> {
+        resolve_text(
+            text,
+            Path::new("test.toml"),
+            &FileSource::Disk(studies_dir()),
+        )
+    }
+
+    fn nightly_text() -> String {
+        std::fs::read_to_string(studies_dir().join("nightly.toml")).unwrap()
+    }
+
+    fn message(text: &str) -> String {
+        resolve(text).expect_err("should be rejected").to_string()
+    }
+
+    #[test]
+    fn nightly_resolves_with_its_overrides_and_defaults() {
+        let s = resolve(&nightly_text()).unwrap();
+        assert_eq!(s.name, "nightly");
+        assert_eq!(s.variants.len(), 3);
+        let base = &s.variants[0];
+        assert_eq!(base.mcr_w, 29.0e6);
+        assert_eq!(base.power_limit_fraction, None);
+        assert_eq!(s.variants[1].power_limit_fraction, Some(0.5));
+        assert_eq!(s.variants[2].ship.rudder.area_m2, 90.0);
+        assert_ne!(base.ship.rudder.area_m2, 90.0);
+        // mcr_fraction = [0.25, 1.25], tolerance 1/8 of the range: 3 halvings.
+        assert_eq!(base.search_range_w, Some((0.25 * 29.0e6, 1.25 * 29.0e6)));
+        assert_eq!(s.power_search.as_ref().unwrap().steps, 3);
+        assert_eq!(s.scenarios[0].templates[0].kind, ScenarioKind::Escape);
+        assert_eq!(s.scenarios[0].templates[2].duration_s, 900.0);
+        assert_eq!(
+            s.scenarios[0].templates[1].criteria.max_turn_time_s,
+            Some(600.0)
+        );
+        // The advance holds the heading it starts on.
+        assert!(s.scenarios[1].target_on_bow_rad == s.scenarios[1].initial_on_bow_rad);
+        assert_eq!(s.sampling.runs, RunCount::Fixed(12));
+        assert_eq!(s.sampling.runs_per_part, 4);
+        // Knots in the file, m/s inside.
+        let w = match &s.environment.wind_speed {
+            WindSpeedModel::Sampled(w) => w.value(0.5),
+            other => panic!("{other:?}"),
+        };
+        assert!((w - 35.0 * MPS_PER_KNOT).abs() < 1e-9);
+    }
+
+    #[test]
+    fn unbounded_distributions_are_usable_within_a_tail_probability() {
+        let t = nightly_text().replace(
+            "hs_m = { distribution = \"uniform\", min = 4.0, max = 6.0 }",
+            "hs_m = { distribution = \"lognormal\", median = 5.0, sigma_ln = 0.15 }",
+        );
+        let s = resolve(&t).unwrap();
+        let SeaModel::Distributions { hs_m, .. } = &s.environment.sea else {
+            panic!("distributions");
+        };
+        assert!((hs_m.value(0.5) - 5.0).abs() < 1e-9);
+        // Far tails are clamped to the key's range instead of giving an unphysical sea.
+        assert!(hs_m.value(1.0 - 1e-17) <= 30.0);
+        // sigma_ln = 0.6 puts more than 1e-6 above 30 m (exp(ln 5 + 4.75 * 0.6) = 86 m).
+        let m = message(&t.replace("sigma_ln = 0.15", "sigma_ln = 0.6"));
+        assert!(
+            m.contains("environment.hs_m") && m.contains("quantiles"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn embedded_default_resolves_and_digest_tracks_inputs() {
+        let a = embedded_default().unwrap();
+        assert_eq!(a.name, "escape-storm-kvlcc2");
+        let from_disk = load(&studies_dir().join("escape-storm-kvlcc2.toml")).unwrap();
+        assert_eq!(
+            a.input_digest, from_disk.input_digest,
+            "same texts, same digest"
+        );
+        let changed = resolve(&nightly_text().replace("seed = 1", "seed = 2")).unwrap();
+        assert_ne!(
+            changed.input_digest,
+            resolve(&nightly_text()).unwrap().input_digest
+        );
+    }
+
+    #[test]
+    fn inconsistent_studies_are_rejected() {
+        let t = nightly_text();
+        let m = message(&t.replace("name = \"epl-50\"", "name = \"installed\""));
+        assert!(
+            m.contains("variants[1].name") && m.contains("unique"),
+            "{m}"
+        );
+        let m = message(&t.replace(
+            "runs = 12",
+            "runs = { min = 8, max = 64, half_width = 0.1 }",
+        ));
+        assert!(m.contains("Latin hypercube"), "{m}");
+        let m = message(
+            &t.replace("design = \"latin_hypercube\"", "design = \"sobol\"")
+                .replace("runs = 12", "runs = { min = 8, max = 4, half_width = 0.1 }"),
+        );
+        assert!(m.contains("sampling.runs.min"), "{m}");
+        let m = message(&t.replace("model = \"distributions\"", "model = \"imo_adverse\""));
+        assert!(
+            m.contains("environment.hs_m") && m.contains("not used"),
+            "{m}"
+        );
+        let m = message(&t.replace(
+            "target_pass_probability = 0.6",
+            "target_pass_probability = 1.0",
+        ));
+        assert!(m.contains("strictly between 0 and 1"), "{m}");
+        let m = message(&t.replace(
+            "window_s = 300.0\nmax_turn_time_s",
+            "window_s = 3000.0\nmax_turn_time_s",
+        ));
+        assert!(m.contains("scenarios[0].criteria.window_s"), "{m}");
+        let m = message(&t.replace(
+            "kind = \"advance_into_weather\"",
+            "kind = \"advance_into_weather\"\ntarget_weather_on_bow_deg = 10.0",
+        ));
+        assert!(m.contains("only an escape"), "{m}");
+        let m = message(&t.replace(
+            "min = 4.0, max = 6.0 }\ntp_s",
+            "min = 4.0, max = 60.0 }\ntp_s",
+        ));
+        assert!(
+            m.contains("environment.hs_m") && m.contains("[0.001, 30]"),
+            "{m}"
+        );
+        let m = message(&t.replace("area_m2 = 90.0", "area_m2 = -90.0"));
+        assert!(
+            m.contains("variant `small-rudder`") && m.contains("rudder.area_m2"),
+            "{m}"
+        );
+    }
+}

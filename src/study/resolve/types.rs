@@ -1,0 +1,282 @@
+//! The validated study the runner sees: every value in SI, every choice resolved.
+
+use std::path::PathBuf;
+
+use crate::environment::gust::GustSpectrum;
+use crate::environment::scatter::ScatterDiagram;
+use crate::physics::ship::ShipModel;
+use crate::physics::waves::DriftMode;
+use crate::scenario::Scenario;
+use crate::study::distribution::Distribution;
+use crate::study::sampling::{Design, Sampler};
+use crate::study::stats::IntervalMethod;
+
+/// A value sampled from a distribution given in user units, converted to SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledInput {
+    /// The distribution in the file's units.
+    pub distribution: Distribution,
+    /// Factor from the file's unit to SI.
+    pub to_si: f64,
+    /// The key's physical range in the file's units. Resolution checks that at most
+    /// [`TAIL_PROBABILITY`] of the distribution lies outside it on either side (so unbounded
+    /// distributions such as the lognormal are usable); the rare values beyond are clamped.
+    pub range: (f64, f64),
+}
+
+/// Largest probability a distribution may put beyond either end of its key's range.
+pub const TAIL_PROBABILITY: f64 = 1e-6;
+
+impl SampledInput {
+    pub(super) fn si(distribution: Distribution, range: (f64, f64)) -> Self {
+        SampledInput {
+            distribution,
+            to_si: 1.0,
+            range,
+        }
+    }
+
+    pub(super) fn constant(value: f64) -> Self {
+        SampledInput::si(Distribution::Constant(value), (value, value))
+    }
+
+    /// The SI value at the uniform number `u` in [0, 1).
+    pub fn value(&self, u: f64) -> f64 {
+        self.distribution
+            .quantile(u)
+            .clamp(self.range.0, self.range.1)
+            * self.to_si
+    }
+
+    /// Whether the value is the same for every run.
+    pub fn is_constant(&self) -> bool {
+        matches!(self.distribution, Distribution::Constant(_))
+    }
+}
+
+/// A design variant: one resolved ship.
+#[derive(Debug, Clone)]
+pub struct Variant {
+    /// Name.
+    pub name: String,
+    /// The ship, overrides applied.
+    pub ship: ShipModel,
+    /// Where the ship came from, for reports.
+    pub ship_source: String,
+    /// MCR as resolved [W].
+    pub mcr_w: f64,
+    /// EPL/ShaPoLi cap as a fraction of MCR, if any.
+    pub power_limit_fraction: Option<f64>,
+    /// Power-search range [W] for this variant.
+    pub search_range_w: Option<(f64, f64)>,
+}
+
+/// How the sea state of a run is drawn.
+#[derive(Debug, Clone)]
+pub enum SeaModel {
+    /// MEPC.1/Circ.850/Rev.3 adverse conditions for each ship's Lpp (H_s and wind speed fixed),
+    /// with the peak period sampled.
+    ImoAdverse {
+        /// Peak period [s].
+        tp_s: SampledInput,
+    },
+    /// A scatter diagram over (H_s, T_z).
+    Scatter {
+        /// The (conditioned) diagram.
+        diagram: ScatterDiagram,
+        /// Name, for reports.
+        name: String,
+    },
+    /// Independent distributions.
+    Distributions {
+        /// H_s [m].
+        hs_m: SampledInput,
+        /// T_p [s].
+        tp_s: SampledInput,
+    },
+}
+
+/// The wave spectrum shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpectrumShape {
+    /// JONSWAP with the sampled γ.
+    Jonswap,
+    /// Pierson–Moskowitz (γ = 1).
+    PiersonMoskowitz,
+}
+
+/// Directional spreading family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpreadingFamily {
+    /// cosⁿ over ±90° (n = 2: IMO/IACS cos²).
+    CosN,
+    /// Longuet-Higgins cos-2s.
+    Cos2s,
+    /// Long-crested.
+    LongCrested,
+}
+
+/// How the mean wind speed is drawn.
+#[derive(Debug, Clone)]
+pub enum WindSpeedModel {
+    /// The Rev.3 adverse-conditions wind for the ship's Lpp.
+    ImoAdverse,
+    /// Sampled [m/s].
+    Sampled(SampledInput),
+    /// The 10-m wind of a fully developed Pierson–Moskowitz sea of the sampled H_s.
+    PiersonMoskowitz,
+}
+
+/// The environment model of a study.
+#[derive(Debug, Clone)]
+pub struct EnvironmentModel {
+    /// Sea states.
+    pub sea: SeaModel,
+    /// Spectrum shape.
+    pub spectrum: SpectrumShape,
+    /// γ [-].
+    pub gamma: SampledInput,
+    /// Spreading family.
+    pub spreading: SpreadingFamily,
+    /// Spreading exponent [-].
+    pub spreading_exponent: SampledInput,
+    /// True direction the waves come from [rad].
+    pub wave_from_rad: SampledInput,
+    /// Wind speed.
+    pub wind_speed: WindSpeedModel,
+    /// Wind direction relative to the waves [rad].
+    pub wind_relative_rad: SampledInput,
+    /// Gusts.
+    pub gust: GustSpectrum,
+    /// Wave components.
+    pub components: usize,
+    /// Gust components.
+    pub gust_components: usize,
+    /// Second-order loads.
+    pub drift: DriftMode,
+}
+
+/// A scenario of the study with its sampled initial conditions.
+#[derive(Debug, Clone)]
+pub struct StudyScenario {
+    /// Name.
+    pub name: String,
+    /// The scenario template of each variant, by variant index (its angles and speed are
+    /// replaced per run; rudder limits default to each variant's steering gear).
+    pub templates: Vec<Scenario>,
+    /// Initial weather-on-bow angle [rad].
+    pub initial_on_bow_rad: SampledInput,
+    /// Target weather-on-bow angle [rad].
+    pub target_on_bow_rad: SampledInput,
+    /// Initial speed [m/s].
+    pub initial_speed_mps: SampledInput,
+}
+
+/// How many runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RunCount {
+    /// Exactly this many.
+    Fixed(u64),
+    /// Stop at a part boundary once every variant's interval half-width is at most
+    /// `half_width`, after at least `min` and at most `max` runs.
+    Adaptive {
+        /// Least runs.
+        min: u64,
+        /// Most runs.
+        max: u64,
+        /// Target half-width.
+        half_width: f64,
+    },
+}
+
+impl RunCount {
+    /// The largest number of runs.
+    pub fn max(&self) -> u64 {
+        match *self {
+            RunCount::Fixed(n) => n,
+            RunCount::Adaptive { max, .. } => max,
+        }
+    }
+}
+
+/// Sampling plan.
+#[derive(Debug, Clone)]
+pub struct SamplingPlan {
+    /// Design.
+    pub design: Design,
+    /// Runs.
+    pub runs: RunCount,
+    /// Confidence level.
+    pub confidence: f64,
+    /// Interval.
+    pub interval: IntervalMethod,
+    /// Runs per part file.
+    pub runs_per_part: u64,
+    /// The sampler (seeded).
+    pub sampler: Sampler,
+}
+
+/// The minimum-power search: per run, bisection over MCR on the dyadic grid
+/// `lo + k (hi − lo)/2^steps`, with the run's sea realisation unchanged (common random numbers).
+#[derive(Debug, Clone)]
+pub struct PowerSearch {
+    /// Bisection steps.
+    pub steps: u32,
+    /// Target pass probability (the interval's lower bound must reach it).
+    pub target_pass_probability: f64,
+}
+
+/// Extra outputs.
+#[derive(Debug, Clone)]
+pub struct OutputPlan {
+    /// Worst runs per variant written as time series.
+    pub worst_runs: usize,
+    /// Runs written as time series.
+    pub timeseries_runs: Vec<u64>,
+    /// Time-series step [s].
+    pub timeseries_step_s: f64,
+    /// Failure-map peak-period bin [s].
+    pub tp_bin_s: f64,
+    /// Failure-map heading bin [rad].
+    pub heading_bin_rad: f64,
+}
+
+/// A validated study.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// The study file.
+    pub source: PathBuf,
+    /// The study file's text (embedded in outputs).
+    pub text: String,
+    /// Seed.
+    pub seed: u64,
+    /// Variants.
+    pub variants: Vec<Variant>,
+    /// Environment.
+    pub environment: EnvironmentModel,
+    /// Scenarios.
+    pub scenarios: Vec<StudyScenario>,
+    /// Sampling.
+    pub sampling: SamplingPlan,
+    /// Power search.
+    pub power_search: Option<PowerSearch>,
+    /// Outputs.
+    pub output: OutputPlan,
+    /// FNV-1a digest of every input (study text, ship texts, overrides, tables), hex.
+    pub input_digest: String,
+}
+
+/// Hypercube dimensions the environment uses (fixed, so that adding a scenario does not move
+/// the sea states): sea primary, secondary, tertiary, γ, spreading, wave direction, wind speed,
+/// wind direction.
+pub const ENVIRONMENT_DIMENSIONS: usize = 8;
+/// Hypercube dimensions per scenario: initial angle, target angle, initial speed.
+pub const SCENARIO_DIMENSIONS: usize = 3;
+
+/// Worst runs per variant whose time series are written (and shown in the report) unless the
+/// study says otherwise.
+pub const DEFAULT_WORST_RUNS: usize = 3;

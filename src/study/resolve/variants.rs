@@ -1,0 +1,228 @@
+//! `[[variants]]` and the `[power_search]` range: the ship files, resolved with their
+//! overrides.
+
+use super::check::Ctx;
+use super::digest::Fnv1a;
+use super::embedded::FileSource;
+use super::{MAX_SEARCH_STEPS, PowerSearch, StudyError, Variant};
+use crate::shipfile;
+use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
+
+pub(super) fn resolve_variants(
+    raw: &RawStudy,
+    ctx: &Ctx,
+    files: &FileSource,
+    digest: &mut Fnv1a,
+    search: Option<&RawPowerSearch>,
+) -> Result<Vec<Variant>, StudyError> {
+    let default_variant = [RawVariant {
+        name: "baseline".to_string(),
+        ship: None,
+        mcr_kw: None,
+        power_limit_kw: None,
+        rated_rpm: None,
+        rudder_area_m2: None,
+        overrides: toml::Table::new(),
+    }];
+    let raw_variants: &[RawVariant] = if raw.variants.is_empty() {
+        &default_variant
+    } else {
+        &raw.variants
+    };
+    let mut out: Vec<Variant> = Vec::new();
+    for (i, v) in raw_variants.iter().enumerate() {
+        let key = |k: &str| format!("variants[{i}].{k}");
+        if v.name.is_empty() || out.iter().any(|o| o.name == v.name) {
+            return Err(ctx.invalid(
+                &key("name"),
+                &v.name,
+                "variant names must be unique and non-empty",
+            ));
+        }
+        let ship_name = v.ship.as_ref().or(raw.ship.as_ref()).ok_or_else(|| {
+            ctx.invalid(
+                &key("ship"),
+                "(none)",
+                "give `ship` at the top of the study or in the variant",
+            )
+        })?;
+        let (ship_text, ship_path) = files.read(ship_name).map_err(|e| {
+            ctx.invalid(
+                if v.ship.is_some() {
+                    key("ship")
+                } else {
+                    "ship".to_string()
+                }
+                .as_str(),
+                ship_name,
+                &format!("cannot read the ship file: {e}"),
+            )
+        })?;
+        let mut overrides = v.overrides.clone();
+        let mut short = |k: &str,
+                         table: &str,
+                         field: &str,
+                         value: Option<f64>,
+                         lo: f64,
+                         hi: f64|
+         -> Result<(), StudyError> {
+            if let Some(x) = value {
+                ctx.range(&key(k), x, lo, hi)?;
+                let t = overrides
+                    .entry(table.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                match t {
+                    toml::Value::Table(t) => {
+                        t.insert(field.to_string(), toml::Value::Float(x));
+                    }
+                    _ => {
+                        return Err(ctx.invalid(
+                            &key(&format!("overrides.{table}")),
+                            "a value",
+                            "must be a table",
+                        ));
+                    }
+                }
+            }
+            Ok(())
+        };
+        short("mcr_kw", "engine", "mcr_kw", v.mcr_kw, 1.0, 1.0e6)?;
+        short(
+            "power_limit_kw",
+            "engine",
+            "power_limit_kw",
+            v.power_limit_kw,
+            1.0,
+            1.0e6,
+        )?;
+        short("rated_rpm", "engine", "rated_rpm", v.rated_rpm, 1.0, 3000.0)?;
+        short(
+            "rudder_area_m2",
+            "rudder",
+            "area_m2",
+            v.rudder_area_m2,
+            0.01,
+            1000.0,
+        )?;
+        digest.add(ship_text.as_bytes());
+        digest.add(toml::to_string(&overrides).unwrap_or_default().as_bytes());
+        let ship = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
+            .map_err(|source| StudyError::Ship {
+            path: ctx.path.to_path_buf(),
+            variant: v.name.clone(),
+            source: Box::new(source),
+        })?;
+        let engine = ship.engine.as_ref().ok_or_else(|| {
+            ctx.invalid(
+                &key("ship"),
+                ship_name,
+                "the ship file has no [engine]: studies need the MCR (give [engine] or override it)",
+            )
+        })?;
+        let mcr_w = engine.mcr_w;
+        let search_range_w = match search {
+            None => None,
+            Some(p) => Some(search_range(p, ctx, mcr_w)?),
+        };
+        out.push(Variant {
+            name: v.name.clone(),
+            ship_source: ship_path.display().to_string(),
+            mcr_w,
+            power_limit_fraction: engine.power_limit_fraction,
+            search_range_w,
+            ship,
+        });
+    }
+    Ok(out)
+}
+
+pub(super) fn search_range(
+    p: &RawPowerSearch,
+    ctx: &Ctx,
+    mcr_w: f64,
+) -> Result<(f64, f64), StudyError> {
+    let (lo, hi, key) = match (p.mcr_kw, p.mcr_fraction) {
+        (Some(_), Some(_)) => {
+            return Err(ctx.invalid(
+                "power_search",
+                "mcr_kw and mcr_fraction",
+                "give one of `mcr_kw` and `mcr_fraction`, not both",
+            ));
+        }
+        (Some([a, b]), None) => {
+            ctx.range("power_search.mcr_kw[0]", a, 1.0, 1.0e6)?;
+            ctx.range("power_search.mcr_kw[1]", b, 1.0, 1.0e6)?;
+            (a * 1e3, b * 1e3, "power_search.mcr_kw")
+        }
+        (None, Some([a, b])) => {
+            ctx.range("power_search.mcr_fraction[0]", a, 0.01, 10.0)?;
+            ctx.range("power_search.mcr_fraction[1]", b, 0.01, 10.0)?;
+            (a * mcr_w, b * mcr_w, "power_search.mcr_fraction")
+        }
+        (None, None) => (0.2 * mcr_w, 1.5 * mcr_w, "power_search"),
+    };
+    if lo >= hi {
+        return Err(ctx.invalid(
+            key,
+            format!("[{lo}, {hi}] W"),
+            "the range must be non-empty: lower < upper",
+        ));
+    }
+    Ok((lo, hi))
+}
+
+pub(super) fn resolve_search_target(
+    p: &RawPowerSearch,
+    ctx: &Ctx,
+) -> Result<PowerSearch, StudyError> {
+    let target = ctx.range(
+        "power_search.target_pass_probability",
+        p.target_pass_probability,
+        0.0,
+        1.0,
+    )?;
+    if target <= 0.0 || target >= 1.0 {
+        return Err(ctx.invalid(
+            "power_search.target_pass_probability",
+            target,
+            "must be strictly between 0 and 1",
+        ));
+    }
+    let fraction = match (p.tolerance_kw, p.tolerance_fraction) {
+        (Some(_), Some(_)) => {
+            return Err(ctx.invalid(
+                "power_search",
+                "tolerance_kw and tolerance_fraction",
+                "give one of them, not both",
+            ));
+        }
+        (Some(t), None) => {
+            ctx.range("power_search.tolerance_kw", t, 1e-3, 1.0e6)?;
+            let span_kw = match (p.mcr_kw, p.mcr_fraction) {
+                (Some([a, b]), _) => b - a,
+                _ => {
+                    return Err(ctx.invalid(
+                        "power_search.tolerance_kw",
+                        t,
+                        "needs an absolute range `mcr_kw`; with `mcr_fraction` give `tolerance_fraction`",
+                    ));
+                }
+            };
+            t / span_kw
+        }
+        (None, Some(f)) => ctx.range("power_search.tolerance_fraction", f, 1e-6, 0.5)?,
+        (None, None) => 1.0 / 64.0,
+    };
+    let steps = (1.0 / fraction).log2().ceil().max(1.0) as u32;
+    if steps > MAX_SEARCH_STEPS {
+        return Err(ctx.invalid(
+            "power_search.tolerance_kw",
+            fraction,
+            &format!("the resolution is finer than 2^-{MAX_SEARCH_STEPS} of the range"),
+        ));
+    }
+    Ok(PowerSearch {
+        steps,
+        target_pass_probability: target,
+    })
+}
