@@ -6,7 +6,7 @@
 //! [waves]
 //! from_deg = 0.0                # true direction the waves come from (meteorological)
 //! components = 200              # number of regular wave components
-//! drift = "newman"              # "mean", "newman" or "qtf" (full QTF; long-crested seas only)
+//! drift = "newman"              # "newman" (default), "mean" or "qtf" (full QTF; long-crested seas only)
 //! [waves.spectrum]
 //! model = "jonswap"             # jonswap | pierson_moskowitz | bretschneider | ittc | ochi_hubble | regular (height_m, period_s)
 //!                               # | tabulated (omega_rad_s and s_m2_s_rad arrays, or file = "x.csv" beside this file)
@@ -14,22 +14,28 @@
 //! tp_s = 10.0
 //! gamma = 3.3                   # optional: default from the DNV-RP-C205 rule
 //! [waves.spreading]
-//! model = "cos2s"               # none | cos2s (s) | cosn (n)
+//! model = "cos_2s"              # long_crested (also without the table) | cos_2s (s) | cos_n (n)
 //! s = 2.0
 //!
 //! [wind]
 //! speed_kn = 30.0               # or speed_mps: 1-hour mean at 10 m
 //! from_deg = 0.0                # true direction the wind comes from
-//! gust = "npd"                  # none | npd | davenport
+//! gust = "npd"                  # npd (default) | none | davenport
 //! ```
 //!
 //! Directions come from the user as "coming-from" angles and are converted once, here, to the
-//! travel-to directions the core uses (handbook `model.md` §1.1).
+//! travel-to directions the core uses.
+//!
+//! The words (`model`, `drift`, `gust`) are those of [`crate::config::vocabulary`], shared with
+//! study files, with the same defaults; the ranges are those of [`crate::config::ranges`].
 
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::config::check::number;
+use crate::config::vocabulary::{GustModel, SpreadingModel, WaveDriftMode, Word};
+use crate::config::{Check, FileKind, ranges};
 use crate::environment::gust::{GustRealisation, GustSpectrum};
 use crate::environment::sea::{SeaState, WaveComponent as Component};
 use crate::environment::seeding::{Purpose, stream};
@@ -40,49 +46,8 @@ use crate::physics::waves::{DriftMode, WaveDrift};
 use crate::physics::weather::{Weather, WindForcing};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
-/// Errors of an environment file, or of combining it with a ship.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum EnvFileError {
-    /// The file could not be read.
-    #[error("cannot read environment file `{path}`: {source}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// Not TOML, or wrong keys or types (message from the parser, with line and column).
-    #[error("environment file `{path}`: {message}")]
-    Parse {
-        /// The file.
-        path: PathBuf,
-        /// Parser message.
-        message: String,
-    },
-    /// A value out of range.
-    #[error("environment file `{path}`: key `{key}` = {value}: {allowed}")]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// Dotted key.
-        key: String,
-        /// Value as written.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
-    /// The environment needs ship data that the ship file does not give.
-    #[error("{what} needs {needs} in the ship file, which ship `{ship}` does not have")]
-    ShipLacks {
-        /// What needs it.
-        what: String,
-        /// What the ship file must give.
-        needs: String,
-        /// Ship name.
-        ship: String,
-    },
-}
+/// Errors of an environment file, or of combining it with a ship: the one input-file error.
+pub use crate::config::FileError;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -99,8 +64,7 @@ struct RawWaves {
     from_deg: f64,
     #[serde(default = "default_components")]
     components: usize,
-    #[serde(default = "default_drift")]
-    drift: String,
+    drift: Option<String>,
     spectrum: RawSpectrum,
     #[serde(default)]
     spreading: Option<RawSpreading>,
@@ -108,10 +72,6 @@ struct RawWaves {
 
 fn default_components() -> usize {
     200
-}
-
-fn default_drift() -> String {
-    "newman".to_string()
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -152,12 +112,13 @@ enum RawSpectrum {
     },
 }
 
+/// `[waves.spreading]`: `model` is a [`SpreadingModel`] word; cos-2s takes `s`, cosⁿ takes `n`.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-enum RawSpreading {
-    None {},
-    Cos2s { s: f64 },
-    Cosn { n: f64 },
+#[serde(deny_unknown_fields)]
+struct RawSpreading {
+    model: String,
+    s: Option<f64>,
+    n: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -166,16 +127,11 @@ struct RawWind {
     speed_mps: Option<f64>,
     speed_kn: Option<f64>,
     from_deg: f64,
-    #[serde(default = "default_gust")]
-    gust: String,
+    gust: Option<String>,
     #[serde(default = "default_height")]
     reference_height_m: f64,
     #[serde(default = "default_components")]
     gust_components: usize,
-}
-
-fn default_gust() -> String {
-    "none".to_string()
 }
 
 fn default_height() -> f64 {
@@ -240,253 +196,240 @@ pub struct EnvironmentSpec {
 }
 
 /// Reads and validates an environment file.
-pub fn load(path: &Path) -> Result<EnvironmentSpec, EnvFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| EnvFileError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse(&text, path)
+pub fn load(path: &Path) -> Result<EnvironmentSpec, FileError> {
+    parse(&Check::new(FileKind::Environment, path).read()?, path)
 }
 
 /// Parses and validates environment-file text; `path` names it in messages.
-pub fn parse(text: &str, path: &Path) -> Result<EnvironmentSpec, EnvFileError> {
-    let raw: RawEnvironment = toml::from_str(text).map_err(|e| EnvFileError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    let invalid = |key: &str, value: String, allowed: &str| EnvFileError::Invalid {
-        path: path.to_path_buf(),
-        key: key.to_string(),
-        value,
-        allowed: allowed.to_string(),
-    };
-    let range = |key: &str, v: f64, lo: f64, hi: f64| {
-        if v.is_finite() && (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(invalid(
-                key,
-                v.to_string(),
-                &format!("allowed range is {lo} to {hi}"),
-            ))
-        }
-    };
+pub fn parse(text: &str, path: &Path) -> Result<EnvironmentSpec, FileError> {
+    let c = Check::new(FileKind::Environment, path);
+    let raw: RawEnvironment = c.parse(text)?;
     let waves = match &raw.waves {
         None => None,
-        Some(w) => {
-            let hs_range = |key: &str, v: f64| range(key, v, 0.0, 30.0);
-            let period = |key: &str, v: f64| range(key, v, 1.0, 40.0);
-            let sea = match &w.spectrum {
-                RawSpectrum::Regular { height_m, period_s } => Sea::Regular {
-                    height_m: hs_range("waves.spectrum.height_m", *height_m)?,
-                    period_s: period("waves.spectrum.period_s", *period_s)?,
-                },
-                RawSpectrum::Jonswap { hs_m, tp_s, gamma } => {
-                    let hs = hs_range("waves.spectrum.hs_m", *hs_m)?;
-                    let tp = period("waves.spectrum.tp_s", *tp_s)?;
-                    let gamma = match gamma {
-                        Some(g) => range("waves.spectrum.gamma", *g, 1.0, 10.0)?,
-                        None => crate::environment::spectrum::default_jonswap_gamma(hs, tp),
-                    };
-                    Sea::Irregular(Spectrum::jonswap(hs, tp, gamma))
-                }
-                RawSpectrum::PiersonMoskowitz { hs_m, tp_s } => {
-                    Sea::Irregular(Spectrum::pierson_moskowitz(
-                        hs_range("waves.spectrum.hs_m", *hs_m)?,
-                        period("waves.spectrum.tp_s", *tp_s)?,
-                    ))
-                }
-                RawSpectrum::Bretschneider { hs_m, tp_s } => {
-                    Sea::Irregular(Spectrum::bretschneider(
-                        hs_range("waves.spectrum.hs_m", *hs_m)?,
-                        period("waves.spectrum.tp_s", *tp_s)?,
-                    ))
-                }
-                RawSpectrum::Ittc { hs_m, t1_s } => Sea::Irregular(Spectrum::ittc(
-                    hs_range("waves.spectrum.hs_m", *hs_m)?,
-                    period("waves.spectrum.t1_s", *t1_s)?,
-                )),
-                RawSpectrum::OchiHubble {
-                    hs_m,
-                    peak_frequency_rad_s,
-                    lambda,
-                } => {
-                    let mut families = [OchiHubbleFamily::NONE; 2];
-                    for (j, f) in families.iter_mut().enumerate() {
-                        *f = OchiHubbleFamily {
-                            hs_m: hs_range(&format!("waves.spectrum.hs_m[{j}]"), hs_m[j])?,
-                            omega_m_rad_s: range(
-                                &format!("waves.spectrum.peak_frequency_rad_s[{j}]"),
-                                peak_frequency_rad_s[j],
-                                0.1,
-                                5.0,
-                            )?,
-                            lambda: range(
-                                &format!("waves.spectrum.lambda[{j}]"),
-                                lambda[j],
-                                0.5,
-                                20.0,
-                            )?,
-                        };
-                    }
-                    Sea::Irregular(Spectrum::ochi_hubble(families))
-                }
-                RawSpectrum::Tabulated {
-                    omega_rad_s,
-                    s_m2_s_rad,
-                    file,
-                } => {
-                    let (omega_rad_s, s_m2_s_rad) = match file {
-                        None => (omega_rad_s.clone(), s_m2_s_rad.clone()),
-                        Some(_) if !omega_rad_s.is_empty() || !s_m2_s_rad.is_empty() => {
-                            return Err(invalid(
-                                "waves.spectrum.file",
-                                "(with inline values)".to_string(),
-                                "give either file or omega_rad_s and s_m2_s_rad, not both",
-                            ));
-                        }
-                        Some(f) => {
-                            let full = path.parent().unwrap_or(Path::new(".")).join(f);
-                            read_spectrum_csv(&full).map_err(|m| {
-                                invalid("waves.spectrum.file", format!("\"{f}\""), &m)
-                            })?
-                        }
-                    };
-                    if omega_rad_s.len() < 2 || omega_rad_s.len() != s_m2_s_rad.len() {
-                        return Err(invalid(
-                            "waves.spectrum.omega_rad_s",
-                            format!("{} entries", omega_rad_s.len()),
-                            &format!(
-                                "needs at least 2 entries and as many as s_m2_s_rad ({})",
-                                s_m2_s_rad.len()
-                            ),
-                        ));
-                    }
-                    for (i, w) in omega_rad_s.windows(2).enumerate() {
-                        if w[1] <= w[0] || w[0] < 0.0 || w[1].is_nan() {
-                            return Err(invalid(
-                                &format!("waves.spectrum.omega_rad_s[{}]", i + 1),
-                                w[1].to_string(),
-                                "frequencies must be ≥ 0 and strictly increasing",
-                            ));
-                        }
-                    }
-                    for (i, &s) in s_m2_s_rad.iter().enumerate() {
-                        range(&format!("waves.spectrum.s_m2_s_rad[{i}]"), s, 0.0, 1e4)?;
-                    }
-                    Sea::Irregular(Spectrum::tabulated(omega_rad_s, s_m2_s_rad))
-                }
-            };
-            let spreading = match &w.spreading {
-                None | Some(RawSpreading::None {}) => Spreading::long_crested(),
-                Some(RawSpreading::Cos2s { s }) => {
-                    Spreading::cos2s(range("waves.spreading.s", *s, 0.5, 100.0)?)
-                }
-                Some(RawSpreading::Cosn { n }) => {
-                    Spreading::cos_n(range("waves.spreading.n", *n, 1.0, 100.0)?)
-                }
-            };
-            let drift = match w.drift.as_str() {
-                "mean" => DriftMode::Mean,
-                "newman" => DriftMode::Newman,
-                "qtf" => DriftMode::FullQtf,
-                other => {
-                    return Err(invalid(
-                        "waves.drift",
-                        format!("\"{other}\""),
-                        "must be \"mean\", \"newman\" or \"qtf\"",
-                    ));
-                }
-            };
-            if drift == DriftMode::FullQtf && !matches!(spreading, Spreading::LongCrested) {
-                return Err(invalid(
-                    "waves.drift",
-                    "\"qtf\"".to_string(),
-                    "the full-QTF sum is for long-crested seas; use no [waves.spreading] or drift = \"newman\"",
-                ));
-            }
-            if !(1..=5000).contains(&w.components) {
-                return Err(invalid(
-                    "waves.components",
-                    w.components.to_string(),
-                    "allowed range is 1 to 5000",
-                ));
-            }
-            if matches!(sea, Sea::Regular { .. }) && !matches!(spreading, Spreading::LongCrested) {
-                return Err(invalid(
-                    "waves.spreading",
-                    "(given)".to_string(),
-                    "a regular wave has a single direction: remove [waves.spreading]",
-                ));
-            }
-            Some(WaveSpec {
-                sea,
-                spreading,
-                mean_direction_to_rad: (range("waves.from_deg", w.from_deg, -360.0, 360.0)?
-                    + 180.0)
-                    .to_radians(),
-                components: w.components,
-                drift,
-            })
-        }
+        Some(w) => Some(resolve_waves(&c, w)?),
     };
     let wind = match &raw.wind {
         None => None,
-        Some(w) => {
-            let speed = match (w.speed_mps, w.speed_kn) {
-                (Some(v), None) => range("wind.speed_mps", v, 0.0, 80.0)?,
-                (None, Some(v)) => range("wind.speed_kn", v, 0.0, 155.0)? * MPS_PER_KNOT,
-                _ => {
-                    return Err(invalid(
-                        "wind.speed_mps",
-                        format!("{:?} (speed_kn {:?})", w.speed_mps, w.speed_kn),
-                        "give exactly one of wind.speed_mps or wind.speed_kn",
-                    ));
-                }
-            };
-            let gust = match w.gust.as_str() {
-                "none" => GustSpectrum::None,
-                "npd" => GustSpectrum::Npd,
-                // κ = 0.005 is the customary open-sea surface drag coefficient for Davenport's
-                // spectrum (handbook wind.md §6 gives the form, not κ: [M]).
-                "davenport" => GustSpectrum::Davenport {
-                    surface_drag_coefficient_kappa: 0.005,
-                },
-                other => {
-                    return Err(invalid(
-                        "wind.gust",
-                        format!("\"{other}\""),
-                        "must be \"none\", \"npd\" or \"davenport\"",
-                    ));
-                }
-            };
-            if !(1..=5000).contains(&w.gust_components) {
-                return Err(invalid(
-                    "wind.gust_components",
-                    w.gust_components.to_string(),
-                    "allowed range is 1 to 5000",
-                ));
-            }
-            Some(WindSpec {
-                mean_speed_mps: speed,
-                direction_to_rad: (range("wind.from_deg", w.from_deg, -360.0, 360.0)? + 180.0)
-                    .to_radians(),
-                gust,
-                reference_height_m: range(
-                    "wind.reference_height_m",
-                    w.reference_height_m,
-                    1.0,
-                    200.0,
-                )?,
-                gust_components: w.gust_components,
-            })
-        }
+        Some(w) => Some(resolve_wind(&c, w)?),
     };
     Ok(EnvironmentSpec {
         seed: raw.seed,
         waves,
         wind,
         source: path.to_path_buf(),
+    })
+}
+
+fn resolve_spectrum(c: &Check, spectrum: &RawSpectrum) -> Result<Sea, FileError> {
+    let hs = |key: &str, v: f64| c.range(key, v, ranges::WAVE_HEIGHT_M);
+    let period = |key: &str, v: f64| c.range(key, v, ranges::WAVE_PERIOD_S);
+    Ok(match spectrum {
+        RawSpectrum::Regular { height_m, period_s } => Sea::Regular {
+            height_m: hs("waves.spectrum.height_m", *height_m)?,
+            period_s: period("waves.spectrum.period_s", *period_s)?,
+        },
+        RawSpectrum::Jonswap { hs_m, tp_s, gamma } => {
+            let hs = hs("waves.spectrum.hs_m", *hs_m)?;
+            let tp = period("waves.spectrum.tp_s", *tp_s)?;
+            let gamma = match gamma {
+                Some(g) => c.range("waves.spectrum.gamma", *g, ranges::JONSWAP_GAMMA)?,
+                None => crate::environment::spectrum::default_jonswap_gamma(hs, tp),
+            };
+            Sea::Irregular(Spectrum::jonswap(hs, tp, gamma))
+        }
+        RawSpectrum::PiersonMoskowitz { hs_m, tp_s } => {
+            Sea::Irregular(Spectrum::pierson_moskowitz(
+                hs("waves.spectrum.hs_m", *hs_m)?,
+                period("waves.spectrum.tp_s", *tp_s)?,
+            ))
+        }
+        RawSpectrum::Bretschneider { hs_m, tp_s } => Sea::Irregular(Spectrum::bretschneider(
+            hs("waves.spectrum.hs_m", *hs_m)?,
+            period("waves.spectrum.tp_s", *tp_s)?,
+        )),
+        RawSpectrum::Ittc { hs_m, t1_s } => Sea::Irregular(Spectrum::ittc(
+            hs("waves.spectrum.hs_m", *hs_m)?,
+            period("waves.spectrum.t1_s", *t1_s)?,
+        )),
+        RawSpectrum::OchiHubble {
+            hs_m,
+            peak_frequency_rad_s,
+            lambda,
+        } => {
+            let mut families = [OchiHubbleFamily::NONE; 2];
+            for (j, f) in families.iter_mut().enumerate() {
+                *f = OchiHubbleFamily {
+                    hs_m: hs(&format!("waves.spectrum.hs_m[{j}]"), hs_m[j])?,
+                    omega_m_rad_s: c.within(
+                        &format!("waves.spectrum.peak_frequency_rad_s[{j}]"),
+                        peak_frequency_rad_s[j],
+                        0.1,
+                        5.0,
+                    )?,
+                    lambda: c.within(
+                        &format!("waves.spectrum.lambda[{j}]"),
+                        lambda[j],
+                        0.5,
+                        20.0,
+                    )?,
+                };
+            }
+            Sea::Irregular(Spectrum::ochi_hubble(families))
+        }
+        RawSpectrum::Tabulated {
+            omega_rad_s,
+            s_m2_s_rad,
+            file,
+        } => {
+            let (omega_rad_s, s_m2_s_rad) = match file {
+                None => (omega_rad_s.clone(), s_m2_s_rad.clone()),
+                Some(_) if !omega_rad_s.is_empty() || !s_m2_s_rad.is_empty() => {
+                    return Err(c.invalid(
+                        "waves.spectrum.file",
+                        "(with inline values)",
+                        "give either file or omega_rad_s and s_m2_s_rad, not both",
+                    ));
+                }
+                Some(f) => {
+                    let full = c.path().parent().unwrap_or(Path::new(".")).join(f);
+                    read_spectrum_csv(&full)
+                        .map_err(|e| c.invalid("waves.spectrum.file", format!("\"{f}\""), e))?
+                }
+            };
+            if omega_rad_s.len() < 2 || omega_rad_s.len() != s_m2_s_rad.len() {
+                return Err(c.invalid(
+                    "waves.spectrum.omega_rad_s",
+                    format!("{} entries", omega_rad_s.len()),
+                    format!(
+                        "needs at least 2 entries and as many as s_m2_s_rad ({})",
+                        s_m2_s_rad.len()
+                    ),
+                ));
+            }
+            for (i, w) in omega_rad_s.windows(2).enumerate() {
+                if w[1] <= w[0] || w[0] < 0.0 || w[1].is_nan() {
+                    return Err(c.invalid(
+                        &format!("waves.spectrum.omega_rad_s[{}]", i + 1),
+                        number(w[1]),
+                        "frequencies must be ≥ 0 and strictly increasing",
+                    ));
+                }
+            }
+            for (i, &s) in s_m2_s_rad.iter().enumerate() {
+                c.within(&format!("waves.spectrum.s_m2_s_rad[{i}]"), s, 0.0, 1e4)?;
+            }
+            Sea::Irregular(Spectrum::tabulated(omega_rad_s, s_m2_s_rad))
+        }
+    })
+}
+
+fn resolve_spreading(c: &Check, raw: Option<&RawSpreading>) -> Result<Spreading, FileError> {
+    let Some(raw) = raw else {
+        return Ok(Spreading::long_crested());
+    };
+    let model: SpreadingModel = c.word("waves.spreading.model", &raw.model)?;
+    // Each family takes its own exponent and only that one.
+    let exponent = |name: &str, given: Option<f64>, other: (&str, Option<f64>)| {
+        if other.1.is_some() {
+            return Err(c.invalid(
+                &format!("waves.spreading.{}", other.0),
+                "(given)",
+                format!("model = \"{}\" takes `{name}`", model.word()),
+            ));
+        }
+        let v = given.ok_or_else(|| {
+            c.invalid(
+                &format!("waves.spreading.{name}"),
+                "(missing)",
+                format!("model = \"{}\" needs `{name}`", model.word()),
+            )
+        })?;
+        c.range(
+            &format!("waves.spreading.{name}"),
+            v,
+            ranges::SPREADING_EXPONENT,
+        )
+    };
+    Ok(match model {
+        SpreadingModel::LongCrested => {
+            for (k, v) in [("s", raw.s), ("n", raw.n)] {
+                if v.is_some() {
+                    return Err(c.invalid(
+                        &format!("waves.spreading.{k}"),
+                        "(given)",
+                        "a long-crested sea has no spreading exponent",
+                    ));
+                }
+            }
+            Spreading::long_crested()
+        }
+        SpreadingModel::Cos2s => Spreading::cos2s(exponent("s", raw.s, ("n", raw.n))?),
+        SpreadingModel::CosN => Spreading::cos_n(exponent("n", raw.n, ("s", raw.s))?),
+    })
+}
+
+fn resolve_waves(c: &Check, w: &RawWaves) -> Result<WaveSpec, FileError> {
+    let sea = resolve_spectrum(c, &w.spectrum)?;
+    let spreading = resolve_spreading(c, w.spreading.as_ref())?;
+    let drift: WaveDriftMode = c.word_or_default("waves.drift", w.drift.as_deref())?;
+    if drift == WaveDriftMode::Qtf && !matches!(spreading, Spreading::LongCrested) {
+        return Err(c.invalid(
+            "waves.drift",
+            "\"qtf\"",
+            "the full-QTF sum is for long-crested seas; use no [waves.spreading] or drift = \"newman\"",
+        ));
+    }
+    let components = c.count("waves.components", w.components, ranges::COMPONENTS)?;
+    if matches!(sea, Sea::Regular { .. }) && !matches!(spreading, Spreading::LongCrested) {
+        return Err(c.invalid(
+            "waves.spreading",
+            "(given)",
+            "a regular wave has a single direction: remove [waves.spreading]",
+        ));
+    }
+    Ok(WaveSpec {
+        sea,
+        spreading,
+        mean_direction_to_rad: (c.range("waves.from_deg", w.from_deg, ranges::DIRECTION_DEG)?
+            + 180.0)
+            .to_radians(),
+        components,
+        drift: drift.into(),
+    })
+}
+
+fn resolve_wind(c: &Check, w: &RawWind) -> Result<WindSpec, FileError> {
+    let speed = match (w.speed_mps, w.speed_kn) {
+        (Some(v), None) => c.range("wind.speed_mps", v, ranges::WIND_SPEED_MPS)?,
+        (None, Some(v)) => c.range("wind.speed_kn", v, ranges::WIND_SPEED_KN)? * MPS_PER_KNOT,
+        (mps, kn) => {
+            let given = |v: Option<f64>| v.map_or("(missing)".to_string(), number);
+            return Err(c.invalid(
+                "wind.speed_mps",
+                format!("{} (speed_kn {})", given(mps), given(kn)),
+                "give exactly one of wind.speed_mps or wind.speed_kn",
+            ));
+        }
+    };
+    // Until the defaults are unified, a missing gust means steady wind here.
+    let gust: GustModel = c.word("wind.gust", w.gust.as_deref().unwrap_or("none"))?;
+    let gust_components = c.count(
+        "wind.gust_components",
+        w.gust_components,
+        ranges::COMPONENTS,
+    )?;
+    Ok(WindSpec {
+        mean_speed_mps: speed,
+        direction_to_rad: (c.range("wind.from_deg", w.from_deg, ranges::DIRECTION_DEG)? + 180.0)
+            .to_radians(),
+        gust: gust.into(),
+        reference_height_m: c.within(
+            "wind.reference_height_m",
+            w.reference_height_m,
+            1.0,
+            200.0,
+        )?,
+        gust_components,
     })
 }
 
@@ -565,17 +508,17 @@ impl EnvironmentSpec {
         ship: &ShipModel,
         run_index: u64,
         duration_s: f64,
-    ) -> Result<Weather, EnvFileError> {
+    ) -> Result<Weather, FileError> {
         let waves = match &self.waves {
             None => None,
             Some(w) => {
-                let drift = ship.drift.as_ref().ok_or_else(|| EnvFileError::ShipLacks {
+                let drift = ship.drift.as_ref().ok_or_else(|| FileError::ShipLacks {
                     what: format!("the sea state of `{}`", self.source.display()),
                     needs: "a [drift] section".to_string(),
                     ship: ship.name.clone(),
                 })?;
                 if w.drift == DriftMode::FullQtf && drift.qtf.is_none() {
-                    return Err(EnvFileError::ShipLacks {
+                    return Err(FileError::ShipLacks {
                         what: format!("waves.drift = \"qtf\" in `{}`", self.source.display()),
                         needs: "a [drift] qtf_file (a difference-frequency QTF)".to_string(),
                         ship: ship.name.clone(),
@@ -615,7 +558,7 @@ impl EnvironmentSpec {
         let wind = match &self.wind {
             None => None,
             Some(w) => {
-                let model = ship.wind.clone().ok_or_else(|| EnvFileError::ShipLacks {
+                let model = ship.wind.clone().ok_or_else(|| FileError::ShipLacks {
                     what: format!("the wind of `{}`", self.source.display()),
                     needs: "a [wind] section".to_string(),
                     ship: ship.name.clone(),

@@ -11,6 +11,7 @@
 //! |---|---|---|
 //! | [`physics`] | force models (hull, resistance, propeller, rudder, hydrostatics, wave drift, wind), equations of motion, integrators | no, and cannot fail |
 //! | [`environment`] | sea spectra and realisations, wind and gusts, random streams (kinematics, no loads) | no |
+//! | [`config`] | what the input files share: the words of every closed choice, one file error and validator, one allowed range per quantity | no |
 //! | [`shipfile`] | raw TOML ship files and their resolution into the validated SI [`physics::ship::ShipModel`]; drift tables, WAMIT files | reads files |
 //! | [`envfile`] | environment files (sea state, wind) and their realisation into the loads of one run | reads files |
 //! | [`maneuver`] | IMO MSC.137(76) manoeuvres: turning circle, zig-zag; self-propulsion trim | no |
@@ -45,6 +46,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod config;
 pub mod envfile;
 pub mod environment;
 pub mod fit;

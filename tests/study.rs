@@ -489,7 +489,7 @@ fn malformed_studies_are_rejected_with_the_key_and_write_nothing() {
             "negative-hs",
             "min = 4.0, max = 6.0",
             "min = -1.0, max = 6.0",
-            &["environment.hs_m", "[0.001, 30]"],
+            &["environment.hs_m", "[0, 30]"],
         ),
         (
             "empty-range",

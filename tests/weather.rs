@@ -32,7 +32,7 @@ fn zero_sea_and_zero_wind_reproduce_calm_water_bit_for_bit() {
     let ship = ship("kvlcc2.toml");
     let calm_sea = env(
         "seed = 1\n[waves]\nfrom_deg = 30.0\ndrift = \"newman\"\n[waves.spectrum]\n\
-         model = \"jonswap\"\nhs_m = 0.0\ntp_s = 10.0\n[waves.spreading]\nmodel = \"cosn\"\nn = 2.0\n\
+         model = \"jonswap\"\nhs_m = 0.0\ntp_s = 10.0\n[waves.spreading]\nmodel = \"cos_n\"\nn = 2.0\n\
          [wind]\nspeed_mps = 0.0\nfrom_deg = 30.0\ngust = \"npd\"\n",
     );
     let weather = calm_sea.weather_for(&ship, 0, 1500.0).unwrap();
@@ -235,7 +235,7 @@ fn environment_errors_name_file_and_key() {
         ),
         (
             "[waves]\nfrom_deg = 0\ndrift = \"qtf\"\n[waves.spectrum]\nmodel = \"jonswap\"\nhs_m = 1\ntp_s = 10\n\
-             [waves.spreading]\nmodel = \"cosn\"\nn = 2\n",
+             [waves.spreading]\nmodel = \"cos_n\"\nn = 2\n",
             "long-crested",
         ),
     ];

@@ -11,6 +11,8 @@ use anyhow::{Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
+use crate::config::check::number;
+use crate::config::{Range, ranges};
 use crate::envfile;
 use crate::environment::spectrum::{Spectrum, default_jonswap_gamma};
 use crate::fit;
@@ -478,8 +480,13 @@ fn check_flag(name: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
     if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
-        bail!("--{name} = {value}: allowed range is {lo} to {hi}")
+        bail!("--{name} = {}: {}", number(value), Range::new(lo, hi))
     }
+}
+
+/// A flag checked against the quantity's range, the same as in the input files.
+fn check_quantity(name: &str, value: f64, range: Range) -> Result<f64> {
+    check_flag(name, value, range.lo, range.hi)
 }
 
 /// The ship file at `path`, or the embedded KVLCC2; with its label for messages and outputs.
@@ -525,7 +532,7 @@ fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
     let (ship, ship_label) = load_ship(c.ship.as_deref())?;
     let speed_kn = check_flag("speed-kn", c.speed_kn, 0.1, 40.0)?;
     let speed_mps = knots_to_mps(speed_kn);
-    check_flag("duration-s", duration_s, 1.0, 1.0e6)?;
+    check_quantity("duration-s", duration_s, ranges::DURATION_S)?;
     check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
     if duration_s / c.output.output_step_s > MAX_SAMPLES {
         bail!(
@@ -845,8 +852,8 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
 }
 
 fn run_spectrum(a: &SpectrumArgs) -> Result<ExitCode> {
-    let hs = check_flag("hs-m", a.hs_m, 0.0, 30.0)?;
-    let tp = check_flag("tp-s", a.tp_s, 1.0, 40.0)?;
+    let hs = check_quantity("hs-m", a.hs_m, ranges::WAVE_HEIGHT_M)?;
+    let tp = check_quantity("tp-s", a.tp_s, ranges::WAVE_PERIOD_S)?;
     let lo = check_flag("omega-min", a.omega_min, 0.0, 20.0)?;
     let hi = check_flag("omega-max", a.omega_max, lo, 20.0)?;
     if !(2..=100_000).contains(&a.points) || hi <= lo {
@@ -1281,11 +1288,19 @@ fn run_scenario(cmd: &ScenarioCommand) -> Result<ExitCode> {
             Scenario::course_keeping(&ship, angle("on-bow-deg", a.on_bow_deg)?)
         }
     };
-    s.initial_speed_mps = knots_to_mps(check_flag("speed-kn", c.speed_kn, 0.0, 40.0)?);
-    s.duration_s = check_flag("duration-s", c.duration_s, 1.0, 1.0e6)?;
+    s.initial_speed_mps = knots_to_mps(check_quantity(
+        "speed-kn",
+        c.speed_kn,
+        ranges::SHIP_SPEED_KN,
+    )?);
+    s.duration_s = check_quantity("duration-s", c.duration_s, ranges::DURATION_S)?;
     s.criteria.window_s = check_flag("window-s", c.window_s, 1.0, s.duration_s)?;
     if let Some(v) = c.min_speed_kn {
-        s.criteria.min_speed_mps = knots_to_mps(check_flag("min-speed-kn", v, -40.0, 40.0)?);
+        s.criteria.min_speed_mps = knots_to_mps(check_quantity(
+            "min-speed-kn",
+            v,
+            ranges::SPEED_THRESHOLD_KN,
+        )?);
     }
     s.criteria.max_heading_error_rad = deg_to_rad(check_flag(
         "max-heading-error-deg",

@@ -7,7 +7,7 @@
 //! where they come from. Every measure is reported with its margin (positive = passed by that
 //! much), not only the verdict, so that a study can say how close a run came.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::maneuver::simulate::{RunStatus, Trajectory};
 use crate::physics::drift::wrap_angle;
@@ -15,7 +15,7 @@ use crate::physics::ship::ShipModel;
 use crate::physics::state::*;
 
 /// Which speed the speed criterion measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpeedMeasure {
     /// Mean surge velocity through the water (the ship's headway), for advancing into the

@@ -13,7 +13,7 @@
 
 pub mod criteria;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::maneuver::autopilot::{AutopilotGains, DEFAULT_SAMPLE_S, HeadingAutopilot};
 use crate::maneuver::simulate::{IntegratorChoice, Trajectory, simulate};
@@ -25,7 +25,7 @@ use crate::units::knots_to_mps;
 use criteria::{Criteria, Outcome, SpeedMeasure};
 
 /// The three scenarios.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ScenarioKind {
     /// Keep a heading into the weather (head to 30° off the bow) and make headway

@@ -11,8 +11,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::ShipFileError;
 use super::{drift_csv, wamit};
+use crate::config::{Check, FileError, FileKind};
 use crate::physics::drift::{DRIFT_DOF, DriftData, DriftTable, QuadraticTransferFunction};
 use crate::physics::drift_empirical::{HullForm, SpeedTerm, Waterline, snnm_surge_drift};
 use crate::units::GRAVITY_MPS2;
@@ -85,13 +85,8 @@ pub struct HullParticulars {
     pub density_kg_m3: f64,
 }
 
-fn invalid(path: &Path, key: &str, value: impl std::fmt::Display, allowed: &str) -> ShipFileError {
-    ShipFileError::Invalid {
-        path: path.to_path_buf(),
-        key: key.to_string(),
-        value: value.to_string(),
-        allowed: allowed.to_string(),
-    }
+fn invalid(path: &Path, key: &str, value: impl std::fmt::Display, allowed: &str) -> FileError {
+    Check::new(FileKind::Ship, path).invalid(key, value, allowed)
 }
 
 /// The hull form for the empirical drift formulas.
@@ -102,20 +97,10 @@ pub fn hull_form(
     run_length_m: f64,
     draught_fore_m: Option<f64>,
     draught_aft_m: Option<f64>,
-) -> Result<HullForm, ShipFileError> {
+) -> Result<HullForm, FileError> {
     let l = hull.lpp_m;
-    let check = |key: &str, v: f64, lo: f64, hi: f64| {
-        if v.is_finite() && (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(invalid(
-                path,
-                key,
-                v,
-                &format!("allowed range is {lo} to {hi}"),
-            ))
-        }
-    };
+    let c = Check::new(FileKind::Ship, path);
+    let check = |key: &str, v: f64, lo: f64, hi: f64| c.within(key, v, lo, hi);
     let entrance = check("drift.entrance_length_m", entrance_length_m, 0.0, 0.6 * l)?;
     let run = check("drift.run_length_m", run_length_m, 0.0, 0.6 * l)?;
     if entrance + run > l {
@@ -177,7 +162,7 @@ pub fn resolve(
     raw: &RawDrift,
     path: &Path,
     hull: &HullParticulars,
-) -> Result<DriftData, ShipFileError> {
+) -> Result<DriftData, FileError> {
     let beside = |file: &str| path.parent().unwrap_or(Path::new(".")).join(file);
     match raw {
         RawDrift::Empirical {

@@ -4,7 +4,7 @@
 //! Every error names the file, the key, the value and what is allowed. The format is documented
 //! in the README ("Ship file format") and by the shipped files in `studies/ships/`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::physics::ship::ShipModel;
 
@@ -15,56 +15,18 @@ pub mod resolve;
 pub mod wamit;
 pub mod wind;
 
-/// Everything that can go wrong with a ship file.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ShipFileError {
-    /// The file could not be read.
-    #[error("cannot read ship file `{path}`: {source}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// The file is not valid TOML or does not match the format (wrong type, unknown or
-    /// missing key). The message comes from the TOML parser and includes line and column.
-    #[error("ship file `{path}`: {message}")]
-    Parse {
-        /// The file.
-        path: PathBuf,
-        /// Parser message.
-        message: String,
-    },
-    /// A value is out of its allowed range or inconsistent with another.
-    #[error("ship file `{path}`: key `{key}` = {value}: {allowed}")]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// Dotted key, e.g. `ship.lpp_m`.
-        key: String,
-        /// The offending value as written.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
-}
+/// Everything that can go wrong with a ship file: the one input-file error.
+pub use crate::config::FileError;
+use crate::config::{Check, FileKind};
 
 /// Reads, parses and resolves a ship file.
-pub fn load(path: &Path) -> Result<ShipModel, ShipFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ShipFileError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_and_resolve(&text, path)
+pub fn load(path: &Path) -> Result<ShipModel, FileError> {
+    parse_and_resolve(&Check::new(FileKind::Ship, path).read()?, path)
 }
 
 /// Parses and resolves ship-file text; `path` is only used in messages.
-pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, ShipFileError> {
-    let raw: raw::RawShipFile = toml::from_str(text).map_err(|e| ShipFileError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
+pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, FileError> {
+    let raw: raw::RawShipFile = Check::new(FileKind::Ship, path).parse(text)?;
     resolve::resolve(&raw, path)
 }
 
@@ -75,19 +37,16 @@ pub fn parse_and_resolve_with_overrides(
     text: &str,
     path: &Path,
     overrides: &toml::Table,
-) -> Result<ShipModel, ShipFileError> {
+) -> Result<ShipModel, FileError> {
     if overrides.is_empty() {
         return parse_and_resolve(text, path);
     }
-    let parse_error = |e: &dyn std::fmt::Display| ShipFileError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    };
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| parse_error(&e))?;
+    let c = Check::new(FileKind::Ship, path);
+    let mut table: toml::Table = c.parse(text)?;
     merge_tables(&mut table, overrides);
     let raw: raw::RawShipFile = toml::Value::Table(table)
         .try_into()
-        .map_err(|e: toml::de::Error| parse_error(&format_args!("with overrides: {e}")))?;
+        .map_err(|e: toml::de::Error| c.parse_error(&format_args!("with overrides: {e}")))?;
     resolve::resolve(&raw, path)
 }
 
@@ -114,7 +73,7 @@ mod tests {
     const KVLCC2: &str = include_str!("../../studies/ships/kvlcc2.toml");
     const S175: &str = include_str!("../../studies/ships/s175.toml");
 
-    fn load_str(text: &str) -> Result<ShipModel, ShipFileError> {
+    fn load_str(text: &str) -> Result<ShipModel, FileError> {
         parse_and_resolve(text, Path::new("test.toml"))
     }
 

@@ -5,8 +5,9 @@
 
 use std::path::Path;
 
-use super::ShipFileError;
 use super::raw::*;
+use crate::config::vocabulary::{CrossFlow, EngineEnvelope};
+use crate::config::{Check, FileError, FileKind, ranges};
 use crate::physics::equations::MassProperties;
 use crate::physics::hull::{
     Hull, MmgDerivatives, MmgHull, MmgRoll, SonNomotoCoefficients, SonNomotoHull,
@@ -20,49 +21,17 @@ use crate::physics::steering::SteeringGear;
 use crate::physics::wageningen::{self, BSeriesPropeller};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
-/// Validation helper that knows the file name.
-struct Check<'a> {
-    path: &'a Path,
-}
-
-impl Check<'_> {
-    fn err(&self, key: &str, value: impl std::fmt::Display, allowed: &str) -> ShipFileError {
-        ShipFileError::Invalid {
-            path: self.path.to_path_buf(),
-            key: key.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        }
-    }
-
-    fn positive(&self, key: &str, v: f64) -> Result<f64, ShipFileError> {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(self.err(key, v, "must be a finite number > 0"))
-        }
-    }
-
-    fn range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ShipFileError> {
-        if v.is_finite() && (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(self.err(key, v, &format!("allowed range is {lo} to {hi}")))
-        }
-    }
-}
-
 /// Resolves a parsed ship file. `path` is used in error messages.
-pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileError> {
-    let c = Check { path };
+pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, FileError> {
+    let c = Check::new(FileKind::Ship, path);
     let s = &raw.ship;
     if s.name.trim().is_empty() {
-        return Err(c.err("ship.name", "\"\"", "must not be empty"));
+        return Err(c.invalid("ship.name", "\"\"", "must not be empty"));
     }
-    let lpp = c.range("ship.lpp_m", s.lpp_m, 1.0, 500.0)?;
-    let beam = c.range("ship.beam_m", s.beam_m, 0.1, 100.0)?;
-    let draught = c.range("ship.draught_m", s.draught_m, 0.05, 40.0)?;
-    let rho = c.range(
+    let lpp = c.within("ship.lpp_m", s.lpp_m, 1.0, 500.0)?;
+    let beam = c.within("ship.beam_m", s.beam_m, 0.1, 100.0)?;
+    let draught = c.within("ship.draught_m", s.draught_m, 0.05, 40.0)?;
+    let rho = c.within(
         "ship.water_density_kg_m3",
         s.water_density_kg_m3,
         990.0,
@@ -71,7 +40,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
     let volume = c.positive("ship.displacement_m3", s.displacement_m3)?;
     let block = volume / (lpp * beam * draught);
     if !(0.2..=1.0).contains(&block) {
-        return Err(c.err(
+        return Err(c.invalid(
             "ship.displacement_m3",
             volume,
             &format!(
@@ -79,15 +48,15 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
             ),
         ));
     }
-    let lcg = c.range("ship.lcg_m", s.lcg_m, -0.25 * lpp, 0.25 * lpp)?;
-    let k_zz = c.range(
+    let lcg = c.within("ship.lcg_m", s.lcg_m, -0.25 * lpp, 0.25 * lpp)?;
+    let k_zz = c.within(
         "ship.yaw_gyration_radius_m",
         s.yaw_gyration_radius_m,
         0.1 * lpp,
         0.4 * lpp,
     )?;
     let k_yy = match s.pitch_gyration_radius_m {
-        Some(v) => c.range("ship.pitch_gyration_radius_m", v, 0.1 * lpp, 0.4 * lpp)?,
+        Some(v) => c.within("ship.pitch_gyration_radius_m", v, 0.1 * lpp, 0.4 * lpp)?,
         None => k_zz,
     };
     let mass = rho * volume;
@@ -98,20 +67,20 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
     };
     let (roll_inertia, vcg, hydrostatics) = if wants_roll {
         let missing = |key: &str| {
-            c.err(
+            c.invalid(
                 key,
                 "(missing)",
                 "is required because the hull model has roll terms",
             )
         };
         let kg = s.kg_m.ok_or_else(|| missing("ship.kg_m"))?;
-        let kg = c.range("ship.kg_m", kg, 0.0, 5.0 * draught.max(beam))?;
+        let kg = c.within("ship.kg_m", kg, 0.0, 5.0 * draught.max(beam))?;
         let gm = s.gm_m.ok_or_else(|| missing("ship.gm_m"))?;
-        let gm = c.range("ship.gm_m", gm, 0.01, beam)?;
+        let gm = c.within("ship.gm_m", gm, 0.01, beam)?;
         let k_xx = s
             .roll_gyration_radius_m
             .ok_or_else(|| missing("ship.roll_gyration_radius_m"))?;
-        let k_xx = c.range("ship.roll_gyration_radius_m", k_xx, 0.1 * beam, 0.8 * beam)?;
+        let k_xx = c.within("ship.roll_gyration_radius_m", k_xx, 0.1 * beam, 0.8 * beam)?;
         (
             mass * k_xx * k_xx,
             draught - kg,
@@ -129,8 +98,8 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
     let propeller = resolve_propeller(&c, &raw.propeller, lpp, rho)?;
     let rudder = resolve_rudder(&c, &raw.rudder, lpp, rho, propeller.diameter_m)?;
     let st = &raw.steering;
-    let max_angle = c.range("steering.max_angle_deg", st.max_angle_deg, 1.0, 90.0)?;
-    let max_rate = c.range("steering.max_rate_deg_s", st.max_rate_deg_s, 0.1, 60.0)?;
+    let max_angle = c.within("steering.max_angle_deg", st.max_angle_deg, 1.0, 90.0)?;
+    let max_rate = c.within("steering.max_rate_deg_s", st.max_rate_deg_s, 0.1, 60.0)?;
     let steering = SteeringGear::new(max_angle.to_radians(), max_rate.to_radians(), 0.0);
 
     let added_mass = hull.added_mass_matrix();
@@ -167,14 +136,14 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, ShipFileErro
     if let Some(t) = &s.ship_type
         && !ship_types.contains(&t.as_str())
     {
-        return Err(c.err(
+        return Err(c.invalid(
             "ship.ship_type",
             format!("\"{t}\""),
             &format!("must be one of {}", ship_types.join(", ")),
         ));
     }
     let deadweight_t = match s.deadweight_t {
-        Some(d) => Some(c.range("ship.deadweight_t", d, 1.0, 1.0e6)?),
+        Some(d) => Some(c.within("ship.deadweight_t", d, 1.0, 1.0e6)?),
         None => None,
     };
     let (engine, machinery) = match &raw.engine {
@@ -230,11 +199,11 @@ fn resolve_hull(
     (lpp, beam, draught): (f64, f64, f64),
     rho: f64,
     rigid_roll_inertia_kgm2: f64,
-) -> Result<Hull, ShipFileError> {
+) -> Result<Hull, FileError> {
     let half_rho = 0.5 * rho;
     match raw {
         RawHull::Mmg(h) => {
-            let coefficient = |key: &str, v: f64| c.range(&format!("hull.{key}"), v, -10.0, 10.0);
+            let coefficient = |key: &str, v: f64| c.within(&format!("hull.{key}"), v, -10.0, 10.0);
             let derivatives = MmgDerivatives {
                 x_vv: coefficient("x_vv", h.x_vv)?,
                 x_vr: coefficient("x_vr", h.x_vr)?,
@@ -255,7 +224,7 @@ fn resolve_hull(
             };
             let roll = match &h.roll {
                 Some(r) => Some(MmgRoll {
-                    lateral_force_depth_m: c.range(
+                    lateral_force_depth_m: c.within(
                         "hull.roll.lateral_force_depth_m",
                         r.lateral_force_depth_m,
                         -2.0 * draught,
@@ -263,14 +232,14 @@ fn resolve_hull(
                     )?,
                     // The file gives the damping magnitude; K = −|K_p|·p.
                     roll_damping_nms: -1e3
-                        * c.range(
+                        * c.within(
                             "hull.roll.roll_damping_knms",
                             r.roll_damping_knms,
                             0.0,
                             1e12,
                         )?,
                     // Given as a fraction of the rigid-body roll inertia.
-                    added_roll_inertia_kgm2: c.range(
+                    added_roll_inertia_kgm2: c.within(
                         "hull.roll.added_roll_inertia_fraction",
                         r.added_roll_inertia_fraction,
                         0.0,
@@ -284,17 +253,17 @@ fn resolve_hull(
                 draught_m: draught,
                 density_kg_m3: rho,
                 derivatives,
-                added_mass_surge_kg: c.range("hull.m_x", h.m_x, 0.0, 1.0)?
+                added_mass_surge_kg: c.within("hull.m_x", h.m_x, 0.0, 1.0)?
                     * half_rho
                     * lpp
                     * lpp
                     * draught,
-                added_mass_sway_kg: c.range("hull.m_y", h.m_y, 0.0, 2.0)?
+                added_mass_sway_kg: c.within("hull.m_y", h.m_y, 0.0, 2.0)?
                     * half_rho
                     * lpp
                     * lpp
                     * draught,
-                added_yaw_inertia_kgm2: c.range("hull.j_z", h.j_z, 0.0, 1.0)?
+                added_yaw_inertia_kgm2: c.within("hull.j_z", h.j_z, 0.0, 1.0)?
                     * half_rho
                     * lpp.powi(4)
                     * draught,
@@ -314,8 +283,8 @@ fn resolve_hull(
             }))
         }
         RawHull::SonNomoto(h) => {
-            let small = |key: &str, v: f64| c.range(&format!("hull.{key}"), v, -1.0, 1.0);
-            let terms = |table: &str, t: &RawSonNomotoTerms| -> Result<[f64; 12], ShipFileError> {
+            let small = |key: &str, v: f64| c.within(&format!("hull.{key}"), v, -1.0, 1.0);
+            let terms = |table: &str, t: &RawSonNomotoTerms| -> Result<[f64; 12], FileError> {
                 let names = [
                     ("v", t.v),
                     ("r", t.r),
@@ -341,7 +310,7 @@ fn resolve_hull(
             Ok(Hull::SonNomoto(SonNomotoHull {
                 lpp_m: lpp,
                 density_kg_m3: rho,
-                reference_depth_m: c.range(
+                reference_depth_m: c.within(
                     "hull.reference_depth_m",
                     h.reference_depth_m,
                     -2.0 * draught,
@@ -358,13 +327,13 @@ fn resolve_hull(
                     roll: terms("k", &h.k)?,
                     yaw: terms("n", &h.n)?,
                 },
-                added_mass_surge_kg: c.range("hull.m_x", h.m_x, 0.0, 0.1)? * mass_scale,
-                added_mass_sway_kg: c.range("hull.m_y", h.m_y, 0.0, 0.1)? * mass_scale,
-                added_roll_inertia_kgm2: c.range("hull.j_x", h.j_x, 0.0, 0.01)? * inertia_scale,
-                added_yaw_inertia_kgm2: c.range("hull.j_z", h.j_z, 0.0, 0.01)? * inertia_scale,
-                surge_added_mass_lever_m: c.range("hull.l_x", h.l_x, -1.0, 1.0)? * lpp,
-                sway_added_mass_lever_m: c.range("hull.l_y", h.l_y, -1.0, 1.0)? * lpp,
-                sway_yaw_added_mass_lever_m: c.range("hull.alpha_y", h.alpha_y, -1.0, 1.0)? * lpp,
+                added_mass_surge_kg: c.within("hull.m_x", h.m_x, 0.0, 0.1)? * mass_scale,
+                added_mass_sway_kg: c.within("hull.m_y", h.m_y, 0.0, 0.1)? * mass_scale,
+                added_roll_inertia_kgm2: c.within("hull.j_x", h.j_x, 0.0, 0.01)? * inertia_scale,
+                added_yaw_inertia_kgm2: c.within("hull.j_z", h.j_z, 0.0, 0.01)? * inertia_scale,
+                surge_added_mass_lever_m: c.within("hull.l_x", h.l_x, -1.0, 1.0)? * lpp,
+                sway_added_mass_lever_m: c.within("hull.l_y", h.l_y, -1.0, 1.0)? * lpp,
+                sway_yaw_added_mass_lever_m: c.within("hull.alpha_y", h.alpha_y, -1.0, 1.0)? * lpp,
             }))
         }
     }
@@ -375,16 +344,16 @@ fn resolve_resistance(
     raw: &RawResistance,
     (lpp, beam, draught, volume): (f64, f64, f64, f64),
     rho: f64,
-) -> Result<Resistance, ShipFileError> {
+) -> Result<Resistance, FileError> {
     match raw {
         RawResistance::MmgR0 { r0_prime, ittc1978 } => {
-            let r0 = c.range("resistance.r0_prime", *r0_prime, 0.0, 0.2)?;
+            let r0 = c.within("resistance.r0_prime", *r0_prime, 0.0, 0.2)?;
             let law = match ittc1978 {
                 None => R0Law::Constant,
                 Some(s) => {
                     let model_lpp =
-                        c.range("resistance.ittc1978.model_lpp_m", s.model_lpp_m, 0.5, lpp)?;
-                    let wetted = c.range(
+                        c.within("resistance.ittc1978.model_lpp_m", s.model_lpp_m, 0.5, lpp)?;
+                    let wetted = c.within(
                         "resistance.ittc1978.wetted_surface_m2",
                         s.wetted_surface_m2,
                         0.5 * lpp * draught,
@@ -392,25 +361,25 @@ fn resolve_resistance(
                     )?;
                     R0Law::Ittc1978(Ittc1978Scaling {
                         model_lpp_m: model_lpp,
-                        model_viscosity_m2_s: c.range(
+                        model_viscosity_m2_s: c.within(
                             "resistance.ittc1978.model_viscosity_m2_s",
                             s.model_viscosity_m2_s,
                             5e-7,
                             2e-6,
                         )?,
-                        ship_viscosity_m2_s: c.range(
+                        ship_viscosity_m2_s: c.within(
                             "resistance.ittc1978.ship_viscosity_m2_s",
                             s.ship_viscosity_m2_s,
                             5e-7,
                             2e-6,
                         )?,
-                        form_factor: c.range(
+                        form_factor: c.within(
                             "resistance.ittc1978.form_factor",
                             s.form_factor,
                             1.0,
                             2.0,
                         )?,
-                        roughness_allowance: c.range(
+                        roughness_allowance: c.within(
                             "resistance.ittc1978.roughness_allowance",
                             s.roughness_allowance,
                             -1e-3,
@@ -430,7 +399,7 @@ fn resolve_resistance(
             if let Some(at_2kn) = resistance.r0_prime_at(MPS_PER_KNOT * 2.0)
                 && at_2kn <= 0.0
             {
-                return Err(c.err(
+                return Err(c.invalid(
                     "resistance.r0_prime",
                     r0,
                     "scaled to full scale by ITTC-1978 it becomes ≤ 0; check the model-scale inputs",
@@ -443,7 +412,7 @@ fn resolve_resistance(
             resistance_kn,
         } => {
             if speed_kn.len() < 2 || speed_kn.len() != resistance_kn.len() {
-                return Err(c.err(
+                return Err(c.invalid(
                     "resistance.speed_kn",
                     format!("{} entries", speed_kn.len()),
                     &format!(
@@ -455,18 +424,19 @@ fn resolve_resistance(
             let mut speeds = Vec::with_capacity(speed_kn.len());
             let mut forces = Vec::with_capacity(speed_kn.len());
             for (i, (&v, &r)) in speed_kn.iter().zip(resistance_kn).enumerate() {
-                let v = c.range(&format!("resistance.speed_kn[{i}]"), v, 0.0, 60.0)?;
+                let v = c.within(&format!("resistance.speed_kn[{i}]"), v, 0.0, 60.0)?;
                 if let Some(&prev) = speeds.last()
                     && v * MPS_PER_KNOT <= prev
                 {
-                    return Err(c.err(
+                    return Err(c.invalid(
                         &format!("resistance.speed_kn[{i}]"),
                         v,
                         "speeds must be strictly increasing",
                     ));
                 }
                 speeds.push(v * MPS_PER_KNOT);
-                forces.push(c.range(&format!("resistance.resistance_kn[{i}]"), r, 0.0, 1e5)? * 1e3);
+                forces
+                    .push(c.within(&format!("resistance.resistance_kn[{i}]"), r, 0.0, 1e5)? * 1e3);
             }
             Ok(Resistance::Curve {
                 speeds_mps: speeds,
@@ -475,7 +445,7 @@ fn resolve_resistance(
         }
         RawResistance::Holtrop(h) => {
             let range = |key: &str, v: f64, lo: f64, hi: f64| {
-                c.range(&format!("resistance.{key}"), v, lo, hi)
+                c.within(&format!("resistance.{key}"), v, lo, hi)
             };
             let hull = crate::physics::holtrop::HoltropHull {
                 length_wl_m: range("length_wl_m", h.length_wl_m, 0.9 * lpp, 1.2 * lpp)?,
@@ -552,7 +522,7 @@ fn resolve_resistance(
             )))
         }
         RawResistance::Quadratic { x_uu } => Ok(Resistance::Quadratic {
-            x_uu: c.range("resistance.x_uu", *x_uu, -0.1, 0.0)?,
+            x_uu: c.within("resistance.x_uu", *x_uu, -0.1, 0.0)?,
             lpp_m: lpp,
             density_kg_m3: rho,
         }),
@@ -564,12 +534,12 @@ fn resolve_propeller(
     raw: &RawPropeller,
     lpp: f64,
     rho: f64,
-) -> Result<Propeller, ShipFileError> {
-    let diameter = c.range("propeller.diameter_m", raw.diameter_m, 0.05, 20.0)?;
+) -> Result<Propeller, FileError> {
+    let diameter = c.within("propeller.diameter_m", raw.diameter_m, 0.05, 20.0)?;
     let open_water = match &raw.open_water {
         RawOpenWater::Polynomial { kt, kq } => {
             if !(2..=4).contains(&kt.len()) {
-                return Err(c.err(
+                return Err(c.invalid(
                     "propeller.open_water.kt",
                     format!("{} coefficients", kt.len()),
                     "needs 2 to 4 coefficients k0, k1, k2, k3 of K_T = k0 + k1 J + k2 J² + k3 J³",
@@ -577,10 +547,10 @@ fn resolve_propeller(
             }
             let mut coefficients = [0.0; 4];
             for (i, (slot, &v)) in coefficients.iter_mut().zip(kt).enumerate() {
-                *slot = c.range(&format!("propeller.open_water.kt[{i}]"), v, -5.0, 5.0)?;
+                *slot = c.within(&format!("propeller.open_water.kt[{i}]"), v, -5.0, 5.0)?;
             }
             if coefficients[0] <= 0.0 {
-                return Err(c.err(
+                return Err(c.invalid(
                     "propeller.open_water.kt[0]",
                     coefficients[0],
                     "the bollard thrust coefficient K_T(0) must be > 0",
@@ -590,7 +560,7 @@ fn resolve_propeller(
                 None => None,
                 Some(q) => {
                     if !(1..=4).contains(&q.len()) {
-                        return Err(c.err(
+                        return Err(c.invalid(
                             "propeller.open_water.kq",
                             format!("{} coefficients", q.len()),
                             "needs 1 to 4 coefficients q0…q3 of K_Q = q0 + q1 J + q2 J² + q3 J³",
@@ -598,7 +568,7 @@ fn resolve_propeller(
                     }
                     let mut out = [0.0; 4];
                     for (i, (slot, &v)) in out.iter_mut().zip(q).enumerate() {
-                        *slot = c.range(&format!("propeller.open_water.kq[{i}]"), v, -1.0, 1.0)?;
+                        *slot = c.within(&format!("propeller.open_water.kq[{i}]"), v, -1.0, 1.0)?;
                     }
                     Some(out)
                 }
@@ -616,7 +586,7 @@ fn resolve_propeller(
         } => {
             let issues = wageningen::validity_issues(*blades, *pitch_ratio, *area_ratio);
             if !issues.is_empty() {
-                return Err(c.err(
+                return Err(c.invalid(
                     "propeller.open_water",
                     format!("Z = {blades}, P/D = {pitch_ratio}, A_E/A_0 = {area_ratio}"),
                     &format!("outside the B-series regression: {}", issues.join("; ")),
@@ -633,26 +603,26 @@ fn resolve_propeller(
     let wake = match &raw.wake {
         RawWake::Constant {} => WakeModel::Constant,
         RawWake::Exponential { coefficient } => WakeModel::Exponential {
-            coefficient: c.range("propeller.wake.coefficient", *coefficient, 0.0, 50.0)?,
+            coefficient: c.within("propeller.wake.coefficient", *coefficient, 0.0, 50.0)?,
         },
         RawWake::Mmg2015 {
             c1,
             c2_positive,
             c2_negative,
         } => WakeModel::Mmg2015 {
-            c1: c.range("propeller.wake.c1", *c1, 0.0, 50.0)?,
-            c2_positive: c.range("propeller.wake.c2_positive", *c2_positive, 0.0, 5.0)?,
-            c2_negative: c.range("propeller.wake.c2_negative", *c2_negative, 0.0, 5.0)?,
+            c1: c.within("propeller.wake.c1", *c1, 0.0, 50.0)?,
+            c2_positive: c.within("propeller.wake.c2_positive", *c2_positive, 0.0, 5.0)?,
+            c2_negative: c.within("propeller.wake.c2_negative", *c2_negative, 0.0, 5.0)?,
         },
         RawWake::Quadratic { tau } => WakeModel::Quadratic {
-            tau: c.range("propeller.wake.tau", *tau, 0.0, 10.0)?,
+            tau: c.within("propeller.wake.tau", *tau, 0.0, 10.0)?,
         },
     };
     Ok(Propeller {
         diameter_m: diameter,
-        thrust_deduction: c.range("propeller.thrust_deduction", raw.thrust_deduction, 0.0, 0.6)?,
-        wake_fraction: c.range("propeller.wake_fraction", raw.wake_fraction, 0.0, 0.8)?,
-        position_lpp: c.range("propeller.position_lpp", raw.position_lpp, -1.0, 0.5)?,
+        thrust_deduction: c.within("propeller.thrust_deduction", raw.thrust_deduction, 0.0, 0.6)?,
+        wake_fraction: c.within("propeller.wake_fraction", raw.wake_fraction, 0.0, 0.8)?,
+        position_lpp: c.within("propeller.position_lpp", raw.position_lpp, -1.0, 0.5)?,
         wake,
         open_water,
         lpp_m: lpp,
@@ -666,13 +636,13 @@ fn resolve_rudder(
     lpp: f64,
     rho: f64,
     propeller_diameter: f64,
-) -> Result<Rudder, ShipFileError> {
-    let area = c.range("rudder.area_m2", raw.area_m2, 1e-3, 0.1 * lpp * lpp)?;
+) -> Result<Rudder, FileError> {
+    let area = c.within("rudder.area_m2", raw.area_m2, 1e-3, 0.1 * lpp * lpp)?;
     let lift_slope = match (raw.lift_slope, raw.aspect_ratio) {
-        (Some(f), None) => c.range("rudder.lift_slope", f, 0.1, 2.0 * std::f64::consts::PI)?,
-        (None, Some(a)) => fujii_lift_slope(c.range("rudder.aspect_ratio", a, 0.2, 10.0)?),
+        (Some(f), None) => c.within("rudder.lift_slope", f, 0.1, 2.0 * std::f64::consts::PI)?,
+        (None, Some(a)) => fujii_lift_slope(c.within("rudder.aspect_ratio", a, 0.2, 10.0)?),
         _ => {
-            return Err(c.err(
+            return Err(c.invalid(
                 "rudder.lift_slope",
                 format!("{:?} (aspect_ratio {:?})", raw.lift_slope, raw.aspect_ratio),
                 "give exactly one of rudder.lift_slope (f_α) or rudder.aspect_ratio (Fujii's formula)",
@@ -682,22 +652,22 @@ fn resolve_rudder(
     let slipstream = match &raw.slipstream {
         RawSlipstream::Mmg { epsilon, kappa } => {
             let span = raw.span_m.ok_or_else(|| {
-                c.err(
+                c.invalid(
                     "rudder.span_m",
                     "(missing)",
                     "is required by the MMG slipstream model (η = D/H_R)",
                 )
             })?;
-            let span = c.range("rudder.span_m", span, 0.01, 0.2 * lpp)?;
+            let span = c.within("rudder.span_m", span, 0.01, 0.2 * lpp)?;
             Slipstream::Mmg {
-                epsilon: c.range("rudder.slipstream.epsilon", *epsilon, 0.1, 3.0)?,
-                kappa: c.range("rudder.slipstream.kappa", *kappa, 0.0, 2.0)?,
+                epsilon: c.within("rudder.slipstream.epsilon", *epsilon, 0.1, 3.0)?,
+                kappa: c.within("rudder.slipstream.kappa", *kappa, 0.0, 2.0)?,
                 eta: (propeller_diameter / span).min(1.0),
             }
         }
         RawSlipstream::SonNomoto { epsilon, k } => Slipstream::SonNomoto {
-            epsilon: c.range("rudder.slipstream.epsilon", *epsilon, 0.1, 3.0)?,
-            k: c.range("rudder.slipstream.k", *k, 0.0, 2.0)?,
+            epsilon: c.within("rudder.slipstream.epsilon", *epsilon, 0.1, 3.0)?,
+            k: c.within("rudder.slipstream.k", *k, 0.0, 2.0)?,
         },
     };
     let straightening = match &raw.inflow {
@@ -706,9 +676,9 @@ fn resolve_rudder(
             gamma_positive,
             lever_lpp,
         } => FlowStraightening::Mmg {
-            gamma_negative: c.range("rudder.inflow.gamma_negative", *gamma_negative, 0.0, 2.0)?,
-            gamma_positive: c.range("rudder.inflow.gamma_positive", *gamma_positive, 0.0, 2.0)?,
-            lever_lpp: c.range("rudder.inflow.lever_lpp", *lever_lpp, -2.0, 2.0)?,
+            gamma_negative: c.within("rudder.inflow.gamma_negative", *gamma_negative, 0.0, 2.0)?,
+            gamma_positive: c.within("rudder.inflow.gamma_positive", *gamma_positive, 0.0, 2.0)?,
+            lever_lpp: c.within("rudder.inflow.lever_lpp", *lever_lpp, -2.0, 2.0)?,
         },
         RawInflow::SonNomoto {
             gamma,
@@ -716,25 +686,25 @@ fn resolve_rudder(
             c_rrrr,
             c_rrrv,
         } => FlowStraightening::SonNomoto {
-            gamma: c.range("rudder.inflow.gamma", *gamma, -2.0, 2.0)?,
-            c_rr: c.range("rudder.inflow.c_rr", *c_rr, -5.0, 5.0)?,
-            c_rrrr: c.range("rudder.inflow.c_rrrr", *c_rrrr, -5.0, 5.0)?,
-            c_rrrv: c.range("rudder.inflow.c_rrrv", *c_rrrv, -10.0, 10.0)?,
+            gamma: c.within("rudder.inflow.gamma", *gamma, -2.0, 2.0)?,
+            c_rr: c.within("rudder.inflow.c_rr", *c_rr, -5.0, 5.0)?,
+            c_rrrr: c.within("rudder.inflow.c_rrrr", *c_rrrr, -5.0, 5.0)?,
+            c_rrrv: c.within("rudder.inflow.c_rrrv", *c_rrrv, -10.0, 10.0)?,
         },
     };
     Ok(Rudder {
         area_m2: area,
         lift_slope,
-        position_m: c.range("rudder.position_lpp", raw.position_lpp, -0.7, 0.0)? * lpp,
-        depth_m: c.range("rudder.depth_m", raw.depth_m, -0.1 * lpp, 0.1 * lpp)?,
-        drag_factor: c.range("rudder.drag_factor", raw.drag_factor, 0.0, 1.0)?,
-        interaction_factor: c.range(
+        position_m: c.within("rudder.position_lpp", raw.position_lpp, -0.7, 0.0)? * lpp,
+        depth_m: c.within("rudder.depth_m", raw.depth_m, -0.1 * lpp, 0.1 * lpp)?,
+        drag_factor: c.within("rudder.drag_factor", raw.drag_factor, 0.0, 1.0)?,
+        interaction_factor: c.within(
             "rudder.interaction_factor",
             raw.interaction_factor,
             0.0,
             1.5,
         )?,
-        interaction_position_m: c.range(
+        interaction_position_m: c.within(
             "rudder.interaction_position_lpp",
             raw.interaction_position_lpp,
             -1.0,
@@ -759,24 +729,23 @@ fn resolve_engine(
         crate::physics::engine::Engine,
         Option<crate::physics::engine::Machinery>,
     ),
-    ShipFileError,
+    FileError,
 > {
     use crate::physics::engine::{Engine, EnvelopeLine, Machinery};
-    let mcr_kw = c.range("engine.mcr_kw", e.mcr_kw, 1.0, 2.0e5)?;
-    let rated_rpm = c.range("engine.rated_rpm", e.rated_rpm, 1.0, 3000.0)?;
-    let line = match e.envelope.as_deref() {
-        None | Some("continuous") => EnvelopeLine::Continuous,
-        Some("transient") => EnvelopeLine::Transient,
-        Some(other) => {
-            return Err(c.err(
-                "engine.envelope",
-                format!("\"{other}\""),
-                "must be \"continuous\" or \"transient\"",
-            ));
-        }
-    };
+    let mcr_kw = c.range("engine.mcr_kw", e.mcr_kw, ranges::MCR_KW)?;
+    let rated_rpm = c.range("engine.rated_rpm", e.rated_rpm, ranges::SHAFT_RPM)?;
+    let line: EnvelopeLine = c
+        .word_or_default::<EngineEnvelope>("engine.envelope", e.envelope.as_deref())?
+        .into();
     let power_limit_fraction = match e.power_limit_kw {
-        Some(p) => Some(c.range("engine.power_limit_kw", p, 1.0, mcr_kw)? / mcr_kw),
+        Some(p) => Some(
+            c.within(
+                "engine.power_limit_kw",
+                p,
+                ranges::POWER_LIMIT_MIN_KW,
+                mcr_kw,
+            )? / mcr_kw,
+        ),
         None => None,
     };
     let engine = Engine {
@@ -788,9 +757,9 @@ fn resolve_engine(
     let Some(inertia) = e.shaft_inertia_kg_m2 else {
         return Ok((engine, None));
     };
-    let inertia = c.range("engine.shaft_inertia_kg_m2", inertia, 1.0, 1.0e9)?;
+    let inertia = c.within("engine.shaft_inertia_kg_m2", inertia, 1.0, 1.0e9)?;
     if propeller.open_water.kq_coefficients.is_none() {
-        return Err(c.err(
+        return Err(c.invalid(
             "engine.shaft_inertia_kg_m2",
             format!("{inertia}"),
             "needs the propeller torque: give [propeller.open_water] kq or use model = \"wageningen\"",
@@ -798,13 +767,13 @@ fn resolve_engine(
     }
     let machinery = Machinery {
         shaft_inertia_kg_m2: inertia,
-        governor_time_constant_s: c.range(
+        governor_time_constant_s: c.within(
             "engine.governor_time_constant_s",
             e.governor_time_constant_s,
             0.1,
             600.0,
         )?,
-        shaft_efficiency: c.range("engine.shaft_efficiency", e.shaft_efficiency, 0.5, 1.0)?,
+        shaft_efficiency: c.within("engine.shaft_efficiency", e.shaft_efficiency, 0.5, 1.0)?,
     };
     Ok((engine, Some(machinery)))
 }
@@ -815,13 +784,13 @@ fn resolve_eedi(
     c: &Check,
     e: &RawEedi,
     rating: &crate::physics::ship::Rating,
-) -> Result<crate::rules::eedi::EediInputs, ShipFileError> {
+) -> Result<crate::rules::eedi::EediInputs, FileError> {
     use crate::rules::eedi::{self, EediInputs, EediShipType, Fuel};
     let capacity_t = match e.capacity_t {
-        Some(v) => c.range("eedi.capacity_t", v, 1.0, 1.0e6)?,
+        Some(v) => c.within("eedi.capacity_t", v, 1.0, 1.0e6)?,
         None => {
             let dwt = rating.deadweight_t.ok_or_else(|| {
-                c.err(
+                c.invalid(
                     "eedi.capacity_t",
                     "(missing)",
                     "is required when ship.deadweight_t is not given",
@@ -836,8 +805,8 @@ fn resolve_eedi(
     };
     // SFC: two-stroke main engines run at about 155–185 g/kWh, four-stroke gensets at
     // 180–230; the range only catches unit slips (g/kWh vs kg/kWh or g/MJ).
-    let sfc_main = c.range("eedi.sfc_main_g_per_kwh", e.sfc_main_g_per_kwh, 50.0, 400.0)?;
-    let sfc_aux = c.range("eedi.sfc_aux_g_per_kwh", e.sfc_aux_g_per_kwh, 50.0, 400.0)?;
+    let sfc_main = c.within("eedi.sfc_main_g_per_kwh", e.sfc_main_g_per_kwh, 50.0, 400.0)?;
+    let sfc_aux = c.within("eedi.sfc_aux_g_per_kwh", e.sfc_aux_g_per_kwh, 50.0, 400.0)?;
     let (cf_main_default, cf_aux_default) = match e.fuel.as_deref() {
         None => (
             Fuel::HeavyFuelOil.carbon_factor(),
@@ -845,16 +814,16 @@ fn resolve_eedi(
         ),
         Some(name) => {
             let f = Fuel::parse(name)
-                .map_err(|allowed| c.err("eedi.fuel", format!("\"{name}\""), &allowed))?;
+                .map_err(|allowed| c.invalid("eedi.fuel", format!("\"{name}\""), &allowed))?;
             (f.carbon_factor(), f.carbon_factor())
         }
     };
     // C_F spans 1.375 (methanol) to 3.206 (diesel) t CO2/t fuel.
     let cf = |key: &str, v: Option<f64>, default: f64| match v {
-        Some(v) => c.range(key, v, 1.0, 4.0),
+        Some(v) => c.within(key, v, 1.0, 4.0),
         None => Ok(default),
     };
-    let factor = |key: &str, v: f64| c.range(key, v, 0.1, 3.0);
+    let factor = |key: &str, v: f64| c.within(key, v, 0.1, 3.0);
     Ok(EediInputs {
         capacity_t,
         cf_main: cf("eedi.cf_main", e.cf_main, cf_main_default)?,
@@ -862,7 +831,7 @@ fn resolve_eedi(
         sfc_main_g_per_kwh: sfc_main,
         sfc_aux_g_per_kwh: sfc_aux,
         aux_power_kw: match e.aux_power_kw {
-            Some(v) => Some(c.range("eedi.aux_power_kw", v, 0.0, 1.0e5)?),
+            Some(v) => Some(c.within("eedi.aux_power_kw", v, 0.0, 1.0e5)?),
             None => None,
         },
         f_j: factor("eedi.f_j", e.f_j)?,
@@ -872,7 +841,7 @@ fn resolve_eedi(
         f_l: factor("eedi.f_l", e.f_l)?,
         f_m: factor("eedi.f_m", e.f_m)?,
         reference_speed_kn: match e.reference_speed_kn {
-            Some(v) => Some(c.range("eedi.reference_speed_kn", v, 1.0, 40.0)?),
+            Some(v) => Some(c.within("eedi.reference_speed_kn", v, 1.0, 40.0)?),
             None => None,
         },
     })
@@ -887,18 +856,18 @@ fn resolve_low_speed(
     beam: f64,
     draught: f64,
     rho: f64,
-) -> Result<crate::physics::hull::LowSpeedModel, ShipFileError> {
+) -> Result<crate::physics::hull::LowSpeedModel, FileError> {
     use crate::physics::lowspeed::{CrossFlowConstants, LowSpeedBlend, UnifiedLowSpeedHull};
-    let mut cross_flow = match raw.cross_flow.as_str() {
-        "yoshimura" => {
+    let mut cross_flow = match c.word::<CrossFlow>("hull.low_speed.cross_flow", &raw.cross_flow)? {
+        CrossFlow::Yoshimura => {
             // The regression turns non-physical for slender or very beamy hulls.
-            c.range(
+            c.within(
                 "ship.lpp_m / ship.draught_m (for the Yoshimura regression)",
                 lpp / draught,
                 5.0,
                 30.0,
             )?;
-            c.range(
+            c.within(
                 "ship.lpp_m / ship.beam_m (for the Yoshimura regression)",
                 lpp / beam,
                 3.0,
@@ -906,17 +875,10 @@ fn resolve_low_speed(
             )?;
             CrossFlowConstants::yoshimura_regression(lpp, beam, draught)
         }
-        "hoerner" => CrossFlowConstants::hoerner_strip_theory(beam, draught),
-        other => {
-            return Err(c.err(
-                "hull.low_speed.cross_flow",
-                format!("\"{other}\""),
-                "must be \"yoshimura\" or \"hoerner\"",
-            ));
-        }
+        CrossFlow::Hoerner => CrossFlowConstants::hoerner_strip_theory(beam, draught),
     };
     if let Some(cd) = raw.drag_coefficient {
-        cross_flow.drag_coefficient = c.range("hull.low_speed.drag_coefficient", cd, 0.1, 3.0)?;
+        cross_flow.drag_coefficient = c.within("hull.low_speed.drag_coefficient", cd, 0.1, 3.0)?;
     }
     // The default linear damping derives from the cross-flow constants, so it follows them.
     let hull = UnifiedLowSpeedHull::from_mmg_linear(
@@ -925,20 +887,20 @@ fn resolve_low_speed(
     .with_cross_flow(cross_flow);
     let defaults = LowSpeedBlend::default();
     let blend = LowSpeedBlend {
-        speed_low_mps: c.range(
+        speed_low_mps: c.within(
             "hull.low_speed.blend_speed_low_mps",
             raw.blend_speed_low_mps.unwrap_or(defaults.speed_low_mps),
             0.0,
             10.0,
         )?,
-        speed_high_mps: c.range(
+        speed_high_mps: c.within(
             "hull.low_speed.blend_speed_high_mps",
             raw.blend_speed_high_mps.unwrap_or(defaults.speed_high_mps),
             0.0,
             20.0,
         )?,
         drift_low_rad: c
-            .range(
+            .within(
                 "hull.low_speed.blend_drift_low_deg",
                 raw.blend_drift_low_deg
                     .unwrap_or(defaults.drift_low_rad.to_degrees()),
@@ -947,7 +909,7 @@ fn resolve_low_speed(
             )?
             .to_radians(),
         drift_high_rad: c
-            .range(
+            .within(
                 "hull.low_speed.blend_drift_high_deg",
                 raw.blend_drift_high_deg
                     .unwrap_or(defaults.drift_high_rad.to_degrees()),
@@ -957,7 +919,7 @@ fn resolve_low_speed(
             .to_radians(),
     };
     blend.validate().map_err(|why| {
-        c.err(
+        c.invalid(
             "hull.low_speed",
             "blend limits",
             &format!("low must be below high ({why})"),

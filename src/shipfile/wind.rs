@@ -12,7 +12,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::ShipFileError;
+use crate::config::{Check, FileError, FileKind};
 use crate::physics::wind::{
     BlendermannInputs, BlendermannShipType, DEFAULT_AIR_DENSITY_KG_M3, FujiwaraInputs,
     WindLoadModel, WindTable,
@@ -82,24 +82,12 @@ pub fn resolve(
     path: &Path,
     beam_m: f64,
     lpp_m: f64,
-) -> Result<WindLoadModel, ShipFileError> {
-    let err = |key: &str, value: String, allowed: String| ShipFileError::Invalid {
-        path: path.to_path_buf(),
-        key: format!("wind.{key}"),
-        value,
-        allowed,
+) -> Result<WindLoadModel, FileError> {
+    let c = Check::new(FileKind::Ship, path);
+    let err = |key: &str, value: String, allowed: String| {
+        c.invalid(&format!("wind.{key}"), value, allowed)
     };
-    let range = |key: &str, v: f64, lo: f64, hi: f64| {
-        if v.is_finite() && (lo..=hi).contains(&v) {
-            Ok(v)
-        } else {
-            Err(err(
-                key,
-                v.to_string(),
-                format!("allowed range is {lo} to {hi}"),
-            ))
-        }
-    };
+    let range = |key: &str, v: f64, lo: f64, hi: f64| c.within(&format!("wind.{key}"), v, lo, hi);
     let area = |key: &str, v: f64| range(key, v, 1.0, 10.0 * lpp_m * lpp_m);
     let density = |v: Option<f64>| {
         range(

@@ -83,6 +83,66 @@ pub enum Distribution {
     },
 }
 
+/// The distribution as it is written in a study file: a bare number for a constant, else the
+/// tagged inline table (`{ distribution = "uniform", min = 4, max = 6 }`).
+impl fmt::Display for Distribution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use crate::config::check::number;
+        let list = |v: &[f64]| {
+            let items: Vec<String> = v.iter().map(|x| number(*x)).collect();
+            format!("[{}]", items.join(", "))
+        };
+        match self {
+            Distribution::Constant(c) => write!(f, "{}", number(*c)),
+            Distribution::Uniform { min, max } => write!(
+                f,
+                "{{ distribution = \"uniform\", min = {}, max = {} }}",
+                number(*min),
+                number(*max)
+            ),
+            Distribution::Normal { mean, sd, min, max } => {
+                write!(
+                    f,
+                    "{{ distribution = \"normal\", mean = {}, sd = {}",
+                    number(*mean),
+                    number(*sd)
+                )?;
+                if let Some(lo) = min {
+                    write!(f, ", min = {}", number(*lo))?;
+                }
+                if let Some(hi) = max {
+                    write!(f, ", max = {}", number(*hi))?;
+                }
+                f.write_str(" }")
+            }
+            Distribution::LogNormal { median, sigma_ln } => write!(
+                f,
+                "{{ distribution = \"lognormal\", median = {}, sigma_ln = {} }}",
+                number(*median),
+                number(*sigma_ln)
+            ),
+            Distribution::Weibull {
+                scale,
+                shape,
+                location,
+            } => write!(
+                f,
+                "{{ distribution = \"weibull\", scale = {}, shape = {}, location = {} }}",
+                number(*scale),
+                number(*shape),
+                number(*location)
+            ),
+            Distribution::Choice { values, weights } => {
+                write!(f, "{{ distribution = \"choice\", values = {}", list(values))?;
+                if let Some(w) = weights {
+                    write!(f, ", weights = {}", list(w))?;
+                }
+                f.write_str(" }")
+            }
+        }
+    }
+}
+
 /// The smallest u given to a quantile function: 2^−53. Points of the designs can be exactly 0
 /// (and up to 1 − 2^−53), where unbounded distributions have infinite quantiles; clamping u
 /// to [2^−53, 1 − 2^−53] keeps every value finite (|z| ≤ 8.21 for the normal) and symmetric.

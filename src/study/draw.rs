@@ -17,8 +17,9 @@ use crate::units::GRAVITY_MPS2;
 
 use super::resolve::{
     ENVIRONMENT_DIMENSIONS, EnvironmentModel, SCENARIO_DIMENSIONS, SeaModel, SpectrumShape,
-    SpreadingFamily, StudyScenario, WindSpeedModel,
+    StudyScenario, WindSpeedModel,
 };
+use crate::config::vocabulary::SpreadingModel;
 
 /// The environment of one run for one ship, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,7 +92,7 @@ impl EnvironmentModel {
             }
         };
         let spreading_exponent = match self.spreading {
-            SpreadingFamily::LongCrested => f64::NAN,
+            SpreadingModel::LongCrested => f64::NAN,
             _ => self.spreading_exponent.value(u[4]),
         };
         let wave_from_rad = self.wave_from_rad.value(u[5]).rem_euclid(TAU);
@@ -122,9 +123,9 @@ impl EnvironmentModel {
             SpectrumShape::PiersonMoskowitz => Spectrum::pierson_moskowitz(draw.hs_m, draw.tp_s),
         };
         let spreading = match self.spreading {
-            SpreadingFamily::LongCrested => Spreading::long_crested(),
-            SpreadingFamily::CosN => Spreading::cos_n(draw.spreading_exponent),
-            SpreadingFamily::Cos2s => Spreading::cos2s(draw.spreading_exponent),
+            SpreadingModel::LongCrested => Spreading::long_crested(),
+            SpreadingModel::CosN => Spreading::cos_n(draw.spreading_exponent),
+            SpreadingModel::Cos2s => Spreading::cos2s(draw.spreading_exponent),
         };
         let waves = (draw.hs_m > 0.0).then(|| WaveSpec {
             sea: Sea::Irregular(spectrum),

@@ -1,13 +1,16 @@
 //! `[environment]`: the sea-state model, spectrum, spreading, wind, gusts and drift loads.
 
-use super::check::Ctx;
+use super::check::StudyCheck;
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
 use super::{
-    EnvironmentModel, SampledInput, SeaModel, SpectrumShape, SpreadingFamily, StudyError, Variant,
-    WindSpeedModel,
+    EnvironmentModel, FileError, SampledInput, SeaModel, SpectrumShape, Variant, WindSpeedModel,
 };
-use crate::environment::gust::GustSpectrum;
+use crate::config::Check;
+use crate::config::ranges;
+use crate::config::vocabulary::{
+    GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WaveDriftMode, WindSpeedFrom, Word,
+};
 use crate::environment::scatter::ScatterDiagram;
 use crate::physics::waves::DriftMode;
 use crate::study::distribution::Distribution;
@@ -16,12 +19,13 @@ use crate::units::MPS_PER_KNOT;
 
 pub(super) fn resolve_environment(
     e: &RawEnvironment,
-    ctx: &Ctx,
+    ctx: &Check,
     files: &FileSource,
     digest: &mut Fnv1a,
-) -> Result<EnvironmentModel, StudyError> {
-    let model = e.model.as_str();
-    let not_for = |key: &str, present: bool| -> Result<(), StudyError> {
+) -> Result<EnvironmentModel, FileError> {
+    let kind: SeaModelKind = ctx.word("environment.model", &e.model)?;
+    let model = kind.word();
+    let not_for = |key: &str, present: bool| -> Result<(), FileError> {
         if present {
             Err(ctx.invalid(
                 &format!("environment.{key}"),
@@ -33,14 +37,14 @@ pub(super) fn resolve_environment(
         }
     };
     let deg = std::f64::consts::PI / 180.0;
-    let sea = match model {
-        "imo_adverse" => {
+    let sea = match kind {
+        SeaModelKind::ImoAdverse => {
             not_for("hs_m", e.hs_m.is_some())?;
             not_for("table", e.table.is_some())?;
             not_for("hs_min_m", e.hs_min_m.is_some())?;
             not_for("hs_max_m", e.hs_max_m.is_some())?;
             let tp = match &e.tp_s {
-                Some(d) => ctx.dist("environment.tp_s", d, 1.0, 40.0)?,
+                Some(d) => ctx.dist("environment.tp_s", d, ranges::WAVE_PERIOD_S)?,
                 // Rev.3: T_p from 7.0 to 15.0 s (regulation.md §1.4).
                 None => Distribution::Uniform {
                     min: 7.0,
@@ -48,10 +52,10 @@ pub(super) fn resolve_environment(
                 },
             };
             SeaModel::ImoAdverse {
-                tp_s: SampledInput::si(tp, (1.0, 40.0)),
+                tp_s: SampledInput::si(tp, ranges::WAVE_PERIOD_S.bounds()),
             }
         }
-        "scatter" => {
+        SeaModelKind::Scatter => {
             not_for("hs_m", e.hs_m.is_some())?;
             not_for("tp_s", e.tp_s.is_some())?;
             let table = e.table.as_deref().unwrap_or("iacs-rec34-north-atlantic");
@@ -69,12 +73,15 @@ pub(super) fn resolve_environment(
                 ScatterDiagram::parse(&text, &p.display().to_string())
                     .map_err(|m| ctx.invalid("environment.table", table, &m))?
             };
-            let lo = ctx.range("environment.hs_min_m", e.hs_min_m.unwrap_or(0.0), 0.0, 30.0)?;
+            let lo = ctx.range(
+                "environment.hs_min_m",
+                e.hs_min_m.unwrap_or(ranges::WAVE_HEIGHT_M.lo),
+                ranges::WAVE_HEIGHT_M,
+            )?;
             let hi = ctx.range(
                 "environment.hs_max_m",
-                e.hs_max_m.unwrap_or(30.0),
-                0.0,
-                30.0,
+                e.hs_max_m.unwrap_or(ranges::WAVE_HEIGHT_M.hi),
+                ranges::WAVE_HEIGHT_M,
             )?;
             if lo >= hi {
                 return Err(ctx.invalid(
@@ -95,7 +102,7 @@ pub(super) fn resolve_environment(
                 name: table.to_string(),
             }
         }
-        "distributions" => {
+        SeaModelKind::Distributions => {
             not_for("table", e.table.is_some())?;
             not_for("hs_min_m", e.hs_min_m.is_some())?;
             not_for("hs_max_m", e.hs_max_m.is_some())?;
@@ -113,32 +120,28 @@ pub(super) fn resolve_environment(
                     "model = \"distributions\" needs tp_s",
                 )
             })?;
-            let hs = ctx.dist("environment.hs_m", hs, 1e-3, 30.0)?;
-            let tp = ctx.dist("environment.tp_s", tp, 1.0, 40.0)?;
+            let hs = ctx.dist("environment.hs_m", hs, ranges::WAVE_HEIGHT_M)?;
+            let tp = ctx.dist("environment.tp_s", tp, ranges::WAVE_PERIOD_S)?;
             SeaModel::Distributions {
-                hs_m: SampledInput::si(hs, (1e-3, 30.0)),
-                tp_s: SampledInput::si(tp, (1.0, 40.0)),
+                hs_m: SampledInput::si(hs, ranges::WAVE_HEIGHT_M.bounds()),
+                tp_s: SampledInput::si(tp, ranges::WAVE_PERIOD_S.bounds()),
             }
         }
-        other => {
-            return Err(ctx.invalid(
-                "environment.model",
-                format!("\"{other}\""),
-                "one of \"imo_adverse\", \"scatter\", \"distributions\"",
-            ));
-        }
     };
+    // A scatter diagram's sea states are fully developed: Pierson–Moskowitz unless told.
     let spectrum = match e.spectrum.as_deref() {
-        None if model == "scatter" => SpectrumShape::PiersonMoskowitz,
-        None | Some("jonswap") => SpectrumShape::Jonswap,
-        Some("pierson_moskowitz") => SpectrumShape::PiersonMoskowitz,
-        Some(other) => {
-            return Err(ctx.invalid(
-                "environment.spectrum",
-                format!("\"{other}\""),
-                "\"jonswap\" or \"pierson_moskowitz\"",
-            ));
-        }
+        None if kind == SeaModelKind::Scatter => SpectrumShape::PiersonMoskowitz,
+        given => match ctx.word_or_default::<SpectrumModel>("environment.spectrum", given)? {
+            SpectrumModel::Jonswap => SpectrumShape::Jonswap,
+            SpectrumModel::PiersonMoskowitz => SpectrumShape::PiersonMoskowitz,
+            other => {
+                return Err(ctx.invalid(
+                    "environment.spectrum",
+                    format!("\"{}\"", other.word()),
+                    "a study samples \"jonswap\" or \"pierson_moskowitz\"",
+                ));
+            }
+        },
     };
     if spectrum == SpectrumShape::PiersonMoskowitz {
         not_for(
@@ -146,25 +149,26 @@ pub(super) fn resolve_environment(
             e.gamma.is_some(),
         )?;
     }
-    let gamma = ctx.input("environment.gamma", e.gamma.as_ref(), 3.3, (1.0, 10.0), 1.0)?;
+    let gamma = ctx.input(
+        "environment.gamma",
+        e.gamma.as_ref(),
+        3.3,
+        ranges::JONSWAP_GAMMA,
+        1.0,
+    )?;
+    // The rule-based sea states carry their rule's spreading, cos² (MEPC.1/Circ.850/Rev.3 and
+    // IACS Rec. 34), as `scatter` carries its spectrum; otherwise the sea is long-crested unless
+    // told, as in environment files.
     let spreading = match e.spreading.as_deref() {
-        None | Some("cos_n") => SpreadingFamily::CosN,
-        Some("cos_2s") => SpreadingFamily::Cos2s,
-        Some("long_crested") => SpreadingFamily::LongCrested,
-        Some(other) => {
-            return Err(ctx.invalid(
-                "environment.spreading",
-                format!("\"{other}\""),
-                "\"cos_n\", \"cos_2s\" or \"long_crested\"",
-            ));
-        }
+        None => SpreadingModel::CosN,
+        given => ctx.word_or_default::<SpreadingModel>("environment.spreading", given)?,
     };
-    let default_exponent = if spreading == SpreadingFamily::Cos2s {
+    let default_exponent = if spreading == SpreadingModel::Cos2s {
         1.0
     } else {
         2.0
     };
-    if spreading == SpreadingFamily::LongCrested {
+    if spreading == SpreadingModel::LongCrested {
         not_for(
             "spreading_exponent (long-crested)",
             e.spreading_exponent.is_some(),
@@ -174,14 +178,14 @@ pub(super) fn resolve_environment(
         "environment.spreading_exponent",
         e.spreading_exponent.as_ref(),
         default_exponent,
-        (0.1, 100.0),
+        ranges::SPREADING_EXPONENT,
         1.0,
     )?;
     let wave_from_rad = ctx.input(
         "environment.wave_from_deg",
         e.wave_from_deg.as_ref(),
         0.0,
-        (-720.0, 720.0),
+        ranges::DIRECTION_DEG,
         deg,
     )?;
     let wind_speed = match (
@@ -189,7 +193,7 @@ pub(super) fn resolve_environment(
         &e.wind_speed_kn,
         e.wind_speed_from.as_deref(),
     ) {
-        (None, None, None) if model == "imo_adverse" => WindSpeedModel::ImoAdverse,
+        (None, None, None) if kind == SeaModelKind::ImoAdverse => WindSpeedModel::ImoAdverse,
         (None, None, None) => {
             return Err(ctx.invalid(
                 "environment.wind_speed_mps",
@@ -201,25 +205,20 @@ pub(super) fn resolve_environment(
             "environment.wind_speed_mps",
             Some(d),
             0.0,
-            (0.0, 80.0),
+            ranges::WIND_SPEED_MPS,
             1.0,
         )?),
         (None, Some(d), None) => WindSpeedModel::Sampled(ctx.input(
             "environment.wind_speed_kn",
             Some(d),
             0.0,
-            (0.0, 155.0),
+            ranges::WIND_SPEED_KN,
             MPS_PER_KNOT,
         )?),
-        (None, None, Some("pierson_moskowitz")) => WindSpeedModel::PiersonMoskowitz,
-        (None, None, Some("imo_adverse")) => WindSpeedModel::ImoAdverse,
-        (None, None, Some(other)) => {
-            return Err(ctx.invalid(
-                "environment.wind_speed_from",
-                format!("\"{other}\""),
-                "\"pierson_moskowitz\" or \"imo_adverse\"",
-            ));
-        }
+        (None, None, Some(from)) => match ctx.word("environment.wind_speed_from", from)? {
+            WindSpeedFrom::PiersonMoskowitz => WindSpeedModel::PiersonMoskowitz,
+            WindSpeedFrom::ImoAdverse => WindSpeedModel::ImoAdverse,
+        },
         _ => {
             return Err(ctx.invalid(
                 "environment.wind_speed_mps",
@@ -232,49 +231,24 @@ pub(super) fn resolve_environment(
         "environment.wind_relative_deg",
         e.wind_relative_deg.as_ref(),
         0.0,
-        (-360.0, 360.0),
+        ranges::DIRECTION_DEG,
         deg,
     )?;
-    let gust = match e.gust.as_deref() {
-        None | Some("npd") => GustSpectrum::Npd,
-        // κ = 0.005, the open-sea surface drag coefficient environment files use too.
-        Some("davenport") => GustSpectrum::Davenport {
-            surface_drag_coefficient_kappa: 0.005,
-        },
-        Some("none") => GustSpectrum::None,
-        Some(other) => {
-            return Err(ctx.invalid(
-                "environment.gust",
-                format!("\"{other}\""),
-                "\"npd\", \"davenport\" or \"none\"",
-            ));
-        }
-    };
-    let components = e.components.unwrap_or(200);
-    if !(1..=5000).contains(&components) {
-        return Err(ctx.invalid("environment.components", components, "must be in [1, 5000]"));
-    }
-    let gust_components = e.gust_components.unwrap_or(200);
-    if !(1..=5000).contains(&gust_components) {
-        return Err(ctx.invalid(
-            "environment.gust_components",
-            gust_components,
-            "must be in [1, 5000]",
-        ));
-    }
-    let drift = match e.drift.as_deref() {
-        None | Some("newman") => DriftMode::Newman,
-        Some("mean") => DriftMode::Mean,
-        Some("qtf") => DriftMode::FullQtf,
-        Some(other) => {
-            return Err(ctx.invalid(
-                "environment.drift",
-                format!("\"{other}\""),
-                "\"newman\", \"mean\" or \"qtf\"",
-            ));
-        }
-    };
-    if drift == DriftMode::FullQtf && spreading != SpreadingFamily::LongCrested {
+    let gust: GustModel = ctx.word_or_default("environment.gust", e.gust.as_deref())?;
+    let components = ctx.count(
+        "environment.components",
+        e.components.unwrap_or(200),
+        ranges::COMPONENTS,
+    )?;
+    let gust_components = ctx.count(
+        "environment.gust_components",
+        e.gust_components.unwrap_or(200),
+        ranges::COMPONENTS,
+    )?;
+    let drift: DriftMode = ctx
+        .word_or_default::<WaveDriftMode>("environment.drift", e.drift.as_deref())?
+        .into();
+    if drift == DriftMode::FullQtf && spreading != SpreadingModel::LongCrested {
         return Err(ctx.invalid(
             "environment.drift",
             "\"qtf\"",
@@ -290,7 +264,7 @@ pub(super) fn resolve_environment(
         wave_from_rad,
         wind_speed,
         wind_relative_rad,
-        gust,
+        gust: gust.into(),
         components,
         gust_components,
         drift,
@@ -300,8 +274,8 @@ pub(super) fn resolve_environment(
 pub(super) fn check_environment_needs(
     env: &EnvironmentModel,
     variants: &[Variant],
-    ctx: &Ctx,
-) -> Result<(), StudyError> {
+    ctx: &Check,
+) -> Result<(), FileError> {
     let windless = matches!(&env.wind_speed, WindSpeedModel::Sampled(s)
         if s.distribution == Distribution::Constant(0.0));
     for v in variants {

@@ -8,9 +8,7 @@
 //! digest; one file per section of the study file does the resolving.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-use crate::shipfile;
+use std::path::Path;
 
 use super::raw::RawStudy;
 
@@ -27,69 +25,24 @@ pub use digest::Fnv1a;
 pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
 pub use types::*;
 
-use check::Ctx;
+use crate::config::{Check, FileKind};
 
-/// Everything that can be wrong with a study file.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum StudyError {
-    /// A file could not be read.
-    #[error("cannot read `{path}`: {source}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// Not TOML, or a wrong type, an unknown or a missing key (message from the parser, with
-    /// line and column).
-    #[error("study file `{path}`: {message}")]
-    Parse {
-        /// The study file.
-        path: PathBuf,
-        /// Parser message.
-        message: String,
-    },
-    /// A value out of range or inconsistent with another.
-    #[error("study file `{path}`: key `{key}` = {value}: {allowed}")]
-    Invalid {
-        /// The study file.
-        path: PathBuf,
-        /// Dotted key.
-        key: String,
-        /// The value as written.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
-    /// A variant's ship file (with its overrides) does not resolve.
-    #[error("study file `{path}`: variant `{variant}`: {source}")]
-    Ship {
-        /// The study file.
-        path: PathBuf,
-        /// The variant.
-        variant: String,
-        /// What is wrong with the ship file (boxed: it is large and rare).
-        source: Box<shipfile::ShipFileError>,
-    },
-}
+/// Everything that can be wrong with a study file: the one input-file error.
+pub use crate::config::FileError;
 
 /// Bisection steps are at most this many (2^20 grid cells is far below any useful MCR
 /// resolution).
 const MAX_SEARCH_STEPS: u32 = 20;
 
 /// Reads and resolves a study file.
-pub fn load(path: &Path) -> Result<Study, StudyError> {
-    let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+pub fn load(path: &Path) -> Result<Study, FileError> {
+    let text = Check::new(FileKind::Study, path).read()?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     resolve_text(&text, path, &FileSource::Disk(base))
 }
 
 /// The embedded default study.
-pub fn embedded_default() -> Result<Study, StudyError> {
+pub fn embedded_default() -> Result<Study, FileError> {
     let (name, text) = EMBEDDED_DEFAULT_STUDY;
     resolve_text(
         text,
@@ -99,12 +52,9 @@ pub fn embedded_default() -> Result<Study, StudyError> {
 }
 
 /// Resolves study-file text; `path` names it in messages.
-pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study, StudyError> {
-    let raw: RawStudy = toml::from_str(text).map_err(|e| StudyError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    let ctx = Ctx { path };
+pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study, FileError> {
+    let ctx = Check::new(FileKind::Study, path);
+    let raw: RawStudy = ctx.parse(text)?;
     let mut digest = Fnv1a::default();
     digest.add(text.as_bytes());
 
@@ -167,7 +117,7 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
 }
 
 /// Names become folder and file names: keep them to a portable character set.
-fn check_name(ctx: &Ctx, key: &str, name: &str) -> Result<(), StudyError> {
+fn check_name(ctx: &Check, key: &str, name: &str) -> Result<(), FileError> {
     if name.is_empty()
         || name.len() > 100
         || !name
@@ -186,6 +136,8 @@ fn check_name(ctx: &Ctx, key: &str, name: &str) -> Result<(), StudyError> {
 
 #[cfg(test)]
 mod tests {
+    use std::path::PathBuf;
+
     use super::*;
     use crate::scenario::ScenarioKind;
     use crate::units::MPS_PER_KNOT;
@@ -194,7 +146,7 @@ mod tests {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies")
     }
 
-    fn resolve(text: &str) -> Result<Study, StudyError> {
+    fn resolve(text: &str) -> Result<Study, FileError> {
         resolve_text(
             text,
             Path::new("test.toml"),
@@ -322,7 +274,7 @@ mod tests {
             "min = 4.0, max = 60.0 }\ntp_s",
         ));
         assert!(
-            m.contains("environment.hs_m") && m.contains("[0.001, 30]"),
+            m.contains("environment.hs_m") && m.contains("[0, 30]"),
             "{m}"
         );
         let m = message(&t.replace("area_m2 = 90.0", "area_m2 = -90.0"));

@@ -1,19 +1,19 @@
 //! `[sampling]` and `[output]`: the run count, the design, the intervals and the extra outputs.
 
-use super::check::Ctx;
 use super::{
-    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, OutputPlan, RunCount, SCENARIO_DIMENSIONS,
-    SamplingPlan, StudyError,
+    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, FileError, OutputPlan, RunCount,
+    SCENARIO_DIMENSIONS, SamplingPlan,
 };
+use crate::config::Check;
 use crate::study::raw::RawStudy;
 use crate::study::sampling::{Design, Sampler};
 use crate::study::stats::IntervalMethod;
 
 pub(super) fn resolve_sampling(
     raw: &RawStudy,
-    ctx: &Ctx,
+    ctx: &Check,
     scenarios: usize,
-) -> Result<SamplingPlan, StudyError> {
+) -> Result<SamplingPlan, FileError> {
     let s = &raw.sampling;
     let runs = match &s.runs {
         toml::Value::Integer(n) if *n >= 1 && *n <= 100_000_000 => RunCount::Fixed(*n as u64),
@@ -21,7 +21,7 @@ pub(super) fn resolve_sampling(
             return Err(ctx.invalid("sampling.runs", n, "must be in [1, 100000000]"));
         }
         toml::Value::Table(t) => {
-            let get = |k: &str| -> Result<&toml::Value, StudyError> {
+            let get = |k: &str| -> Result<&toml::Value, FileError> {
                 t.get(k).ok_or_else(|| {
                     ctx.invalid(
                         &format!("sampling.runs.{k}"),
@@ -40,7 +40,7 @@ pub(super) fn resolve_sampling(
                     "unknown key: allowed are min, max, half_width",
                 ));
             }
-            let int = |k: &str| -> Result<u64, StudyError> {
+            let int = |k: &str| -> Result<u64, FileError> {
                 match get(k)? {
                     toml::Value::Integer(n) if *n >= 1 && *n <= 100_000_000 => Ok(*n as u64),
                     v => Err(ctx.invalid(
@@ -94,7 +94,7 @@ pub(super) fn resolve_sampling(
             "a Latin hypercube is stratified for a fixed number of runs: give runs = N, or use sobol or monte_carlo",
         ));
     }
-    let confidence = ctx.range(
+    let confidence = ctx.within(
         "sampling.confidence",
         s.confidence.unwrap_or(0.95),
         0.5,
@@ -128,9 +128,9 @@ pub(super) fn resolve_sampling(
 
 pub(super) fn resolve_output(
     raw: &RawStudy,
-    ctx: &Ctx,
+    ctx: &Check,
     max_runs: u64,
-) -> Result<OutputPlan, StudyError> {
+) -> Result<OutputPlan, FileError> {
     let o = &raw.output;
     let worst_runs = o.worst_runs.unwrap_or(DEFAULT_WORST_RUNS);
     if worst_runs > 100 {
@@ -146,15 +146,15 @@ pub(super) fn resolve_output(
     Ok(OutputPlan {
         worst_runs,
         timeseries_runs: o.timeseries_runs.clone(),
-        timeseries_step_s: ctx.range(
+        timeseries_step_s: ctx.within(
             "output.timeseries_step_s",
             o.timeseries_step_s.unwrap_or(1.0),
             0.01,
             600.0,
         )?,
-        tp_bin_s: ctx.range("output.tp_bin_s", o.tp_bin_s.unwrap_or(1.0), 0.01, 100.0)?,
+        tp_bin_s: ctx.within("output.tp_bin_s", o.tp_bin_s.unwrap_or(1.0), 0.01, 100.0)?,
         heading_bin_rad: ctx
-            .range(
+            .within(
                 "output.heading_bin_deg",
                 o.heading_bin_deg.unwrap_or(30.0),
                 1.0,

@@ -1,8 +1,11 @@
 //! `[[scenarios]]`: the scenario templates of every variant and their sampled initial
 //! conditions.
 
-use super::check::Ctx;
-use super::{SampledInput, StudyError, StudyScenario, Variant, check_name};
+use super::check::StudyCheck;
+use super::{FileError, SampledInput, StudyScenario, Variant, check_name};
+use crate::config::Check;
+use crate::config::ranges;
+use crate::config::vocabulary::Word;
 use crate::maneuver::autopilot::AutopilotGains;
 use crate::maneuver::simulate::IntegratorChoice;
 use crate::scenario::criteria::SpeedMeasure;
@@ -13,46 +16,27 @@ use crate::units::MPS_PER_KNOT;
 pub(super) fn resolve_scenario(
     s: &RawScenario,
     i: usize,
-    ctx: &Ctx,
+    ctx: &Check,
     variants: &[Variant],
-) -> Result<StudyScenario, StudyError> {
+) -> Result<StudyScenario, FileError> {
     let key = |k: &str| format!("scenarios[{i}].{k}");
     let deg = std::f64::consts::PI / 180.0;
     let ship = &variants[0].ship;
-    let (kind, mut template, initial_default, target_default) = match s.kind.as_str() {
-        "escape" => (
-            ScenarioKind::Escape,
-            Scenario::escape(ship, 90f64.to_radians(), 0.0),
-            90.0,
-            0.0,
-        ),
-        "advance_into_weather" => (
-            ScenarioKind::AdvanceIntoWeather,
-            Scenario::advance_into_weather(ship, 0.0),
-            0.0,
-            f64::NAN,
-        ),
-        "course_keeping" => (
-            ScenarioKind::CourseKeeping,
-            Scenario::course_keeping(ship, 0.0),
-            0.0,
-            f64::NAN,
-        ),
-        other => {
-            return Err(ctx.invalid(
-                &key("kind"),
-                format!("\"{other}\""),
-                "one of \"escape\", \"advance_into_weather\", \"course_keeping\"",
-            ));
+    let kind: ScenarioKind = ctx.word(&key("kind"), &s.kind)?;
+    let (mut template, initial_default, target_default) = match kind {
+        ScenarioKind::Escape => (Scenario::escape(ship, 90f64.to_radians(), 0.0), 90.0, 0.0),
+        ScenarioKind::AdvanceIntoWeather => {
+            (Scenario::advance_into_weather(ship, 0.0), 0.0, f64::NAN)
         }
+        ScenarioKind::CourseKeeping => (Scenario::course_keeping(ship, 0.0), 0.0, f64::NAN),
     };
-    let name = s.name.clone().unwrap_or_else(|| s.kind.clone());
+    let name = s.name.clone().unwrap_or_else(|| kind.word());
     check_name(ctx, &key("name"), &name)?;
     let initial = ctx.input(
         &key("initial_weather_on_bow_deg"),
         s.initial_weather_on_bow_deg.as_ref(),
         initial_default,
-        (-360.0, 360.0),
+        ranges::DIRECTION_DEG,
         deg,
     )?;
     // Advance and course keeping hold the heading they start on unless told otherwise.
@@ -61,7 +45,7 @@ pub(super) fn resolve_scenario(
             &key("target_weather_on_bow_deg"),
             Some(d),
             0.0,
-            (-360.0, 360.0),
+            ranges::DIRECTION_DEG,
             deg,
         )?,
         (Some(_), _) => {
@@ -78,36 +62,29 @@ pub(super) fn resolve_scenario(
         &key("initial_speed_kn"),
         s.initial_speed_kn.as_ref(),
         5.0,
-        (0.0, 30.0),
+        ranges::SHIP_SPEED_KN,
         MPS_PER_KNOT,
     )?;
     if let Some(d) = s.duration_s {
-        template.duration_s = ctx.range(&key("duration_s"), d, 10.0, 1.0e6)?;
+        template.duration_s = ctx.range(&key("duration_s"), d, ranges::DURATION_S)?;
     }
     if let Some(rpm) = s.propeller_rpm {
         template.propulsion =
-            Propulsion::Rate(ctx.range(&key("propeller_rpm"), rpm, 0.1, 3000.0)? / 60.0);
+            Propulsion::Rate(ctx.range(&key("propeller_rpm"), rpm, ranges::SHAFT_RPM)? / 60.0);
     }
     let c = &s.criteria;
     let ck = |k: &str| key(&format!("criteria.{k}"));
     let cr = &mut template.criteria;
     if let Some(v) = c.min_speed_kn {
-        cr.min_speed_mps = ctx.range(&ck("min_speed_kn"), v, -30.0, 30.0)? * MPS_PER_KNOT;
+        cr.min_speed_mps =
+            ctx.range(&ck("min_speed_kn"), v, ranges::SPEED_THRESHOLD_KN)? * MPS_PER_KNOT;
     }
-    match c.speed_measure.as_deref() {
-        None => {}
-        Some("headway") => cr.speed_measure = SpeedMeasure::Headway,
-        Some("made_good") => cr.speed_measure = SpeedMeasure::MadeGood,
-        Some(other) => {
-            return Err(ctx.invalid(
-                &ck("speed_measure"),
-                format!("\"{other}\""),
-                "\"headway\" or \"made_good\"",
-            ));
-        }
+    // The default measure is the scenario's own (headway to advance, made good to escape).
+    if let Some(w) = &c.speed_measure {
+        cr.speed_measure = ctx.word::<SpeedMeasure>(&ck("speed_measure"), w)?;
     }
     match c.window_s {
-        Some(v) => cr.window_s = ctx.range(&ck("window_s"), v, 1.0, template.duration_s)?,
+        Some(v) => cr.window_s = ctx.within(&ck("window_s"), v, 1.0, template.duration_s)?,
         // A run shorter than twice the default window is scored over its second half.
         None => cr.window_s = cr.window_s.min(0.5 * template.duration_s),
     }
@@ -119,46 +96,46 @@ pub(super) fn resolve_scenario(
         ));
     }
     if let Some(v) = c.max_heading_error_deg {
-        cr.max_heading_error_rad = ctx.range(&ck("max_heading_error_deg"), v, 0.0, 180.0)? * deg;
+        cr.max_heading_error_rad = ctx.within(&ck("max_heading_error_deg"), v, 0.0, 180.0)? * deg;
     }
     if let Some(v) = c.max_mean_rudder_deg {
-        cr.max_mean_rudder_rad = ctx.range(&ck("max_mean_rudder_deg"), v, 0.0, 90.0)? * deg;
+        cr.max_mean_rudder_rad = ctx.within(&ck("max_mean_rudder_deg"), v, 0.0, 90.0)? * deg;
     }
     if let Some(v) = c.max_peak_rudder_deg {
-        cr.max_peak_rudder_rad = ctx.range(&ck("max_peak_rudder_deg"), v, 0.0, 90.0)? * deg;
+        cr.max_peak_rudder_rad = ctx.within(&ck("max_peak_rudder_deg"), v, 0.0, 90.0)? * deg;
     }
     if let Some(v) = c.max_turn_time_s {
         if kind != ScenarioKind::Escape {
             return Err(ctx.invalid(&ck("max_turn_time_s"), v, "only an escape has a turn"));
         }
         cr.max_turn_time_s =
-            Some(ctx.range(&ck("max_turn_time_s"), v, 1.0, template.duration_s)?);
+            Some(ctx.within(&ck("max_turn_time_s"), v, 1.0, template.duration_s)?);
     }
     if let Some(v) = c.turn_tolerance_deg {
-        cr.turn_tolerance_rad = ctx.range(&ck("turn_tolerance_deg"), v, 0.1, 90.0)? * deg;
+        cr.turn_tolerance_rad = ctx.within(&ck("turn_tolerance_deg"), v, 0.1, 90.0)? * deg;
     }
     let a = &s.autopilot;
     let defaults: AutopilotGains = default_autopilot(template.autopilot.max_rudder_rad);
     template.autopilot = AutopilotGains {
-        proportional: ctx.range(
+        proportional: ctx.within(
             &key("autopilot.kp"),
             a.kp.unwrap_or(defaults.proportional),
             0.0,
             100.0,
         )?,
-        integral: ctx.range(
+        integral: ctx.within(
             &key("autopilot.ki"),
             a.ki.unwrap_or(defaults.integral),
             0.0,
             10.0,
         )?,
-        derivative: ctx.range(
+        derivative: ctx.within(
             &key("autopilot.kd_s"),
             a.kd_s.unwrap_or(defaults.derivative),
             0.0,
             1.0e4,
         )?,
-        sample_s: ctx.range(
+        sample_s: ctx.within(
             &key("autopilot.sample_s"),
             a.sample_s.unwrap_or(defaults.sample_s),
             0.01,
@@ -167,7 +144,7 @@ pub(super) fn resolve_scenario(
         max_rudder_rad: defaults.max_rudder_rad,
     };
     if let Some(rtol) = s.rtol {
-        let rtol = ctx.range(&key("rtol"), rtol, 1e-12, 1e-2)?;
+        let rtol = ctx.within(&key("rtol"), rtol, 1e-12, 1e-2)?;
         if let IntegratorChoice::Adaptive { max_step_s, .. } = template.integrator {
             template.integrator = IntegratorChoice::Adaptive { rtol, max_step_s };
         }

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use crate::config::vocabulary::SpreadingModel;
 use crate::environment::gust::GustSpectrum;
 use crate::environment::scatter::ScatterDiagram;
 use crate::physics::ship::ShipModel;
@@ -105,17 +106,6 @@ pub enum SpectrumShape {
     PiersonMoskowitz,
 }
 
-/// Directional spreading family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpreadingFamily {
-    /// cosⁿ over ±90° (n = 2: IMO/IACS cos²).
-    CosN,
-    /// Longuet-Higgins cos-2s.
-    Cos2s,
-    /// Long-crested.
-    LongCrested,
-}
-
 /// How the mean wind speed is drawn.
 #[derive(Debug, Clone)]
 pub enum WindSpeedModel {
@@ -137,7 +127,7 @@ pub struct EnvironmentModel {
     /// γ [-].
     pub gamma: SampledInput,
     /// Spreading family.
-    pub spreading: SpreadingFamily,
+    pub spreading: SpreadingModel,
     /// Spreading exponent [-].
     pub spreading_exponent: SampledInput,
     /// True direction the waves come from [rad].

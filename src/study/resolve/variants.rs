@@ -1,20 +1,20 @@
 //! `[[variants]]` and the `[power_search]` range: the ship files, resolved with their
 //! overrides.
 
-use super::check::Ctx;
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
-use super::{MAX_SEARCH_STEPS, PowerSearch, StudyError, Variant};
+use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant};
+use crate::config::{Check, ranges};
 use crate::shipfile;
 use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
 
 pub(super) fn resolve_variants(
     raw: &RawStudy,
-    ctx: &Ctx,
+    ctx: &Check,
     files: &FileSource,
     digest: &mut Fnv1a,
     search: Option<&RawPowerSearch>,
-) -> Result<Vec<Variant>, StudyError> {
+) -> Result<Vec<Variant>, FileError> {
     let default_variant = [RawVariant {
         name: "baseline".to_string(),
         ship: None,
@@ -59,15 +59,10 @@ pub(super) fn resolve_variants(
             )
         })?;
         let mut overrides = v.overrides.clone();
-        let mut short = |k: &str,
-                         table: &str,
-                         field: &str,
-                         value: Option<f64>,
-                         lo: f64,
-                         hi: f64|
-         -> Result<(), StudyError> {
+        // The shorthands only write into the overrides: the ship file's own checks (and
+        // ranges) then judge them, as they would the same key written in the ship file.
+        let mut short = |table: &str, field: &str, value: Option<f64>| -> Result<(), FileError> {
             if let Some(x) = value {
-                ctx.range(&key(k), x, lo, hi)?;
                 let t = overrides
                     .entry(table.to_string())
                     .or_insert_with(|| toml::Value::Table(toml::Table::new()));
@@ -86,29 +81,16 @@ pub(super) fn resolve_variants(
             }
             Ok(())
         };
-        short("mcr_kw", "engine", "mcr_kw", v.mcr_kw, 1.0, 1.0e6)?;
-        short(
-            "power_limit_kw",
-            "engine",
-            "power_limit_kw",
-            v.power_limit_kw,
-            1.0,
-            1.0e6,
-        )?;
-        short("rated_rpm", "engine", "rated_rpm", v.rated_rpm, 1.0, 3000.0)?;
-        short(
-            "rudder_area_m2",
-            "rudder",
-            "area_m2",
-            v.rudder_area_m2,
-            0.01,
-            1000.0,
-        )?;
+        short("engine", "mcr_kw", v.mcr_kw)?;
+        short("engine", "power_limit_kw", v.power_limit_kw)?;
+        short("engine", "rated_rpm", v.rated_rpm)?;
+        short("rudder", "area_m2", v.rudder_area_m2)?;
         digest.add(ship_text.as_bytes());
         digest.add(toml::to_string(&overrides).unwrap_or_default().as_bytes());
         let ship = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
-            .map_err(|source| StudyError::Ship {
-            path: ctx.path.to_path_buf(),
+            .map_err(|source| FileError::Variant {
+            kind: ctx.kind(),
+            path: ctx.path().to_path_buf(),
             variant: v.name.clone(),
             source: Box::new(source),
         })?;
@@ -138,9 +120,9 @@ pub(super) fn resolve_variants(
 
 pub(super) fn search_range(
     p: &RawPowerSearch,
-    ctx: &Ctx,
+    ctx: &Check,
     mcr_w: f64,
-) -> Result<(f64, f64), StudyError> {
+) -> Result<(f64, f64), FileError> {
     let (lo, hi, key) = match (p.mcr_kw, p.mcr_fraction) {
         (Some(_), Some(_)) => {
             return Err(ctx.invalid(
@@ -150,13 +132,13 @@ pub(super) fn search_range(
             ));
         }
         (Some([a, b]), None) => {
-            ctx.range("power_search.mcr_kw[0]", a, 1.0, 1.0e6)?;
-            ctx.range("power_search.mcr_kw[1]", b, 1.0, 1.0e6)?;
+            ctx.range("power_search.mcr_kw[0]", a, ranges::MCR_KW)?;
+            ctx.range("power_search.mcr_kw[1]", b, ranges::MCR_KW)?;
             (a * 1e3, b * 1e3, "power_search.mcr_kw")
         }
         (None, Some([a, b])) => {
-            ctx.range("power_search.mcr_fraction[0]", a, 0.01, 10.0)?;
-            ctx.range("power_search.mcr_fraction[1]", b, 0.01, 10.0)?;
+            ctx.within("power_search.mcr_fraction[0]", a, 0.01, 10.0)?;
+            ctx.within("power_search.mcr_fraction[1]", b, 0.01, 10.0)?;
             (a * mcr_w, b * mcr_w, "power_search.mcr_fraction")
         }
         (None, None) => (0.2 * mcr_w, 1.5 * mcr_w, "power_search"),
@@ -173,9 +155,9 @@ pub(super) fn search_range(
 
 pub(super) fn resolve_search_target(
     p: &RawPowerSearch,
-    ctx: &Ctx,
-) -> Result<PowerSearch, StudyError> {
-    let target = ctx.range(
+    ctx: &Check,
+) -> Result<PowerSearch, FileError> {
+    let target = ctx.within(
         "power_search.target_pass_probability",
         p.target_pass_probability,
         0.0,
@@ -197,7 +179,7 @@ pub(super) fn resolve_search_target(
             ));
         }
         (Some(t), None) => {
-            ctx.range("power_search.tolerance_kw", t, 1e-3, 1.0e6)?;
+            ctx.within("power_search.tolerance_kw", t, 1e-3, 1.0e6)?;
             let span_kw = match (p.mcr_kw, p.mcr_fraction) {
                 (Some([a, b]), _) => b - a,
                 _ => {
@@ -210,7 +192,7 @@ pub(super) fn resolve_search_target(
             };
             t / span_kw
         }
-        (None, Some(f)) => ctx.range("power_search.tolerance_fraction", f, 1e-6, 0.5)?,
+        (None, Some(f)) => ctx.within("power_search.tolerance_fraction", f, 1e-6, 0.5)?,
         (None, None) => 1.0 / 64.0,
     };
     let steps = (1.0 / fraction).log2().ceil().max(1.0) as u32;

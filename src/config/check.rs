@@ -1,0 +1,260 @@
+//! One error type for every input-file problem and one validator that builds it.
+//!
+//! Every message names the file and, for a bad value, the dotted key, the value as written and
+//! what is allowed: `ship file `F`: key `engine.mcr_kw` = -1: allowed range is 1 to 200000`.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use super::ranges::Range;
+use super::vocabulary::Word;
+
+/// Which kind of file a message is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A ship file (`studies/ships/*.toml`).
+    Ship,
+    /// An environment file (sea state and wind).
+    Environment,
+    /// A study file.
+    Study,
+}
+
+impl fmt::Display for FileKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            FileKind::Ship => "ship file",
+            FileKind::Environment => "environment file",
+            FileKind::Study => "study file",
+        })
+    }
+}
+
+/// Everything that can be wrong with an input file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FileError {
+    /// The file could not be read.
+    #[error("cannot read {kind} `{path}`: {source}")]
+    Read {
+        /// Which kind of file.
+        kind: FileKind,
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// Not TOML, or a wrong type, an unknown or a missing key (message from the parser, with
+    /// line and column).
+    #[error("{kind} `{path}`: {message}")]
+    Parse {
+        /// Which kind of file.
+        kind: FileKind,
+        /// The file.
+        path: PathBuf,
+        /// Parser message.
+        message: String,
+    },
+    /// A value out of its allowed range, not one of the allowed words, or inconsistent with
+    /// another value.
+    #[error("{kind} `{path}`: key `{key}` = {value}: {allowed}")]
+    Invalid {
+        /// Which kind of file.
+        kind: FileKind,
+        /// The file.
+        path: PathBuf,
+        /// Dotted key, e.g. `engine.mcr_kw`.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A study variant's ship file (with its overrides) does not resolve.
+    #[error("{kind} `{path}`: variant `{variant}`: {source}")]
+    Variant {
+        /// Which kind of file (a study file).
+        kind: FileKind,
+        /// The study file.
+        path: PathBuf,
+        /// The variant.
+        variant: String,
+        /// What is wrong with the ship file (boxed: it is large and rare).
+        source: Box<FileError>,
+    },
+    /// An environment needs ship data that the ship file does not give.
+    #[error("{what} needs {needs} in the ship file, which ship `{ship}` does not have")]
+    ShipLacks {
+        /// What needs it.
+        what: String,
+        /// What the ship file must give.
+        needs: String,
+        /// Ship name.
+        ship: String,
+    },
+}
+
+/// A number as a person writes it: the shortest form that reads back to the same value, in
+/// scientific notation when plain digits would be long (|x| ≥ 1e7 or < 1e-4).
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if x != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A computed number (not one the user wrote) to `significant` digits, as [`number`] prints it.
+pub fn rounded(x: f64, significant: usize) -> String {
+    match format!("{:.*e}", significant.saturating_sub(1), x).parse::<f64>() {
+        Ok(r) => number(r),
+        Err(_) => number(x),
+    }
+}
+
+/// The validator of one file: every check returns the value or a [`FileError`] that names the
+/// file and the key.
+#[derive(Debug, Clone, Copy)]
+pub struct Check<'a> {
+    kind: FileKind,
+    path: &'a Path,
+}
+
+impl<'a> Check<'a> {
+    /// A validator for `path`, a file of `kind`.
+    pub fn new(kind: FileKind, path: &'a Path) -> Self {
+        Check { kind, path }
+    }
+
+    /// The file.
+    pub fn path(&self) -> &'a Path {
+        self.path
+    }
+
+    /// The kind of file.
+    pub fn kind(&self) -> FileKind {
+        self.kind
+    }
+
+    /// Reads the file as text; the error keeps the operating system's reason.
+    pub fn read(&self) -> Result<String, FileError> {
+        std::fs::read_to_string(self.path).map_err(|source| FileError::Read {
+            kind: self.kind,
+            path: self.path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Parses TOML text into `T`; the parser's message carries line and column.
+    pub fn parse<T: serde::de::DeserializeOwned>(&self, text: &str) -> Result<T, FileError> {
+        toml::from_str(text).map_err(|e| self.parse_error(&e))
+    }
+
+    /// A parse error with `message` (trailing whitespace trimmed).
+    pub fn parse_error(&self, message: &dyn fmt::Display) -> FileError {
+        FileError::Parse {
+            kind: self.kind,
+            path: self.path.to_path_buf(),
+            message: message.to_string().trim_end().to_string(),
+        }
+    }
+
+    /// An invalid value of `key`: `value` as written, `allowed` what would be accepted.
+    pub fn invalid(
+        &self,
+        key: &str,
+        value: impl fmt::Display,
+        allowed: impl fmt::Display,
+    ) -> FileError {
+        FileError::Invalid {
+            kind: self.kind,
+            path: self.path.to_path_buf(),
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+
+    /// `v` if it is finite and in the quantity's range `r`.
+    pub fn range(&self, key: &str, v: f64, r: Range) -> Result<f64, FileError> {
+        if r.contains(v) {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, number(v), r))
+        }
+    }
+
+    /// `v` if it is finite and in [lo, hi], for bounds that follow from other values (a
+    /// fraction of Lpp, the simulated duration).
+    pub fn within(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, FileError> {
+        self.range(key, v, Range::new(lo, hi))
+    }
+
+    /// `v` if it is finite and > 0.
+    pub fn positive(&self, key: &str, v: f64) -> Result<f64, FileError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, number(v), "must be a finite number > 0"))
+        }
+    }
+
+    /// A count `n` in [lo, hi].
+    pub fn count<N>(&self, key: &str, n: N, (lo, hi): (N, N)) -> Result<N, FileError>
+    where
+        N: PartialOrd + fmt::Display + Copy,
+    {
+        if n >= lo && n <= hi {
+            Ok(n)
+        } else {
+            Err(self.invalid(key, n, format_args!("allowed range is {lo} to {hi}")))
+        }
+    }
+
+    /// The word `s` of the vocabulary `T` (its own spelling or an accepted older one).
+    pub fn word<T: Word>(&self, key: &str, s: &str) -> Result<T, FileError> {
+        T::from_word(s).ok_or_else(|| {
+            self.invalid(key, format!("\"{s}\""), format!("one of {}", T::allowed()))
+        })
+    }
+
+    /// The word of an optional key, or the vocabulary's default.
+    pub fn word_or_default<T: Word + Default>(
+        &self,
+        key: &str,
+        s: Option<&str>,
+    ) -> Result<T, FileError> {
+        s.map_or(Ok(T::default()), |s| self.word(key, s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_like_numbers() {
+        assert_eq!(number(19.0), "19");
+        assert_eq!(number(0.001), "0.001");
+        assert_eq!(number(200000.0), "200000");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(-2.5e-12), "-2.5e-12");
+        assert_eq!(number(f64::NAN), "NaN");
+        assert_eq!(rounded(59.99994399999999, 6), "59.9999");
+        assert_eq!(rounded(4.000056, 6), "4.00006");
+    }
+
+    #[test]
+    fn messages_name_file_key_value_and_range() {
+        let c = Check::new(FileKind::Ship, Path::new("a.toml"));
+        let e = c
+            .range("engine.mcr_kw", 1e300, super::super::ranges::MCR_KW)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "ship file `a.toml`: key `engine.mcr_kw` = 1e300: allowed range is 1 to 200000"
+        );
+    }
+}

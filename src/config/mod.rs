@@ -1,0 +1,13 @@
+//! What the three kinds of input file (ship, environment and study files) share: the words of
+//! every closed choice ([`vocabulary`]), one error type with one validator ([`check`]), and one
+//! allowed range per physical quantity ([`ranges`]).
+//!
+//! A key means the same thing, takes the same words, defaults the same way and is checked
+//! against the same range in every file that has it.
+
+pub mod check;
+pub mod ranges;
+pub mod vocabulary;
+
+pub use check::{Check, FileError, FileKind};
+pub use ranges::Range;
