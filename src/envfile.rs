@@ -411,8 +411,7 @@ fn resolve_wind(c: &Check, w: &RawWind) -> Result<WindSpec, FileError> {
             ));
         }
     };
-    // Until the defaults are unified, a missing gust means steady wind here.
-    let gust: GustModel = c.word("wind.gust", w.gust.as_deref().unwrap_or("none"))?;
+    let gust: GustModel = c.word_or_default("wind.gust", w.gust.as_deref())?;
     let gust_components = c.count(
         "wind.gust_components",
         w.gust_components,
@@ -583,5 +582,74 @@ impl EnvironmentSpec {
             }
         };
         Ok(Weather { waves, wind })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str) -> Result<EnvironmentSpec, FileError> {
+        parse(text, Path::new("env.toml"))
+    }
+
+    const SEA: &str =
+        "[waves]\nfrom_deg = 0\n[waves.spectrum]\nmodel = \"jonswap\"\nhs_m = 2\ntp_s = 9\n";
+
+    #[test]
+    fn defaults_are_the_vocabulary_defaults() {
+        let e = parse_str("[wind]\nspeed_kn = 30\nfrom_deg = 0\n").unwrap();
+        assert_eq!(e.wind.unwrap().gust, GustSpectrum::Npd);
+        let e = parse_str(SEA).unwrap();
+        let w = e.waves.unwrap();
+        assert_eq!(w.drift, DriftMode::Newman);
+        assert!(matches!(w.spreading, Spreading::LongCrested));
+    }
+
+    #[test]
+    fn older_spreading_spellings_still_read() {
+        for (model, key) in [
+            ("cosn", "n"),
+            ("cos_n", "n"),
+            ("cos2s", "s"),
+            ("cos_2s", "s"),
+        ] {
+            let text = format!("{SEA}[waves.spreading]\nmodel = \"{model}\"\n{key} = 2\n");
+            let w = parse_str(&text).unwrap().waves.unwrap();
+            assert!(!matches!(w.spreading, Spreading::LongCrested), "{model}");
+        }
+        let text = format!("{SEA}[waves.spreading]\nmodel = \"none\"\n");
+        assert!(matches!(
+            parse_str(&text).unwrap().waves.unwrap().spreading,
+            Spreading::LongCrested
+        ));
+        let text = format!("{SEA}[waves.spreading]\nmodel = \"cos_n\"\ns = 2\n");
+        let m = parse_str(&text).unwrap_err().to_string();
+        assert!(
+            m.contains("waves.spreading.s") && m.contains("takes `n`"),
+            "{m}"
+        );
+        let text = format!("{SEA}[waves.spreading]\nmodel = \"cos3\"\nn = 2\n");
+        let m = parse_str(&text).unwrap_err().to_string();
+        assert!(
+            m.contains("env.toml")
+                && m.contains("waves.spreading.model")
+                && m.contains("\"long_crested\", \"cos_2s\" or \"cos_n\""),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn every_spectrum_word_is_an_environment_file_model() {
+        use crate::config::vocabulary::{SpectrumModel, Word};
+        // The [waves.spectrum] table is tagged by the same words as the study's `spectrum`.
+        for w in SpectrumModel::ALL {
+            let text = format!(
+                "[waves]\nfrom_deg = 0\n[waves.spectrum]\nmodel = \"{}\"\n",
+                w.word()
+            );
+            let m = parse_str(&text).unwrap_err().to_string();
+            assert!(!m.contains("unknown variant"), "{}: {m}", w.word());
+        }
     }
 }

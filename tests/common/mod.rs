@@ -77,6 +77,7 @@ model = "distributions"
 hs_m = {{ distribution = "uniform", min = 4.0, max = 6.0 }}
 tp_s = {{ distribution = "uniform", min = 8.0, max = 12.0 }}
 wind_speed_kn = {{ distribution = "uniform", min = 20.0, max = 40.0 }}
+spreading = "cos_n"
 components = 24
 gust_components = 24
 

@@ -160,7 +160,7 @@ pub(super) fn resolve_environment(
     // IACS Rec. 34), as `scatter` carries its spectrum; otherwise the sea is long-crested unless
     // told, as in environment files.
     let spreading = match e.spreading.as_deref() {
-        None => SpreadingModel::CosN,
+        None if kind != SeaModelKind::Distributions => SpreadingModel::CosN,
         given => ctx.word_or_default::<SpreadingModel>("environment.spreading", given)?,
     };
     let default_exponent = if spreading == SpreadingModel::Cos2s {

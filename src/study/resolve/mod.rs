@@ -232,6 +232,26 @@ mod tests {
     }
 
     #[test]
+    fn spreading_defaults_follow_the_sea_model() {
+        use crate::config::vocabulary::SpreadingModel;
+        // Without `spreading`, independent distributions are long-crested (as environment
+        // files), the Rev.3 and Rec. 34 sea states carry their rules' cos².
+        let t = nightly_text().replace("spreading = \"cos_2s\"\nspreading_exponent = 4.0\n", "");
+        assert!(!t.contains("spreading ="));
+        let s = resolve(&t).unwrap();
+        assert_eq!(s.environment.spreading, SpreadingModel::LongCrested);
+        let t = t
+            .replace("model = \"distributions\"", "model = \"imo_adverse\"")
+            .lines()
+            .filter(|l| !l.starts_with("hs_m =") && !l.starts_with("wind_speed_kn ="))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let s = resolve(&t).unwrap();
+        assert_eq!(s.environment.spreading, SpreadingModel::CosN);
+        assert_eq!(s.environment.spreading_exponent.value(0.5), 2.0);
+    }
+
+    #[test]
     fn inconsistent_studies_are_rejected() {
         let t = nightly_text();
         let m = message(&t.replace("name = \"epl-50\"", "name = \"installed\""));
