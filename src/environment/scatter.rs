@@ -110,6 +110,54 @@ struct RawRow {
     values: Vec<f64>,
 }
 
+/// What is wrong with a scatter table, or with a conditioning of it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScatterError {
+    /// A problem on one line (1-based) of the table text.
+    #[error("{source_name}:{line}: {problem}")]
+    Line {
+        /// The source label given to [`ScatterDiagram::parse`].
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong, naming the column.
+        problem: String,
+    },
+    /// A problem of the table as a whole (no header, no rows, no counts, no grid).
+    #[error("{source_name}: {problem}")]
+    Table {
+        /// The source label.
+        source_name: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// Conditioning bounds that are NaN or not increasing.
+    #[error("{name}: invalid Hs range [{hs_min_m}, {hs_max_m}] m for conditioning")]
+    InvalidRange {
+        /// The diagram.
+        name: String,
+        /// Lower H_s bound [m].
+        hs_min_m: f64,
+        /// Upper H_s bound [m].
+        hs_max_m: f64,
+    },
+    /// No cell with a positive count is left after conditioning.
+    #[error(
+        "{name}: no occurrences left with {hs_min_m} m <= Hs <= {hs_max_m} m (the table's Hs classes end at {hs_top_m} m)"
+    )]
+    NothingLeft {
+        /// The diagram.
+        name: String,
+        /// Lower H_s bound [m].
+        hs_min_m: f64,
+        /// Upper H_s bound [m].
+        hs_max_m: f64,
+        /// Upper end of the table's highest H_s class [m].
+        hs_top_m: f64,
+    },
+}
+
 impl ScatterDiagram {
     /// Parses a scatter diagram from CSV text in long format.
     ///
@@ -129,7 +177,16 @@ impl ScatterDiagram {
     /// column; a wrong number of fields; text that is not a number; a non-finite value; a
     /// negative count; a class with min ≥ max; a duplicated cell; a non-uniform midpoint grid;
     /// an empty table; a zero total.
-    pub fn parse(text: &str, source: &str) -> Result<ScatterDiagram, String> {
+    pub fn parse(text: &str, source: &str) -> Result<ScatterDiagram, ScatterError> {
+        let at = |line: usize, problem: String| ScatterError::Line {
+            source_name: source.to_string(),
+            line,
+            problem,
+        };
+        let whole = |problem: String| ScatterError::Table {
+            source_name: source.to_string(),
+            problem,
+        };
         let mut lines = text
             .lines()
             .enumerate()
@@ -137,16 +194,17 @@ impl ScatterDiagram {
             .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
 
         let Some((header_line, header)) = lines.next() else {
-            return Err(format!("{source}: no header line (and no data)"));
+            return Err(whole("no header line (and no data)".to_string()));
         };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
         let find = |name: &str| names.iter().position(|&n| n == name);
-        let missing = |name: &str| {
+        let missing_text = |name: &str| {
             format!(
-                "{source}:{header_line}: header has no column '{name}' (found: {})",
+                "header has no column '{name}' (found: {})",
                 names.join(",")
             )
         };
+        let missing = |name: &str| at(header_line, missing_text(name));
         let count_col = find("count").ok_or_else(|| missing("count"))?;
         let layout = match (find("hs_m"), find("tz_s")) {
             (Some(hs), Some(tz)) => Layout::Midpoints { hs, tz },
@@ -167,9 +225,12 @@ impl ScatterDiagram {
                     } else {
                         "tz_s"
                     };
-                    return Err(format!(
-                        "{} (give midpoints hs_m,tz_s or bounds hs_min_m,hs_max_m,tz_min_s,tz_max_s)",
-                        missing(absent)
+                    return Err(at(
+                        header_line,
+                        format!(
+                            "{} (give midpoints hs_m,tz_s or bounds hs_min_m,hs_max_m,tz_min_s,tz_max_s)",
+                            missing_text(absent)
+                        ),
                     ));
                 }
             }
@@ -179,10 +240,13 @@ impl ScatterDiagram {
         for (line, text) in lines {
             let fields: Vec<&str> = text.split(',').map(str::trim).collect();
             if fields.len() != names.len() {
-                return Err(format!(
-                    "{source}:{line}: {} fields, but the header (line {header_line}) has {}",
-                    fields.len(),
-                    names.len()
+                return Err(at(
+                    line,
+                    format!(
+                        "{} fields, but the header (line {header_line}) has {}",
+                        fields.len(),
+                        names.len()
+                    ),
                 ));
             }
             let mut values = vec![f64::NAN; names.len()];
@@ -202,26 +266,22 @@ impl ScatterDiagram {
                 }
                 let name = names[col];
                 let value: f64 = field.parse().map_err(|_| {
-                    format!("{source}:{line}: column '{name}': '{field}' is not a number")
+                    at(line, format!("column '{name}': '{field}' is not a number"))
                 })?;
                 if !value.is_finite() {
-                    return Err(format!(
-                        "{source}:{line}: column '{name}': '{field}' is not finite"
-                    ));
+                    return Err(at(line, format!("column '{name}': '{field}' is not finite")));
                 }
                 if col == count_col && value < 0.0 {
-                    return Err(format!(
-                        "{source}:{line}: column '{name}': negative count {value}"
-                    ));
+                    return Err(at(line, format!("column '{name}': negative count {value}")));
                 }
                 values[col] = value;
             }
             rows.push(RawRow { line, values });
         }
         if rows.is_empty() {
-            return Err(format!(
-                "{source}: the table is empty (header on line {header_line}, no data rows)"
-            ));
+            return Err(whole(format!(
+                "the table is empty (header on line {header_line}, no data rows)"
+            )));
         }
 
         let mut cells = Vec::with_capacity(rows.len());
@@ -253,9 +313,12 @@ impl ScatterDiagram {
                     let v = &row.values;
                     for (lo, hi) in [(hs_min, hs_max), (tz_min, tz_max)] {
                         if v[lo] >= v[hi] {
-                            return Err(format!(
-                                "{source}:{}: column '{}' ({}) must be below column '{}' ({})",
-                                row.line, names[lo], v[lo], names[hi], v[hi]
+                            return Err(at(
+                                row.line,
+                                format!(
+                                    "column '{}' ({}) must be below column '{}' ({})",
+                                    names[lo], v[lo], names[hi], v[hi]
+                                ),
                             ));
                         }
                     }
@@ -283,18 +346,21 @@ impl ScatterDiagram {
         for pair in cells.windows(2) {
             let ((la, a), (lb, b)) = (pair[0], pair[1]);
             if a.hs_min_m == b.hs_min_m && a.tz_min_s == b.tz_min_s {
-                return Err(format!(
-                    "{source}:{lb}: duplicate cell (Hs class from {} m, Tz class from {} s), \
-                     already given on line {la}",
-                    b.hs_min_m, b.tz_min_s
+                return Err(at(
+                    lb,
+                    format!(
+                        "duplicate cell (Hs class from {} m, Tz class from {} s), \
+                         already given on line {la}",
+                        b.hs_min_m, b.tz_min_s
+                    ),
                 ));
             }
         }
         let cells: Vec<Cell> = cells.into_iter().map(|(_, c)| c).collect();
         let diagram = ScatterDiagram::from_cells(source.to_string(), cells);
         if diagram.total() <= 0.0 {
-            return Err(format!(
-                "{source}: all counts are zero, so no sea state can be drawn"
+            return Err(whole(
+                "all counts are zero, so no sea state can be drawn".to_string(),
             ));
         }
         Ok(diagram)
@@ -399,12 +465,17 @@ impl ScatterDiagram {
     ///
     /// # Errors
     /// If a bound is NaN, if hs_min_m ≥ hs_max_m, or if no cell with a positive count is left.
-    pub fn conditioned(&self, hs_min_m: f64, hs_max_m: f64) -> Result<ScatterDiagram, String> {
+    pub fn conditioned(
+        &self,
+        hs_min_m: f64,
+        hs_max_m: f64,
+    ) -> Result<ScatterDiagram, ScatterError> {
         if hs_min_m.is_nan() || hs_max_m.is_nan() || hs_min_m >= hs_max_m {
-            return Err(format!(
-                "{}: invalid Hs range [{hs_min_m}, {hs_max_m}] m for conditioning",
-                self.name
-            ));
+            return Err(ScatterError::InvalidRange {
+                name: self.name.clone(),
+                hs_min_m,
+                hs_max_m,
+            });
         }
         let cells: Vec<Cell> = self
             .cells
@@ -431,11 +502,12 @@ impl ScatterDiagram {
                 .iter()
                 .map(|c| c.hs_max_m)
                 .fold(f64::NEG_INFINITY, f64::max);
-            return Err(format!(
-                "{}: no occurrences left with {hs_min_m} m <= Hs <= {hs_max_m} m \
-                 (the table's Hs classes end at {hs_top} m)",
-                self.name
-            ));
+            return Err(ScatterError::NothingLeft {
+                name: self.name.clone(),
+                hs_min_m,
+                hs_max_m,
+                hs_top_m: hs_top,
+            });
         }
         Ok(diagram)
     }
@@ -495,27 +567,39 @@ fn overlap_fraction(lo: f64, hi: f64, a: f64, b: f64) -> f64 {
 }
 
 /// Class width of a uniform grid of midpoints in column `col`.
-fn grid_width(rows: &[RawRow], col: usize, name: &str, source: &str) -> Result<f64, String> {
+fn grid_width(
+    rows: &[RawRow],
+    col: usize,
+    name: &str,
+    source: &str,
+) -> Result<f64, ScatterError> {
     let mut mids: Vec<(f64, usize)> = rows.iter().map(|r| (r.values[col], r.line)).collect();
     mids.sort_by(|a, b| a.0.total_cmp(&b.0));
     mids.dedup_by(|b, a| a.0 == b.0);
     if mids.len() < 2 {
-        return Err(format!(
-            "{source}: column '{name}' has a single class midpoint ({}), so the class width is \
-             unknown; give explicit bounds columns hs_min_m,hs_max_m,tz_min_s,tz_max_s",
-            mids.first().map_or(f64::NAN, |m| m.0)
-        ));
+        return Err(ScatterError::Table {
+            source_name: source.to_string(),
+            problem: format!(
+                "column '{name}' has a single class midpoint ({}), so the class width is \
+                 unknown; give explicit bounds columns hs_min_m,hs_max_m,tz_min_s,tz_max_s",
+                mids.first().map_or(f64::NAN, |m| m.0)
+            ),
+        });
     }
     let width = mids[1].0 - mids[0].0;
     for pair in mids.windows(2) {
         let step = pair[1].0 - pair[0].0;
         if (step - width).abs() > GRID_RELATIVE_TOLERANCE * width {
-            return Err(format!(
-                "{source}:{}: column '{name}': midpoints are not a uniform grid ({} follows {}, \
-                 a step of {step} where the first step is {width}); give explicit bounds columns \
-                 hs_min_m,hs_max_m,tz_min_s,tz_max_s for non-uniform classes",
-                pair[1].1, pair[1].0, pair[0].0
-            ));
+            return Err(ScatterError::Line {
+                source_name: source.to_string(),
+                line: pair[1].1,
+                problem: format!(
+                    "column '{name}': midpoints are not a uniform grid ({} follows {}, \
+                     a step of {step} where the first step is {width}); give explicit bounds \
+                     columns hs_min_m,hs_max_m,tz_min_s,tz_max_s for non-uniform classes",
+                    pair[1].0, pair[0].0
+                ),
+            });
         }
     }
     Ok(width)
@@ -749,7 +833,7 @@ hs_m,tz_s,count
             assert!(s.hs_m >= 5.0);
         }
         // Nothing left, or a bad range: errors naming the diagram.
-        let err = d.conditioned(8.0, f64::INFINITY).unwrap_err();
+        let err = d.conditioned(8.0, f64::INFINITY).unwrap_err().to_string();
         assert!(
             err.contains("small") && err.contains("no occurrences"),
             "{err}"
@@ -776,7 +860,7 @@ hs_m,tz_s,count
             c.total()
         );
         // Hs >= 4 m leaves nothing in the partial table: an error, not an empty diagram.
-        let err = d.conditioned(4.0, f64::INFINITY).unwrap_err();
+        let err = d.conditioned(4.0, f64::INFINITY).unwrap_err().to_string();
         assert!(
             err.contains("PARTIAL") && err.contains("end at 4 m"),
             "{err}"
@@ -792,13 +876,13 @@ hs_m,tz_s,count
         let s = d.sample(0.9, 0.5, 0.5);
         assert_eq!((s.cell_index, s.hs_m, s.tz_s), (1, 2.0, 3.0));
         let bad = "hs_min_m,hs_max_m,tz_min_s,tz_max_s,count\n1,1,2,4,3\n";
-        let err = ScatterDiagram::parse(bad, "b").unwrap_err();
+        let err = ScatterDiagram::parse(bad, "b").unwrap_err().to_string();
         assert!(err.contains("b:2") && err.contains("hs_min_m"), "{err}");
     }
 
     #[test]
     fn parse_errors_name_source_line_and_column() {
-        let err = |text: &str| ScatterDiagram::parse(text, "t.csv").unwrap_err();
+        let err = |text: &str| ScatterDiagram::parse(text, "t.csv").unwrap_err().to_string();
 
         let e = err("hs_m,tz_s,count\n0.5,1.5,1\n1.5,1.5,-2\n");
         assert!(
