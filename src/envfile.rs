@@ -35,7 +35,7 @@ use serde::Deserialize;
 
 use crate::config::check::number;
 use crate::config::vocabulary::{GustModel, SpreadingModel, WaveDriftMode, Word};
-use crate::config::{Check, FileKind, ranges};
+use crate::config::{Check, FileKind, TableError, ranges};
 use crate::environment::gust::{GustRealisation, GustSpectrum};
 use crate::environment::sea::{SeaState, WaveComponent as Component};
 use crate::environment::seeding::{Purpose, stream};
@@ -434,9 +434,19 @@ fn resolve_wind(c: &Check, w: &RawWind) -> Result<WindSpec, FileError> {
 
 /// Reads a tabulated spectrum: CSV with the header `omega_rad_s,s_m2_s_rad` (comment lines
 /// start with `#`), one-sided S(ω) in m²·s/rad.
-fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), TableError> {
+    const WHAT: &str = "spectrum table";
+    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+        what: WHAT,
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let at = |line: usize, problem: String| TableError::Line {
+        what: WHAT,
+        source_name: path.display().to_string(),
+        line,
+        problem,
+    };
     let (mut omega, mut density) = (vec![], vec![]);
     let mut header = false;
     for (i, line) in text.lines().enumerate() {
@@ -446,10 +456,9 @@ fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
         }
         if !header {
             if line.replace(' ', "") != "omega_rad_s,s_m2_s_rad" {
-                return Err(format!(
-                    "`{}` line {}: expected the header `omega_rad_s,s_m2_s_rad`",
-                    path.display(),
-                    i + 1
+                return Err(at(
+                    i + 1,
+                    "expected the header `omega_rad_s,s_m2_s_rad`".to_string(),
                 ));
             }
             header = true;
@@ -465,11 +474,7 @@ fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
                 density.push(*s);
             }
             _ => {
-                return Err(format!(
-                    "`{}` line {}: expected two numbers, found `{line}`",
-                    path.display(),
-                    i + 1
-                ));
+                return Err(at(i + 1, format!("expected two numbers, found `{line}`")));
             }
         }
     }

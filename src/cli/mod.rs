@@ -926,7 +926,7 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
         a.ship.display(),
         drift.source
     );
-    shipfile::drift_csv::write(&a.out, &drift.table, &comment).map_err(anyhow::Error::msg)?;
+    shipfile::drift_csv::write(&a.out, &drift.table, &comment)?;
     eprintln!(
         "wrote {} ({} speeds × {} headings × {} frequencies)",
         a.out.display(),
@@ -948,8 +948,7 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
     let mut points = vec![];
     let mut sources = vec![];
     for path in &a.tests {
-        let (p, _) =
-            fit::captive_csv::read(path, ship.lpp_m, ship.draught_m).map_err(anyhow::Error::msg)?;
+        let (p, _) = fit::captive_csv::read(path, ship.lpp_m, ship.draught_m)?;
         sources.push(path.display().to_string());
         points.extend(p.into_iter().filter(|p| !a.exclude_kind.contains(&p.kind)));
     }

@@ -94,6 +94,54 @@ pub enum FileError {
     },
 }
 
+/// What is wrong with a data table (CSV) that an input file names, or that a command writes.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TableError {
+    /// The table could not be read.
+    #[error("cannot read {what} `{path}`: {source}")]
+    Read {
+        /// What the table holds, e.g. `drift table`.
+        what: &'static str,
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The table could not be written.
+    #[error("cannot write {what} `{path}`: {source}")]
+    Write {
+        /// What the table holds.
+        what: &'static str,
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A problem on one line (1-based).
+    #[error("{what} `{source_name}` line {line}: {problem}")]
+    Line {
+        /// What the table holds.
+        what: &'static str,
+        /// The file or label.
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong, naming the column.
+        problem: String,
+    },
+    /// A problem of the table as a whole (no data, an incomplete grid).
+    #[error("{what} `{source_name}`: {problem}")]
+    Table {
+        /// What the table holds.
+        what: &'static str,
+        /// The file or label.
+        source_name: String,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
 /// A number as a person writes it: the shortest form that reads back to the same value, in
 /// scientific notation when plain digits would be long (|x| ≥ 1e7 or < 1e-4).
 pub fn number(x: f64) -> String {

@@ -9,5 +9,5 @@ pub mod check;
 pub mod ranges;
 pub mod vocabulary;
 
-pub use check::{Check, FileError, FileKind};
+pub use check::{Check, FileError, FileKind, TableError};
 pub use ranges::Range;

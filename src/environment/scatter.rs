@@ -198,12 +198,8 @@ impl ScatterDiagram {
         };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
         let find = |name: &str| names.iter().position(|&n| n == name);
-        let missing_text = |name: &str| {
-            format!(
-                "header has no column '{name}' (found: {})",
-                names.join(",")
-            )
-        };
+        let missing_text =
+            |name: &str| format!("header has no column '{name}' (found: {})", names.join(","));
         let missing = |name: &str| at(header_line, missing_text(name));
         let count_col = find("count").ok_or_else(|| missing("count"))?;
         let layout = match (find("hs_m"), find("tz_s")) {
@@ -265,11 +261,14 @@ impl ScatterDiagram {
                     continue;
                 }
                 let name = names[col];
-                let value: f64 = field.parse().map_err(|_| {
-                    at(line, format!("column '{name}': '{field}' is not a number"))
-                })?;
+                let value: f64 = field
+                    .parse()
+                    .map_err(|_| at(line, format!("column '{name}': '{field}' is not a number")))?;
                 if !value.is_finite() {
-                    return Err(at(line, format!("column '{name}': '{field}' is not finite")));
+                    return Err(at(
+                        line,
+                        format!("column '{name}': '{field}' is not finite"),
+                    ));
                 }
                 if col == count_col && value < 0.0 {
                     return Err(at(line, format!("column '{name}': negative count {value}")));
@@ -567,12 +566,7 @@ fn overlap_fraction(lo: f64, hi: f64, a: f64, b: f64) -> f64 {
 }
 
 /// Class width of a uniform grid of midpoints in column `col`.
-fn grid_width(
-    rows: &[RawRow],
-    col: usize,
-    name: &str,
-    source: &str,
-) -> Result<f64, ScatterError> {
+fn grid_width(rows: &[RawRow], col: usize, name: &str, source: &str) -> Result<f64, ScatterError> {
     let mut mids: Vec<(f64, usize)> = rows.iter().map(|r| (r.values[col], r.line)).collect();
     mids.sort_by(|a, b| a.0.total_cmp(&b.0));
     mids.dedup_by(|b, a| a.0 == b.0);
@@ -882,7 +876,11 @@ hs_m,tz_s,count
 
     #[test]
     fn parse_errors_name_source_line_and_column() {
-        let err = |text: &str| ScatterDiagram::parse(text, "t.csv").unwrap_err().to_string();
+        let err = |text: &str| {
+            ScatterDiagram::parse(text, "t.csv")
+                .unwrap_err()
+                .to_string()
+        };
 
         let e = err("hs_m,tz_s,count\n0.5,1.5,1\n1.5,1.5,-2\n");
         assert!(

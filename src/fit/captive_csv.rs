@@ -16,6 +16,10 @@
 use std::path::Path;
 
 use super::CaptivePoint;
+use crate::config::TableError;
+
+/// What the messages call these files.
+const WHAT: &str = "captive tests";
 
 /// The non-dimensionalisation of a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,9 +32,16 @@ pub enum Basis {
 
 /// Reads a captive-test file and converts it to the MMG L·d basis for a ship of `lpp_m`,
 /// `draught_m`.
-pub fn read(path: &Path, lpp_m: f64, draught_m: f64) -> Result<(Vec<CaptivePoint>, Basis), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read captive tests `{}`: {e}", path.display()))?;
+pub fn read(
+    path: &Path,
+    lpp_m: f64,
+    draught_m: f64,
+) -> Result<(Vec<CaptivePoint>, Basis), TableError> {
+    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+        what: WHAT,
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse(&text, &path.display().to_string(), lpp_m, draught_m)
 }
 
@@ -40,7 +51,18 @@ pub fn parse(
     source: &str,
     lpp_m: f64,
     draught_m: f64,
-) -> Result<(Vec<CaptivePoint>, Basis), String> {
+) -> Result<(Vec<CaptivePoint>, Basis), TableError> {
+    let at = |line: usize, problem: String| TableError::Line {
+        what: WHAT,
+        source_name: source.to_string(),
+        line,
+        problem,
+    };
+    let whole = |problem: String| TableError::Table {
+        what: WHAT,
+        source_name: source.to_string(),
+        problem,
+    };
     let mut basis = None;
     let mut header: Option<Vec<String>> = None;
     let mut points = vec![];
@@ -57,8 +79,9 @@ pub fn parse(
                     "prime_l2" => Basis::PrimeL2,
                     "mmg_ld" => Basis::MmgLd,
                     other => {
-                        return Err(format!(
-                            "captive tests `{source}` line {number}: basis `{other}`: must be `prime_l2` or `mmg_ld`"
+                        return Err(at(
+                            number,
+                            format!("basis `{other}`: must be `prime_l2` or `mmg_ld`"),
                         ));
                     }
                 });
@@ -70,9 +93,7 @@ pub fn parse(
             let names: Vec<String> = fields.iter().map(|s| s.to_string()).collect();
             for required in ["kind", "v_prime", "r_prime"] {
                 if !names.iter().any(|n| n == required) {
-                    return Err(format!(
-                        "captive tests `{source}` line {number}: the header has no `{required}` column"
-                    ));
+                    return Err(at(number, format!("the header has no `{required}` column")));
                 }
             }
             let known = [
@@ -80,35 +101,40 @@ pub fn parse(
                 "k_prime", "u_x", "u_y", "u_n", "u_k",
             ];
             if let Some(unknown) = names.iter().find(|n| !known.contains(&n.as_str())) {
-                return Err(format!(
-                    "captive tests `{source}` line {number}: unknown column `{unknown}` (allowed: {})",
-                    known.join(", ")
+                return Err(at(
+                    number,
+                    format!("unknown column `{unknown}` (allowed: {})", known.join(", ")),
                 ));
             }
             header = Some(names);
             continue;
         };
         if fields.len() != names.len() {
-            return Err(format!(
-                "captive tests `{source}` line {number}: {} fields for {} columns",
-                fields.len(),
-                names.len()
+            return Err(at(
+                number,
+                format!("{} fields for {} columns", fields.len(), names.len()),
             ));
         }
-        let get = |name: &str| -> Result<Option<f64>, String> {
+        let get = |name: &str| -> Result<Option<f64>, TableError> {
             match names.iter().position(|n| n == name) {
                 None => Ok(None),
                 Some(i) if fields[i].is_empty() => Ok(None),
-                Some(i) => fields[i].parse::<f64>().ok().filter(|x| x.is_finite()).map(Some).ok_or_else(|| {
-                    format!("captive tests `{source}` line {number}: column `{name}` = `{}` is not a finite number", fields[i])
-                }),
+                Some(i) => fields[i]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .map(Some)
+                    .ok_or_else(|| {
+                        at(
+                            number,
+                            format!("column `{name}` = `{}` is not a finite number", fields[i]),
+                        )
+                    }),
             }
         };
         let kind_index = names.iter().position(|n| n == "kind").unwrap_or(0);
-        let v = get("v_prime")?
-            .ok_or_else(|| format!("captive tests `{source}` line {number}: `v_prime` is empty"))?;
-        let r = get("r_prime")?
-            .ok_or_else(|| format!("captive tests `{source}` line {number}: `r_prime` is empty"))?;
+        let v = get("v_prime")?.ok_or_else(|| at(number, format!("`v_prime` is empty")))?;
+        let r = get("r_prime")?.ok_or_else(|| at(number, format!("`r_prime` is empty")))?;
         let loads = [
             get("x_prime")?,
             get("y_prime")?,
@@ -116,15 +142,11 @@ pub fn parse(
             get("k_prime")?,
         ];
         if loads.iter().all(Option::is_none) {
-            return Err(format!(
-                "captive tests `{source}` line {number}: no load measured"
-            ));
+            return Err(at(number, format!("no load measured")));
         }
         let uncertainty = [get("u_x")?, get("u_y")?, get("u_n")?, get("u_k")?];
         if let Some(u) = uncertainty.iter().flatten().find(|u| **u <= 0.0) {
-            return Err(format!(
-                "captive tests `{source}` line {number}: uncertainty {u} must be > 0"
-            ));
+            return Err(at(number, format!("uncertainty {u} must be > 0")));
         }
         points.push(CaptivePoint {
             kind: fields[kind_index].to_string(),
@@ -136,10 +158,13 @@ pub fn parse(
         });
     }
     let basis = basis.ok_or_else(|| {
-        format!("captive tests `{source}`: no `# basis: prime_l2` or `# basis: mmg_ld` line (the non-dimensionalisation must be stated)")
+        whole(
+            "no `# basis: prime_l2` or `# basis: mmg_ld` line (the non-dimensionalisation must be stated)"
+                .to_string(),
+        )
     })?;
     if points.is_empty() {
-        return Err(format!("captive tests `{source}`: no data rows"));
+        return Err(whole("no data rows".to_string()));
     }
     if basis == Basis::PrimeL2 {
         // X'(MMG) = X'(L²)·L/d, the same factor for every load (handbook model.md §1.3).
@@ -162,7 +187,7 @@ mod tests {
         let text = "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic,-0.1,0,0.001,1e-5\ncmt,0,0.2,,\n";
         let err = parse(text, "t.csv", 355.0, 14.5);
         // The second row measures nothing: rejected with its line number.
-        assert!(err.unwrap_err().contains("line 4"));
+        assert!(err.unwrap_err().to_string().contains("line 4"));
         let text =
             "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic,-0.1,0,0.001,1e-5\n";
         let (pts, basis) = parse(text, "t.csv", 355.0, 14.5).unwrap();
@@ -179,7 +204,8 @@ mod tests {
             1.0,
             1.0,
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("basis"), "{e}");
         let e = parse(
             "# basis: mmg_ld\nkind,v_prime,r_prime,z_prime\n",
@@ -187,7 +213,8 @@ mod tests {
             1.0,
             1.0,
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("z_prime"), "{e}");
         let e = parse(
             "# basis: mmg_ld\nkind,v_prime,r_prime,y_prime\na,x,0,1\n",
@@ -195,7 +222,8 @@ mod tests {
             1.0,
             1.0,
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("line 3") && e.contains("v_prime"), "{e}");
     }
 }

@@ -190,7 +190,7 @@ pub fn resolve(
         RawDrift::Table { file } => {
             let full = beside(file);
             let table = drift_csv::read(&full)
-                .map_err(|message| invalid(path, "drift.file", format!("\"{file}\""), &message))?;
+                .map_err(|e| invalid(path, "drift.file", format!("\"{file}\""), &e.to_string()))?;
             Ok(DriftData {
                 table,
                 qtf: None,

@@ -12,6 +12,7 @@
 //! (X forward, Y starboard, K starboard down, N bow to starboard). The grid must be complete:
 //! every combination of the listed frequencies, headings and speeds.
 
+use crate::config::TableError;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -23,14 +24,31 @@ pub const HEADER: &str =
     "omega_rad_s,heading_deg,speed_mps,surge_n_m2,sway_n_m2,roll_nm_m2,yaw_nm_m2";
 
 /// Reads a drift table file; errors name the file and line.
-pub fn read(path: &Path) -> Result<DriftTable, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read drift table `{}`: {e}", path.display()))?;
+pub fn read(path: &Path) -> Result<DriftTable, TableError> {
+    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+        what: WHAT,
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse(&text, &path.display().to_string())
 }
 
+/// What the messages call this table.
+const WHAT: &str = "drift table";
+
 /// Parses drift-table text; `source` names it in messages.
-pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
+pub fn parse(text: &str, source: &str) -> Result<DriftTable, TableError> {
+    let at = |line: usize, problem: String| TableError::Line {
+        what: WHAT,
+        source_name: source.to_string(),
+        line,
+        problem,
+    };
+    let whole = |problem: String| TableError::Table {
+        what: WHAT,
+        source_name: source.to_string(),
+        problem,
+    };
     let mut header_seen = false;
     // Keys are bit patterns of the grid values (exactly as written), kept sorted by value.
     let mut points: BTreeMap<(u64, u64, u64), [f64; DRIFT_DOF]> = BTreeMap::new();
@@ -45,8 +63,9 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
         }
         if !header_seen {
             if line.replace(' ', "") != HEADER {
-                return Err(format!(
-                    "drift table `{source}` line {number}: expected the header `{HEADER}`, found `{line}`"
+                return Err(at(
+                    number,
+                    format!("expected the header `{HEADER}`, found `{line}`"),
                 ));
             }
             header_seen = true;
@@ -54,33 +73,39 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         if fields.len() != 7 {
-            return Err(format!(
-                "drift table `{source}` line {number}: expected 7 comma-separated numbers, found {}",
-                fields.len()
+            return Err(at(
+                number,
+                format!("expected 7 comma-separated numbers, found {}", fields.len()),
             ));
         }
         let mut v = [0.0; 7];
         for (slot, (field, name)) in v.iter_mut().zip(fields.iter().zip(HEADER.split(','))) {
-            *slot = field.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                format!("drift table `{source}` line {number}: column `{name}` = `{field}` is not a finite number")
-            })?;
+            *slot = field
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    at(
+                        number,
+                        format!("column `{name}` = `{field}` is not a finite number"),
+                    )
+                })?;
         }
         let (omega, heading_deg, speed) = (v[0], v[1], v[2]);
         if omega <= 0.0 {
-            return Err(format!(
-                "drift table `{source}` line {number}: omega_rad_s = {omega}: must be > 0"
-            ));
+            return Err(at(number, format!("omega_rad_s = {omega}: must be > 0")));
         }
         if speed < 0.0 {
-            return Err(format!(
-                "drift table `{source}` line {number}: speed_mps = {speed}: must be ≥ 0"
-            ));
+            return Err(at(number, format!("speed_mps = {speed}: must be ≥ 0")));
         }
         let beta = wrap_angle(heading_deg.to_radians());
         let key = (speed.to_bits(), beta.to_bits(), omega.to_bits());
         if points.insert(key, [v[3], v[4], v[5], v[6]]).is_some() {
-            return Err(format!(
-                "drift table `{source}` line {number}: the point ω = {omega}, heading = {heading_deg}°, U = {speed} appears twice"
+            return Err(at(
+                number,
+                format!(
+                    "the point ω = {omega}, heading = {heading_deg}°, U = {speed} appears twice"
+                ),
             ));
         }
         speeds.push(speed);
@@ -88,9 +113,9 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
         omegas.push(omega);
     }
     if !header_seen || points.is_empty() {
-        return Err(format!(
-            "drift table `{source}`: no data (expected the header `{HEADER}` and rows)"
-        ));
+        return Err(whole(format!(
+            "no data (expected the header `{HEADER}` and rows)"
+        )));
     }
     for g in [&mut speeds, &mut headings, &mut omegas] {
         g.sort_by(f64::total_cmp);
@@ -101,10 +126,10 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
         for &h in &headings {
             for &o in &omegas {
                 let v = points.get(&(s.to_bits(), h.to_bits(), o.to_bits())).ok_or_else(|| {
-                    format!(
-                        "drift table `{source}`: the grid is incomplete: no row for ω = {o} rad/s, heading = {:.4}°, U = {s} m/s",
+                    whole(format!(
+                        "the grid is incomplete: no row for ω = {o} rad/s, heading = {:.4}°, U = {s} m/s",
                         h.to_degrees()
-                    )
+                    ))
                 })?;
                 values.push(*v);
             }
@@ -116,9 +141,7 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, String> {
         omegas_rad_s: omegas,
         values,
     };
-    table
-        .validate()
-        .map_err(|e| format!("drift table `{source}`: {e}"))?;
+    table.validate().map_err(whole)?;
     Ok(table)
 }
 
@@ -154,9 +177,14 @@ pub fn format(table: &DriftTable, comment: &str) -> String {
 }
 
 /// Writes a table atomically (temporary file, then rename).
-pub fn write(path: &Path, table: &DriftTable, comment: &str) -> Result<(), String> {
-    crate::output::write_text_atomic(path, &format(table, comment))
-        .map_err(|e| format!("cannot write drift table `{}`: {e}", path.display()))
+pub fn write(path: &Path, table: &DriftTable, comment: &str) -> Result<(), TableError> {
+    crate::output::write_text_atomic(path, &format(table, comment)).map_err(|source| {
+        TableError::Write {
+            what: WHAT,
+            path: path.to_path_buf(),
+            source,
+        }
+    })
 }
 
 #[cfg(test)]
@@ -195,7 +223,9 @@ mod tests {
 
     #[test]
     fn errors_name_the_problem() {
-        let e = parse(&sample().replace("0.5,0,0,", "0.5,0,0,x"), "f.csv").unwrap_err();
+        let e = parse(&sample().replace("0.5,0,0,", "0.5,0,0,x"), "f.csv")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("f.csv") && e.contains("line") && e.contains("surge_n_m2"),
             "{e}"
@@ -203,9 +233,11 @@ mod tests {
         let text = sample();
         let mut lines: Vec<&str> = text.lines().collect();
         lines.remove(5);
-        let e = parse(&lines.join("\n"), "f.csv").unwrap_err();
+        let e = parse(&lines.join("\n"), "f.csv").unwrap_err().to_string();
         assert!(e.contains("incomplete"), "{e}");
-        let e = parse("omega,heading\n1,2", "f.csv").unwrap_err();
+        let e = parse("omega,heading\n1,2", "f.csv")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("header"), "{e}");
     }
 }
