@@ -83,6 +83,79 @@ pub enum Distribution {
     },
 }
 
+/// Why the parameters of a [`Distribution`] do not make a proper distribution.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DistributionError {
+    /// A parameter that must be finite is not.
+    #[error("{parameter} must be finite (got {value})")]
+    NotFinite {
+        /// Family and parameter, e.g. `normal mean`.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A parameter that must be positive is not.
+    #[error("{parameter} must be > 0 and finite (got {value})")]
+    NotPositive {
+        /// Family and parameter, e.g. `normal sd`.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// min ≥ max.
+    #[error("{family}: min must be < max (got min = {min}, max = {max})")]
+    EmptyRange {
+        /// `uniform` or `normal`.
+        family: &'static str,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
+    },
+    /// A truncated normal whose truncation range holds no probability in f64.
+    #[error(
+        "normal: the truncation range [{min}, {max}] lies too far in the tail (more than 37 sd from the mean) to hold any probability"
+    )]
+    TruncationInTail {
+        /// Lower truncation.
+        min: f64,
+        /// Upper truncation.
+        max: f64,
+    },
+    /// A choice among no values.
+    #[error("choice: empty choice list (values needs at least one value)")]
+    EmptyChoice,
+    /// A choice value that is not finite.
+    #[error("choice: values must be finite (got {value})")]
+    ChoiceNotFinite {
+        /// The value.
+        value: f64,
+    },
+    /// Choice weights that are negative, sum to zero, or do not match the values.
+    #[error(
+        "choice: weights must be >= 0 with a positive sum and as many as values (got {weights} for {values} values)"
+    )]
+    BadWeights {
+        /// The weights as written.
+        weights: String,
+        /// Number of values.
+        values: usize,
+    },
+    /// Parameters so extreme that the end quantiles overflow.
+    #[error(
+        "{distribution}: the quantile at u = {u:e} is {x}; the parameters are too extreme for finite samples"
+    )]
+    ExtremeQuantile {
+        /// The distribution, as written.
+        distribution: String,
+        /// The uniform number.
+        u: f64,
+        /// Its quantile.
+        x: f64,
+    },
+}
+
 /// The distribution as it is written in a study file: a bare number for a constant, else the
 /// tagged inline table (`{ distribution = "uniform", min = 4, max = 6 }`).
 impl fmt::Display for Distribution {
@@ -188,21 +261,21 @@ impl Distribution {
         }
     }
 
-    /// Whether the parameters make a proper distribution; the message names the parameter,
-    /// the allowed range and the value given.
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = |name: &str, x: f64| {
-            if x.is_finite() {
+    /// Whether the parameters make a proper distribution; the error names the parameter,
+    /// what is allowed and the value given.
+    pub fn validate(&self) -> Result<(), DistributionError> {
+        let finite = |parameter: &'static str, value: f64| {
+            if value.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{name} must be finite (got {x})"))
+                Err(DistributionError::NotFinite { parameter, value })
             }
         };
-        let positive = |name: &str, x: f64| {
-            if x > 0.0 && x.is_finite() {
+        let positive = |parameter: &'static str, value: f64| {
+            if value > 0.0 && value.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{name} must be > 0 and finite (got {x})"))
+                Err(DistributionError::NotPositive { parameter, value })
             }
         };
         match self {
@@ -211,9 +284,11 @@ impl Distribution {
                 finite("uniform min", *min)?;
                 finite("uniform max", *max)?;
                 if min >= max {
-                    return Err(format!(
-                        "uniform: min must be < max (got min = {min}, max = {max})"
-                    ));
+                    return Err(DistributionError::EmptyRange {
+                        family: "uniform",
+                        min: *min,
+                        max: *max,
+                    });
                 }
             }
             Distribution::Normal { mean, sd, min, max } => {
@@ -228,18 +303,19 @@ impl Distribution {
                 if let (Some(lo), Some(hi)) = (min, max)
                     && lo >= hi
                 {
-                    return Err(format!(
-                        "normal: min must be < max (got min = {lo}, max = {hi})"
-                    ));
+                    return Err(DistributionError::EmptyRange {
+                        family: "normal",
+                        min: *lo,
+                        max: *hi,
+                    });
                 }
                 let (a, b) = standardised_bounds(*mean, *sd, *min, *max);
                 let (lo, hi) = if a > 0.0 { (-b, -a) } else { (a, b) };
                 if normal_cdf(hi) - normal_cdf(lo) <= 0.0 {
-                    return Err(format!(
-                        "normal: the truncation range [{}, {}] lies too far in the tail (more than 37 sd from the mean) to hold any probability",
-                        min.unwrap_or(f64::NEG_INFINITY),
-                        max.unwrap_or(f64::INFINITY)
-                    ));
+                    return Err(DistributionError::TruncationInTail {
+                        min: min.unwrap_or(f64::NEG_INFINITY),
+                        max: max.unwrap_or(f64::INFINITY),
+                    });
                 }
             }
             Distribution::LogNormal { median, sigma_ln } => {
@@ -257,12 +333,10 @@ impl Distribution {
             }
             Distribution::Choice { values, weights } => {
                 if values.is_empty() {
-                    return Err(
-                        "choice: empty choice list (values needs at least one value)".into(),
-                    );
+                    return Err(DistributionError::EmptyChoice);
                 }
                 if let Some(x) = values.iter().find(|x| !x.is_finite()) {
-                    return Err(format!("choice: values must be finite (got {x})"));
+                    return Err(DistributionError::ChoiceNotFinite { value: *x });
                 }
                 if let Some(w) = weights {
                     let sum: f64 = w.iter().sum();
@@ -270,10 +344,12 @@ impl Distribution {
                         || w.iter().any(|&x| !(x >= 0.0 && x.is_finite()))
                         || !(sum > 0.0 && sum.is_finite());
                     if bad {
-                        return Err(format!(
-                            "choice: weights must be >= 0 with a positive sum and as many as values (got {w:?} for {} values)",
-                            values.len()
-                        ));
+                        let weights: Vec<String> =
+                            w.iter().map(|x| crate::config::check::number(*x)).collect();
+                        return Err(DistributionError::BadWeights {
+                            weights: format!("[{}]", weights.join(", ")),
+                            values: values.len(),
+                        });
                     }
                 }
             }
@@ -284,9 +360,11 @@ impl Distribution {
         for u in [U_MIN, U_MAX] {
             let x = self.quantile(u);
             if !x.is_finite() {
-                return Err(format!(
-                    "{self:?}: the quantile at u = {u:e} is {x}; the parameters are too extreme for finite samples"
-                ));
+                return Err(DistributionError::ExtremeQuantile {
+                    distribution: self.to_string(),
+                    u,
+                    x,
+                });
             }
         }
         Ok(())
@@ -609,7 +687,7 @@ mod tests {
 
     #[test]
     fn validation_messages_name_the_problem() {
-        let msg = |d: Distribution| d.validate().unwrap_err();
+        let msg = |d: Distribution| d.validate().unwrap_err().to_string();
         assert!(msg(Distribution::Uniform { min: 8.0, max: 4.0 }).contains("min must be < max"));
         assert!(
             msg(Distribution::Normal {
