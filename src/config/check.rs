@@ -153,6 +153,17 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// An optional number as written, or `(not given)`.
+pub fn optional(x: Option<f64>) -> String {
+    x.map_or_else(|| "(not given)".to_string(), number)
+}
+
+/// A list of numbers as TOML writes it: `[1, 2.5, 1e9]`.
+pub fn list(xs: &[f64]) -> String {
+    let items: Vec<String> = xs.iter().map(|x| number(*x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
 /// A computed number (not one the user wrote) to `significant` digits, as [`number`] prints it.
 pub fn rounded(x: f64, significant: usize) -> String {
     match format!("{:.*e}", significant.saturating_sub(1), x).parse::<f64>() {
@@ -291,6 +302,9 @@ mod tests {
         assert_eq!(number(f64::NAN), "NaN");
         assert_eq!(rounded(59.99994399999999, 6), "59.9999");
         assert_eq!(rounded(4.000056, 6), "4.00006");
+        assert_eq!(optional(Some(19.0)), "19");
+        assert_eq!(optional(None), "(not given)");
+        assert_eq!(list(&[0.0, 2.5, 1e9]), "[0, 2.5, 1e9]");
     }
 
     #[test]

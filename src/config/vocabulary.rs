@@ -11,14 +11,18 @@
 //! | study wind from the sea | `environment.wind_speed_from` | `pierson_moskowitz`, `imo_adverse` | |
 //! | scenario | `scenarios.kind` | [`ScenarioKind`] | |
 //! | speed criterion | `scenarios.criteria.speed_measure` | [`SpeedMeasure`] | |
+//! | sampling design | `sampling.design` | `monte_carlo`, `latin_hypercube`, `sobol` (required) | |
+//! | confidence interval | `sampling.interval` | `wilson` (default), `clopper_pearson` | |
 //! | engine envelope (ship file) | `engine.envelope` | `continuous`, `transient` | |
 //! | low-speed cross-flow (ship file) | `hull.low_speed.cross_flow` | `yoshimura`, `hoerner` | |
 //!
 //! The ship file's model choices (`resistance`, `propeller.open_water`, `propeller.wake`,
-//! `rudder`, `drift`, `wind`) and the study's `sampling.design`, `sampling.interval` and
-//! `distribution` are serde-tagged enums of their own sections, each defined once where its data
-//! is read ([`crate::shipfile::raw`], [`crate::study::sampling::Design`],
-//! [`crate::study::stats::IntervalMethod`], [`crate::study::distribution::Distribution`]).
+//! `rudder`, `drift`, `wind`) and the study's `distribution` are serde-tagged enums of their own
+//! sections, each defined once where its data is read ([`crate::shipfile::raw`],
+//! `crate::study::distribution::Distribution`). The study's design and interval are the
+//! serde enums `study::sampling::Design` and `study::stats::IntervalMethod`, defined with the
+//! sampling and the statistics (a layer above this one); the study resolution gives them
+//! [`Word`].
 //!
 //! Words are read with [`crate::config::Check::word`], so that an unknown word is reported
 //! with the file, the dotted key and the allowed words.

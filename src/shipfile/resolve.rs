@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::raw::*;
+use crate::config::check::{number, optional};
 use crate::config::vocabulary::{CrossFlow, EngineEnvelope};
 use crate::config::{Check, FileError, FileKind, ranges};
 use crate::physics::equations::MassProperties;
@@ -644,7 +645,11 @@ fn resolve_rudder(
         _ => {
             return Err(c.invalid(
                 "rudder.lift_slope",
-                format!("{:?} (aspect_ratio {:?})", raw.lift_slope, raw.aspect_ratio),
+                format!(
+                    "{} (aspect_ratio {})",
+                    optional(raw.lift_slope),
+                    optional(raw.aspect_ratio)
+                ),
                 "give exactly one of rudder.lift_slope (f_α) or rudder.aspect_ratio (Fujii's formula)",
             ));
         }
@@ -761,7 +766,7 @@ fn resolve_engine(
     if propeller.open_water.kq_coefficients.is_none() {
         return Err(c.invalid(
             "engine.shaft_inertia_kg_m2",
-            format!("{inertia}"),
+            number(inertia),
             "needs the propeller torque: give [propeller.open_water] kq or use model = \"wageningen\"",
         ));
     }

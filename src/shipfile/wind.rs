@@ -12,6 +12,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::config::check::list;
 use crate::config::{Check, FileError, FileKind};
 use crate::physics::wind::{
     BlendermannInputs, BlendermannShipType, DEFAULT_AIR_DENSITY_KG_M3, FujiwaraInputs,
@@ -205,7 +206,7 @@ pub fn resolve(
             }
             let rows = (0..n).map(|i| [c_x[i], c_y[i], c_k[i], c_n[i]]).collect();
             let table = WindTable::new(angle_deg.iter().map(|a| a.to_radians()).collect(), rows)
-                .map_err(|m| err("angle_deg", format!("{angle_deg:?}"), m))?;
+                .map_err(|m| err("angle_deg", list(angle_deg), m))?;
             let mut m = WindLoadModel::table(
                 table,
                 area("frontal_area_m2", *frontal_area_m2)?,

@@ -160,11 +160,7 @@ pub enum DistributionError {
 /// tagged inline table (`{ distribution = "uniform", min = 4, max = 6 }`).
 impl fmt::Display for Distribution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use crate::config::check::number;
-        let list = |v: &[f64]| {
-            let items: Vec<String> = v.iter().map(|x| number(*x)).collect();
-            format!("[{}]", items.join(", "))
-        };
+        use crate::config::check::{list, number};
         match self {
             Distribution::Constant(c) => write!(f, "{}", number(*c)),
             Distribution::Uniform { min, max } => write!(
@@ -344,10 +340,8 @@ impl Distribution {
                         || w.iter().any(|&x| !(x >= 0.0 && x.is_finite()))
                         || !(sum > 0.0 && sum.is_finite());
                     if bad {
-                        let weights: Vec<String> =
-                            w.iter().map(|x| crate::config::check::number(*x)).collect();
                         return Err(DistributionError::BadWeights {
-                            weights: format!("[{}]", weights.join(", ")),
+                            weights: crate::config::check::list(w),
                             values: values.len(),
                         });
                     }

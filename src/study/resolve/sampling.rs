@@ -5,6 +5,7 @@ use super::{
     SCENARIO_DIMENSIONS, SamplingPlan,
 };
 use crate::config::Check;
+use crate::config::vocabulary::Word;
 use crate::study::raw::RawStudy;
 use crate::study::sampling::{Design, Sampler};
 use crate::study::stats::IntervalMethod;
@@ -112,7 +113,7 @@ pub(super) fn resolve_sampling(
     let sampler = Sampler::new(s.design, raw.seed, dimensions, runs.max()).map_err(|e| {
         ctx.invalid(
             "sampling.design",
-            format!("{:?}", s.design),
+            format!("\"{}\"", s.design.word()),
             &format!("{e} ({scenarios} scenarios need {dimensions} dimensions)"),
         )
     })?;
@@ -162,4 +163,12 @@ pub(super) fn resolve_output(
             )?
             .to_radians(),
     })
+}
+
+impl Word for Design {
+    const ALL: &'static [Self] = &[Design::MonteCarlo, Design::LatinHypercube, Design::Sobol];
+}
+
+impl Word for IntervalMethod {
+    const ALL: &'static [Self] = &[IntervalMethod::Wilson, IntervalMethod::ClopperPearson];
 }
