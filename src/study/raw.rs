@@ -1,6 +1,9 @@
 //! The study file as written (TOML), before validation. Every key is documented in
 //! `studies/README.md`; units are in the key names (`_m`, `_s`, `_kn`, `_deg`, `_kw`).
-//! [`super::resolve`] turns it into the validated SI [`super::resolve::Study`].
+//! [`super::resolve`] turns it into the validated SI [`super::resolve::Study`]. Words of closed
+//! choices stay strings here and are read with [`crate::config::Check::word`], so that an
+//! unknown word is reported with its dotted key (`scenarios[1].kind`), which the TOML parser
+//! cannot name inside arrays of tables.
 
 use serde::Deserialize;
 
@@ -63,7 +66,8 @@ pub struct RawVariant {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawEnvironment {
-    /// `imo_adverse`, `scatter` or `distributions`.
+    /// A [`crate::config::vocabulary::SeaModelKind`] word: `imo_adverse`, `scatter` or
+    /// `distributions`.
     pub model: String,
     /// Peak period [s]: `imo_adverse` (default uniform 7–15 s) and `distributions`.
     pub tp_s: Option<Distribution>,
@@ -75,11 +79,12 @@ pub struct RawEnvironment {
     pub hs_min_m: Option<f64>,
     /// Scatter conditioning upper bound [m].
     pub hs_max_m: Option<f64>,
-    /// Spectrum: `jonswap` (default) or `pierson_moskowitz` (default for `scatter`).
+    /// Spectrum: `jonswap` (default) or `pierson_moskowitz` (default for `scatter`, IACS Rec. 34).
     pub spectrum: Option<String>,
     /// JONSWAP peak enhancement γ [-] (default 3.3).
     pub gamma: Option<Distribution>,
-    /// `cos_n` (default; n = 2 is the IMO and IACS cos² rule), `cos_2s` or `long_crested`.
+    /// `long_crested` (default for `distributions`), `cos_2s` or `cos_n` (default for
+    /// `imo_adverse` and `scatter`: n = 2 is the IMO and IACS cos² rule).
     pub spreading: Option<String>,
     /// The spreading exponent n or s [-] (default 2 for cos_n, 1 for cos_2s).
     pub spreading_exponent: Option<Distribution>,
@@ -93,7 +98,7 @@ pub struct RawEnvironment {
     pub wind_speed_from: Option<String>,
     /// Wind direction relative to the waves' [deg] (default 0: wind and waves together).
     pub wind_relative_deg: Option<Distribution>,
-    /// Gust spectrum: `npd` (default), `davenport` or `none`.
+    /// Gust spectrum: `npd` (default, as in environment files), `davenport` or `none`.
     pub gust: Option<String>,
     /// Number of regular wave components (default 200).
     pub components: Option<usize>,
