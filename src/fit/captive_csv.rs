@@ -133,8 +133,8 @@ pub fn parse(
             }
         };
         let kind_index = names.iter().position(|n| n == "kind").unwrap_or(0);
-        let v = get("v_prime")?.ok_or_else(|| at(number, format!("`v_prime` is empty")))?;
-        let r = get("r_prime")?.ok_or_else(|| at(number, format!("`r_prime` is empty")))?;
+        let v = get("v_prime")?.ok_or_else(|| at(number, "`v_prime` is empty".to_string()))?;
+        let r = get("r_prime")?.ok_or_else(|| at(number, "`r_prime` is empty".to_string()))?;
         let loads = [
             get("x_prime")?,
             get("y_prime")?,
@@ -142,7 +142,7 @@ pub fn parse(
             get("k_prime")?,
         ];
         if loads.iter().all(Option::is_none) {
-            return Err(at(number, format!("no load measured")));
+            return Err(at(number, "no load measured".to_string()));
         }
         let uncertainty = [get("u_x")?, get("u_y")?, get("u_n")?, get("u_k")?];
         if let Some(u) = uncertainty.iter().flatten().find(|u| **u <= 0.0) {

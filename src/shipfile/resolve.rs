@@ -44,7 +44,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, FileError> {
         return Err(c.invalid(
             "ship.displacement_m3",
             volume,
-            &format!(
+            format!(
                 "gives a block coefficient ∇/(L·B·d) = {block:.3}; allowed range is 0.2 to 1.0"
             ),
         ));
@@ -140,7 +140,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ShipModel, FileError> {
         return Err(c.invalid(
             "ship.ship_type",
             format!("\"{t}\""),
-            &format!("must be one of {}", ship_types.join(", ")),
+            format!("must be one of {}", ship_types.join(", ")),
         ));
     }
     let deadweight_t = match s.deadweight_t {
@@ -416,7 +416,7 @@ fn resolve_resistance(
                 return Err(c.invalid(
                     "resistance.speed_kn",
                     format!("{} entries", speed_kn.len()),
-                    &format!(
+                    format!(
                         "needs at least 2 entries and as many as resistance.resistance_kn ({})",
                         resistance_kn.len()
                     ),
@@ -590,7 +590,7 @@ fn resolve_propeller(
                 return Err(c.invalid(
                     "propeller.open_water",
                     format!("Z = {blades}, P/D = {pitch_ratio}, A_E/A_0 = {area_ratio}"),
-                    &format!("outside the B-series regression: {}", issues.join("; ")),
+                    format!("outside the B-series regression: {}", issues.join("; ")),
                 ));
             }
             let b = BSeriesPropeller::new(*blades, *pitch_ratio, *area_ratio);
@@ -927,7 +927,7 @@ fn resolve_low_speed(
         c.invalid(
             "hull.low_speed",
             "blend limits",
-            &format!("low must be below high ({why})"),
+            format!("low must be below high ({why})"),
         )
     })?;
     // Without the roll data K follows from Y; the unified model has none of its own.

@@ -30,7 +30,7 @@ pub(super) fn resolve_environment(
             Err(ctx.invalid(
                 &format!("environment.{key}"),
                 "(given)",
-                &format!("is not used by model = \"{model}\""),
+                format!("is not used by model = \"{model}\""),
             ))
         } else {
             Ok(())
@@ -66,7 +66,7 @@ pub(super) fn resolve_environment(
                     ctx.invalid(
                         "environment.table",
                         table,
-                        &format!("cannot read the table: {err}"),
+                        format!("cannot read the table: {err}"),
                     )
                 })?;
                 digest.add(text.as_bytes());
@@ -87,7 +87,7 @@ pub(super) fn resolve_environment(
                 return Err(ctx.invalid(
                     "environment.hs_min_m",
                     lo,
-                    &format!("must be below hs_max_m = {hi}"),
+                    format!("must be below hs_max_m = {hi}"),
                 ));
             }
             let diagram = if e.hs_min_m.is_some() || e.hs_max_m.is_some() {
@@ -283,7 +283,7 @@ pub(super) fn check_environment_needs(
             ctx.invalid(
                 "environment",
                 &v.name,
-                &format!(
+                format!(
                     "variant `{}`: the ship file `{}` has no {what}",
                     v.name, v.ship_source
                 ),

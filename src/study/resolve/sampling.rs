@@ -57,7 +57,7 @@ pub(super) fn resolve_sampling(
                 return Err(ctx.invalid(
                     "sampling.runs.min",
                     min,
-                    &format!("must not exceed max = {max}"),
+                    format!("must not exceed max = {max}"),
                 ));
             }
             let half_width = match get("half_width")? {
@@ -114,7 +114,7 @@ pub(super) fn resolve_sampling(
         ctx.invalid(
             "sampling.design",
             format!("\"{}\"", s.design.word()),
-            &format!("{e} ({scenarios} scenarios need {dimensions} dimensions)"),
+            format!("{e} ({scenarios} scenarios need {dimensions} dimensions)"),
         )
     })?;
     Ok(SamplingPlan {
@@ -141,7 +141,7 @@ pub(super) fn resolve_output(
         return Err(ctx.invalid(
             "output.timeseries_runs",
             r,
-            &format!("run indices run from 0 to {}", max_runs - 1),
+            format!("run indices run from 0 to {}", max_runs - 1),
         ));
     }
     Ok(OutputPlan {

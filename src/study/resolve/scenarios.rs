@@ -92,7 +92,7 @@ pub(super) fn resolve_scenario(
         return Err(ctx.invalid(
             &ck("window_s"),
             cr.window_s,
-            &format!("must not exceed duration_s = {}", template.duration_s),
+            format!("must not exceed duration_s = {}", template.duration_s),
         ));
     }
     if let Some(v) = c.max_heading_error_deg {
@@ -162,7 +162,7 @@ pub(super) fn resolve_scenario(
             ctx.invalid(
                 &key("propeller_rpm"),
                 "full_ahead",
-                &format!("variant `{}`: {m}", v.name),
+                format!("variant `{}`: {m}", v.name),
             )
         })?;
         templates.push(t);

@@ -55,7 +55,7 @@ pub(super) fn resolve_variants(
                 }
                 .as_str(),
                 ship_name,
-                &format!("cannot read the ship file: {e}"),
+                format!("cannot read the ship file: {e}"),
             )
         })?;
         let mut overrides = v.overrides.clone();
@@ -200,7 +200,7 @@ pub(super) fn resolve_search_target(
         return Err(ctx.invalid(
             "power_search.tolerance_kw",
             fraction,
-            &format!("the resolution is finer than 2^-{MAX_SEARCH_STEPS} of the range"),
+            format!("the resolution is finer than 2^-{MAX_SEARCH_STEPS} of the range"),
         ));
     }
     Ok(PowerSearch {
