@@ -232,6 +232,20 @@ mod tests {
     }
 
     #[test]
+    fn shorthands_are_judged_by_the_ship_file_range() {
+        // One range per quantity: the study's mcr_kw shorthand meets the ship file's MCR range.
+        let t = nightly_text().replace("name = \"epl-50\"", "name = \"epl-50\"\nmcr_kw = 1.0e300");
+        let m = message(&t);
+        assert!(
+            m.contains("variant `epl-50`")
+                && m.contains("engine.mcr_kw")
+                && m.contains("= 1e300")
+                && m.contains("allowed range is 1 to 200000"),
+            "{m}"
+        );
+    }
+
+    #[test]
     fn spreading_defaults_follow_the_sea_model() {
         use crate::config::vocabulary::SpreadingModel;
         // Without `spreading`, independent distributions are long-crested (as environment
