@@ -45,7 +45,7 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
         a.ship.display(),
         drift.source
     );
-    shipfile::drift_csv::write(&a.out, &drift.table, &comment).map_err(anyhow::Error::msg)?;
+    shipfile::drift_csv::write(&a.out, &drift.table, &comment)?;
     eprintln!(
         "wrote {} ({} speeds × {} headings × {} frequencies)",
         a.out.display(),

@@ -9,7 +9,8 @@ use anyhow::{Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
-use super::{OutputArgs, check_flag, fmt_time, load_ship, write_timeseries};
+use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
+use crate::config::ranges;
 use crate::envfile;
 use crate::maneuver::simulate::{
     DEFAULT_MAX_STEP_S, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice, RunStatus, Trajectory,
@@ -153,7 +154,7 @@ fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
     let (ship, ship_label) = load_ship(c.ship.as_deref())?;
     let speed_kn = check_flag("speed-kn", c.speed_kn, 0.1, 40.0)?;
     let speed_mps = knots_to_mps(speed_kn);
-    check_flag("duration-s", duration_s, 1.0, 1.0e6)?;
+    check_quantity("duration-s", duration_s, ranges::DURATION_S)?;
     check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
     if duration_s / c.output.output_step_s > MAX_SAMPLES {
         bail!(

@@ -12,6 +12,8 @@ use anyhow::{Result, bail};
 use clap::{Args, Parser, Subcommand};
 use serde_json::Value;
 
+use crate::config::Range;
+use crate::config::check::number;
 use crate::maneuver::simulate::Trajectory;
 use crate::output::{parquet, timeseries};
 use crate::physics::ship::ShipModel;
@@ -104,8 +106,13 @@ fn check_flag(name: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
     if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
-        bail!("--{name} = {value}: allowed range is {lo} to {hi}")
+        bail!("--{name} = {}: {}", number(value), Range::new(lo, hi))
     }
+}
+
+/// A flag checked against the quantity's range, the same as in the input files.
+fn check_quantity(name: &str, value: f64, range: Range) -> Result<f64> {
+    check_flag(name, value, range.lo, range.hi)
 }
 
 /// The ship file at `path`, or the embedded KVLCC2; with its label for messages and outputs.

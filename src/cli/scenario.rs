@@ -9,7 +9,8 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 
-use super::{OutputArgs, check_flag, fmt_time, load_ship, write_timeseries};
+use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
+use crate::config::ranges;
 use crate::envfile;
 use crate::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
 use crate::physics::weather::Weather;
@@ -158,11 +159,19 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
             Scenario::course_keeping(&ship, angle("on-bow-deg", a.on_bow_deg)?)
         }
     };
-    s.initial_speed_mps = knots_to_mps(check_flag("speed-kn", c.speed_kn, 0.0, 40.0)?);
-    s.duration_s = check_flag("duration-s", c.duration_s, 1.0, 1.0e6)?;
+    s.initial_speed_mps = knots_to_mps(check_quantity(
+        "speed-kn",
+        c.speed_kn,
+        ranges::SHIP_SPEED_KN,
+    )?);
+    s.duration_s = check_quantity("duration-s", c.duration_s, ranges::DURATION_S)?;
     s.criteria.window_s = check_flag("window-s", c.window_s, 1.0, s.duration_s)?;
     if let Some(v) = c.min_speed_kn {
-        s.criteria.min_speed_mps = knots_to_mps(check_flag("min-speed-kn", v, -40.0, 40.0)?);
+        s.criteria.min_speed_mps = knots_to_mps(check_quantity(
+            "min-speed-kn",
+            v,
+            ranges::SPEED_THRESHOLD_KN,
+        )?);
     }
     s.criteria.max_heading_error_rad = deg_to_rad(check_flag(
         "max-heading-error-deg",

@@ -7,7 +7,8 @@ use anyhow::{Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
-use super::check_flag;
+use super::{check_flag, check_quantity};
+use crate::config::ranges;
 use crate::environment::spectrum::{Spectrum, default_jonswap_gamma};
 
 /// Runs `sea ...`.
@@ -67,8 +68,8 @@ pub struct SpectrumArgs {
 }
 
 fn run_spectrum(a: &SpectrumArgs) -> Result<ExitCode> {
-    let hs = check_flag("hs-m", a.hs_m, 0.0, 30.0)?;
-    let tp = check_flag("tp-s", a.tp_s, 1.0, 40.0)?;
+    let hs = check_quantity("hs-m", a.hs_m, ranges::WAVE_HEIGHT_M)?;
+    let tp = check_quantity("tp-s", a.tp_s, ranges::WAVE_PERIOD_S)?;
     let lo = check_flag("omega-min", a.omega_min, 0.0, 20.0)?;
     let hi = check_flag("omega-max", a.omega_max, lo, 20.0)?;
     if !(2..=100_000).contains(&a.points) || hi <= lo {

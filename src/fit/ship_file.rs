@@ -55,15 +55,15 @@ pub struct ShipHullFit {
 }
 
 /// Why a ship's hull cannot be fitted.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ShipFitError {
     /// The ship's hull is not the MMG polynomial model that the fit identifies.
     #[error("`fit hull` fits the MMG polynomials; its [hull] is not model = \"mmg\"")]
     NotMmg,
     /// A captive-test file cannot be read; the message names the file and line.
-    #[error("{0}")]
-    Tests(String),
+    #[error(transparent)]
+    Tests(#[from] crate::config::TableError),
     /// The least-squares fit failed.
     #[error(transparent)]
     Fit(#[from] FitError),
@@ -83,8 +83,7 @@ pub fn fit_ship_hull(
     };
     let mut points = vec![];
     for path in tests {
-        let (p, _) =
-            captive_csv::read(path, ship.lpp_m, ship.draught_m).map_err(ShipFitError::Tests)?;
+        let (p, _) = captive_csv::read(path, ship.lpp_m, ship.draught_m)?;
         points.extend(p.into_iter().filter(|p| !exclude_kinds.contains(&p.kind)));
     }
     Ok(ShipHullFit {
