@@ -16,7 +16,7 @@ use weatherly::maneuver::simulate::IntegratorChoice;
 use weatherly::maneuver::{trim, turning};
 use weatherly::physics::ForceModel;
 use weatherly::physics::ship::ShipModel;
-use weatherly::physics::waves::DriftMode;
+use weatherly::physics::waves::WaveDriftMode;
 use weatherly::units::knots_to_mps;
 
 fn repo(p: &str) -> std::path::PathBuf {
@@ -34,7 +34,7 @@ fn drift_synthesis(c: &mut Criterion) {
     let weather = env.weather_for(&ship, 0, 3600.0).unwrap();
     let waves = weather.waves.expect("waves");
     assert_eq!(waves.component_count(), 200);
-    assert_eq!(waves.mode(), DriftMode::Newman);
+    assert_eq!(waves.mode(), WaveDriftMode::Newman);
     let mut t = 0.0;
     c.bench_function("drift_synthesis_newman_200_components", |b| {
         b.iter(|| {

@@ -34,7 +34,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::config::check::number;
-use crate::config::vocabulary::{GustModel, SpreadingModel, WaveDriftMode, Word};
+use crate::config::vocabulary::{GustModel, SpreadingModel, Word};
 use crate::config::{Check, FileKind, TableError, ranges};
 use crate::environment::gust::{GustRealisation, GustSpectrum};
 use crate::environment::sea::{SeaState, WaveComponent as Component};
@@ -42,7 +42,7 @@ use crate::environment::seeding::{Purpose, stream};
 use crate::environment::spectrum::{OchiHubbleFamily, Spectrum, Spreading};
 use crate::environment::wind_field::WindField;
 use crate::physics::ship::ShipModel;
-use crate::physics::waves::{DriftMode, WaveDrift};
+use crate::physics::waves::{WaveDrift, WaveDriftMode};
 use crate::physics::weather::{Weather, WindForcing};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
@@ -164,7 +164,7 @@ pub struct WaveSpec {
     /// Number of components.
     pub components: usize,
     /// Which second-order loads to synthesise.
-    pub drift: DriftMode,
+    pub drift: WaveDriftMode,
 }
 
 /// A validated wind.
@@ -372,7 +372,7 @@ fn resolve_waves(c: &Check, w: &RawWaves) -> Result<WaveSpec, FileError> {
     let sea = resolve_spectrum(c, &w.spectrum)?;
     let spreading = resolve_spreading(c, w.spreading.as_ref())?;
     let drift: WaveDriftMode = c.word_or_default("waves.drift", w.drift.as_deref())?;
-    if drift == WaveDriftMode::Qtf && !matches!(spreading, Spreading::LongCrested) {
+    if drift == WaveDriftMode::FullQtf && !matches!(spreading, Spreading::LongCrested) {
         return Err(c.invalid(
             "waves.drift",
             "\"qtf\"",
@@ -394,7 +394,7 @@ fn resolve_waves(c: &Check, w: &RawWaves) -> Result<WaveSpec, FileError> {
             + 180.0)
             .to_radians(),
         components,
-        drift: drift.into(),
+        drift,
     })
 }
 
@@ -516,12 +516,15 @@ impl EnvironmentSpec {
         let waves = match &self.waves {
             None => None,
             Some(w) => {
-                let drift = ship.drift.as_ref().ok_or_else(|| FileError::ShipLacks {
-                    what: format!("the sea state of `{}`", self.source.display()),
-                    needs: "a [drift] section".to_string(),
-                    ship: ship.name.clone(),
-                })?;
-                if w.drift == DriftMode::FullQtf && drift.qtf.is_none() {
+                let drift = ship
+                    .wave_drift
+                    .as_ref()
+                    .ok_or_else(|| FileError::ShipLacks {
+                        what: format!("the sea state of `{}`", self.source.display()),
+                        needs: "a [drift] section".to_string(),
+                        ship: ship.name.clone(),
+                    })?;
+                if w.drift == WaveDriftMode::FullQtf && drift.qtf.is_none() {
                     return Err(FileError::ShipLacks {
                         what: format!("waves.drift = \"qtf\" in `{}`", self.source.display()),
                         needs: "a [drift] qtf_file (a difference-frequency QTF)".to_string(),
@@ -607,7 +610,7 @@ mod tests {
         assert_eq!(e.wind.unwrap().gust, GustSpectrum::Npd);
         let e = parse_str(SEA).unwrap();
         let w = e.waves.unwrap();
-        assert_eq!(w.drift, DriftMode::Newman);
+        assert_eq!(w.drift, WaveDriftMode::Newman);
         assert!(matches!(w.spreading, Spreading::LongCrested));
     }
 

@@ -335,9 +335,9 @@ fn drift_table_writes_a_readable_csv() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let table = weatherly::shipfile::drift_csv::read(&out).expect("re-read");
+    let table = weatherly::shipfile::wave_drift_csv::read(&out).expect("re-read");
     let ship = common::ship("kvlcc2.toml");
-    let original = &ship.drift.as_ref().unwrap().table;
+    let original = &ship.wave_drift.as_ref().unwrap().table;
     assert_eq!(table.values.len(), original.values.len());
     assert_eq!(table.omegas_rad_s, original.omegas_rad_s);
     // Values round-trip through the text format (shortest round-trip printing).
@@ -353,7 +353,7 @@ fn drift_table_writes_a_readable_csv() {
     );
     std::fs::write(dir.join("ship.toml"), edited).unwrap();
     let from_table = weatherly::shipfile::load(&dir.join("ship.toml")).unwrap();
-    assert_eq!(from_table.drift.unwrap().table.values, original.values);
+    assert_eq!(from_table.wave_drift.unwrap().table.values, original.values);
 }
 
 #[test]

@@ -10,9 +10,9 @@ use common::*;
 use weatherly::envfile::{self, EnvironmentSpec};
 use weatherly::maneuver::simulate::IntegratorChoice;
 use weatherly::maneuver::turning;
-use weatherly::physics::drift::wrap_angle;
 use weatherly::physics::state::*;
-use weatherly::physics::waves::DriftMode;
+use weatherly::physics::wave_drift::wrap_angle;
+use weatherly::physics::waves::WaveDriftMode;
 use weatherly::units::knots_to_mps;
 
 fn env(text: &str) -> EnvironmentSpec {
@@ -89,14 +89,17 @@ fn slowly_varying_drift_averages_to_the_spectral_mean() {
     // KVLCC2 held at rest, heading north, in a long-crested head sea: the time average of the
     // synthesised (Newman) surge and of the mean-mode surge against 2∫S T dω.
     let ship = ship("kvlcc2.toml");
-    let table = &ship.drift.as_ref().unwrap().table;
+    let table = &ship.wave_drift.as_ref().unwrap().table;
     let spectrum = weatherly::environment::spectrum::Spectrum::jonswap(4.0, 10.0, 3.3);
     let expected = spectral_mean(&spectrum, |w| table.coefficients(w, PI, 0.0)[0]);
     assert!(
         expected < 0.0,
         "added resistance pushes the ship back: {expected}"
     );
-    for (mode, name) in [(DriftMode::Newman, "newman"), (DriftMode::Mean, "mean")] {
+    for (mode, name) in [
+        (WaveDriftMode::Newman, "newman"),
+        (WaveDriftMode::Mean, "mean"),
+    ] {
         let weather = env(&head_sea(name)).weather_for(&ship, 0, 3600.0).unwrap();
         let waves = weather.waves.unwrap();
         assert_eq!(waves.mode(), mode);
@@ -116,7 +119,7 @@ fn slowly_varying_drift_averages_to_the_spectral_mean() {
 fn drift_table_is_port_starboard_symmetric() {
     for file in ["kvlcc2.toml", "s175.toml"] {
         let ship = ship(file);
-        let t = &ship.drift.as_ref().unwrap().table;
+        let t = &ship.wave_drift.as_ref().unwrap().table;
         // Tolerance per dof scaled to that dof's largest magnitude in the table (the sums over
         // the waterline cancel to round-off, not to zero).
         let scale: Vec<f64> = (0..4)
@@ -247,7 +250,7 @@ fn environment_errors_name_file_and_key() {
     }
     // A ship without drift data in a sea: a clear error naming what is missing.
     let mut ship = ship("kvlcc2.toml");
-    ship.drift = None;
+    ship.wave_drift = None;
     let e = env(&head_sea("newman"))
         .weather_for(&ship, 0, 100.0)
         .unwrap_err()
@@ -360,7 +363,7 @@ fn wamit_files_feed_the_ship_in_weatherly_conventions() {
     );
     std::fs::write(dir.join("ship.toml"), ship_text).unwrap();
     let ship = weatherly::shipfile::load(&dir.join("ship.toml")).unwrap();
-    let drift = ship.drift.as_ref().unwrap();
+    let drift = ship.wave_drift.as_ref().unwrap();
     assert!(drift.qtf.is_some());
     // Weatherly-frame values come back at every grid point.
     for &bw in &betas_wamit {
@@ -393,7 +396,7 @@ fn wamit_files_feed_the_ship_in_weatherly_conventions() {
         .unwrap()
         .waves
         .unwrap();
-    assert_eq!(full.mode(), DriftMode::FullQtf);
+    assert_eq!(full.mode(), WaveDriftMode::FullQtf);
     let average = |w: &weatherly::physics::waves::WaveDrift| {
         let n = 4000;
         (0..n)

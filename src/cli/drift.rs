@@ -35,7 +35,7 @@ pub struct DriftTableArgs {
 
 fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
     let ship = shipfile::load(&a.ship)?;
-    let Some(drift) = &ship.drift else {
+    let Some(drift) = &ship.wave_drift else {
         bail!("ship file `{}` has no [drift] section", a.ship.display());
     };
     let comment = format!(
@@ -45,7 +45,7 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
         a.ship.display(),
         drift.source
     );
-    shipfile::drift_csv::write(&a.out, &drift.table, &comment)?;
+    shipfile::wave_drift_csv::write(&a.out, &drift.table, &comment)?;
     eprintln!(
         "wrote {} ({} speeds × {} headings × {} frequencies)",
         a.out.display(),

@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::environment::gust::GustSpectrum;
 use crate::physics::engine::EnvelopeLine;
-use crate::physics::waves::DriftMode;
+use crate::physics::waves::WaveDriftMode;
 pub use crate::scenario::ScenarioKind;
 pub use crate::scenario::criteria::SpeedMeasure;
 
@@ -160,37 +160,12 @@ impl From<GustModel> for GustSpectrum {
     }
 }
 
-/// Which second-order wave loads are synthesised. The default is Newman's approximation,
-/// which needs only the mean drift coefficients.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WaveDriftMode {
-    /// Mean plus slowly varying drift, Newman (1974).
-    #[default]
-    Newman,
-    /// Mean drift only.
-    Mean,
-    /// Mean plus slowly varying drift from the full difference-frequency QTF (long-crested
-    /// seas only).
-    Qtf,
-}
-
 impl Word for WaveDriftMode {
     const ALL: &'static [Self] = &[
         WaveDriftMode::Newman,
         WaveDriftMode::Mean,
-        WaveDriftMode::Qtf,
+        WaveDriftMode::FullQtf,
     ];
-}
-
-impl From<WaveDriftMode> for DriftMode {
-    fn from(d: WaveDriftMode) -> Self {
-        match d {
-            WaveDriftMode::Newman => DriftMode::Newman,
-            WaveDriftMode::Mean => DriftMode::Mean,
-            WaveDriftMode::Qtf => DriftMode::FullQtf,
-        }
-    }
 }
 
 /// How a study draws its sea states (required: no default).
@@ -227,28 +202,8 @@ impl Word for WindSpeedFrom {
     const ALL: &'static [Self] = &[WindSpeedFrom::PiersonMoskowitz, WindSpeedFrom::ImoAdverse];
 }
 
-/// Which limit line of the engine's load diagram applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EngineEnvelope {
-    /// Continuous operation (the IMO check's).
-    #[default]
-    Continuous,
-    /// Transient operation, for accelerations.
-    Transient,
-}
-
-impl Word for EngineEnvelope {
-    const ALL: &'static [Self] = &[EngineEnvelope::Continuous, EngineEnvelope::Transient];
-}
-
-impl From<EngineEnvelope> for EnvelopeLine {
-    fn from(e: EngineEnvelope) -> Self {
-        match e {
-            EngineEnvelope::Continuous => EnvelopeLine::Continuous,
-            EngineEnvelope::Transient => EnvelopeLine::Transient,
-        }
-    }
+impl Word for EnvelopeLine {
+    const ALL: &'static [Self] = &[EnvelopeLine::Continuous, EnvelopeLine::Transient];
 }
 
 /// The cross-flow drag constants of the unified low-speed hull model (required).
@@ -296,7 +251,7 @@ mod tests {
         round_trips::<WaveDriftMode>();
         round_trips::<SeaModelKind>();
         round_trips::<WindSpeedFrom>();
-        round_trips::<EngineEnvelope>();
+        round_trips::<EnvelopeLine>();
         round_trips::<CrossFlow>();
         round_trips::<ScenarioKind>();
         round_trips::<SpeedMeasure>();

@@ -7,8 +7,8 @@
 //! The integral is clamped (anti-windup) so that K_I ∫e alone cannot exceed the rudder limit.
 
 use super::simulate::{Pilot, Sample};
-use crate::physics::drift::wrap_angle;
 use crate::physics::state::{IX_HEADING, IX_YAW_RATE, StateVector};
+use crate::physics::wave_drift::wrap_angle;
 
 /// Default controller sample interval [s].
 pub const DEFAULT_SAMPLE_S: f64 = 1.0;

@@ -31,8 +31,10 @@ pub const TRANSIENT_LIMIT: [(f64, f64); 4] =
 /// Speed limit in % of the MCR speed (WinGD line 3, 104 %).
 pub const SPEED_LIMIT_PERCENT: f64 = 104.0;
 
-/// Which limit line applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Which limit line applies; in ship files `engine.envelope = "continuous"` (the default) or
+/// `"transient"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum EnvelopeLine {
     /// Continuous operation (the default, and the IMO check's).
     #[default]

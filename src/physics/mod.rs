@@ -11,8 +11,6 @@
 
 use std::ops::{Add, AddAssign};
 
-pub mod drift;
-pub mod drift_empirical;
 pub mod engine;
 pub mod equations;
 pub mod friction;
@@ -28,6 +26,8 @@ pub mod ship;
 pub mod state;
 pub mod steering;
 pub mod wageningen;
+pub mod wave_drift;
+pub mod wave_drift_empirical;
 pub mod waves;
 pub mod weather;
 pub mod wind;

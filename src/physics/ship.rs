@@ -1,7 +1,6 @@
 //! The resolved, validated ship: all force models plus mass properties, and the state
 //! derivative that the integrators call.
 
-use super::drift::DriftData;
 use super::engine::{Engine, EngineOperatingPoint, Machinery};
 use super::equations::{self, MassProperties};
 use super::hull::{Hull, Matrix4};
@@ -11,6 +10,7 @@ use super::resistance::Resistance;
 use super::rudder::Rudder;
 use super::state::{StateVector, *};
 use super::steering::SteeringGear;
+use super::wave_drift::WaveDriftData;
 use super::weather::Weather;
 use super::wind::WindLoadModel;
 use super::{ForceInput, ForceModel, Kinematics, Loads, Pose, PropellerOperatingPoint};
@@ -106,7 +106,7 @@ pub struct ShipModel {
     /// Added-mass matrix about O (from the hull), cached.
     pub added_mass: Matrix4,
     /// Second-order wave drift data, if the ship file gives them.
-    pub drift: Option<DriftData>,
+    pub wave_drift: Option<WaveDriftData>,
     /// Wind-load model, if the ship file gives one.
     pub wind: Option<WindLoadModel>,
     /// Main engine rating and envelope (with any power limitation), if given.

@@ -8,13 +8,13 @@
 //! follows from the ship's own motion, and its relative heading β_i = θ_i − ψ changes as the
 //! ship turns. Three levels:
 //!
-//! - [`DriftMode::Mean`]: F = Σ a_i² T(ω_i, β_i, U), the mean drift (waves.md §7), at the
+//! - [`WaveDriftMode::Mean`]: F = Σ a_i² T(ω_i, β_i, U), the mean drift (waves.md §7), at the
 //!   instantaneous heading and speed;
-//! - [`DriftMode::Newman`]: Newman's approximation in Standing's single-sum form,
+//! - [`WaveDriftMode::Newman`]: Newman's approximation in Standing's single-sum form,
 //!   F = |Σ a_i √T⁺_i e^{iϑ_i}|² − |Σ a_i √T⁻_i e^{iϑ_i}|², T± = max(±T, 0) (waves.md §8.3):
 //!   difference frequencies only, its time mean is the mean drift, and it equals the full
 //!   double sum with T_ij = √(T⁺_i T⁺_j) − √(T⁻_i T⁻_j);
-//! - [`DriftMode::FullQtf`]: F = Σ_i Σ_j a_i a_j Re[T_ij e^{i(ϑ_i − ϑ_j)}] with the
+//! - [`WaveDriftMode::FullQtf`]: F = Σ_i Σ_j a_i a_j Re[T_ij e^{i(ϑ_i − ϑ_j)}] with the
 //!   difference-frequency QTF (waves.md §8.1, OpenFAST's form), for long-crested seas.
 //!
 //! For speed the drift coefficients of every component are tabulated on a grid of ship
@@ -26,7 +26,7 @@
 use std::cell::OnceCell;
 use std::f64::consts::PI;
 
-use super::drift::{DRIFT_DOF, DriftTable, QuadraticTransferFunction, wrap_angle};
+use super::wave_drift::{QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftTable, wrap_angle};
 use super::{ForceInput, ForceModel, Loads};
 use crate::environment::sea::WaveComponent as Component;
 use crate::math::{bracket, fast_sin_cos};
@@ -34,21 +34,26 @@ use crate::math::{bracket, fast_sin_cos};
 /// Spacing of the precomputed ship-heading grid [deg].
 pub const HEADING_STEP_DEG: f64 = 2.0;
 
-/// Which second-order load to synthesise.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DriftMode {
+/// Which second-order wave loads are synthesised; in files `newman` (the default, which needs
+/// only the mean drift coefficients), `mean` or `qtf`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WaveDriftMode {
     /// Mean drift only.
     Mean,
-    /// Mean plus slowly varying drift, Newman's approximation.
+    /// Mean plus slowly varying drift, Newman's (1974) approximation.
+    #[default]
     Newman,
-    /// Mean plus slowly varying drift from the full difference-frequency QTF.
+    /// Mean plus slowly varying drift from the full difference-frequency QTF (long-crested
+    /// seas only).
+    #[serde(rename = "qtf")]
     FullQtf,
 }
 
 /// The second-order wave load model of one ship in one sea realisation.
 #[derive(Debug, Clone)]
 pub struct WaveDrift {
-    mode: DriftMode,
+    mode: WaveDriftMode,
     speeds_mps: Vec<f64>,
     heading_count: usize,
     amplitude: Vec<f64>,
@@ -57,7 +62,7 @@ pub struct WaveDrift {
     ky: Vec<f64>,
     phase: Vec<f64>,
     direction: Vec<f64>,
-    table: DriftTable,
+    table: WaveDriftTable,
     /// Per (speed, heading) grid point, filled on first use (a run visits few headings):
     /// `Mean`: a²T as `[dof][component]`; `Newman`: a√T⁺ then a√T⁻, `[dof][2][component]`.
     slots: Vec<OnceCell<Slot>>,
@@ -71,29 +76,29 @@ pub struct WaveDrift {
 #[derive(Debug, Clone)]
 struct Slot {
     values: Box<[f64]>,
-    nonzero: [[bool; 2]; DRIFT_DOF],
+    nonzero: [[bool; 2]; WAVE_DRIFT_DOF],
 }
 
 #[derive(Debug, Clone)]
 struct QtfSums {
     direction_to_rad: f64,
     headings_rad: Vec<f64>,
-    matrices: Vec<[[f64; 2]; DRIFT_DOF]>,
+    matrices: Vec<[[f64; 2]; WAVE_DRIFT_DOF]>,
 }
 
 impl WaveDrift {
-    /// Builds the model. `qtf` is used only with [`DriftMode::FullQtf`]; the caller ensures
+    /// Builds the model. `qtf` is used only with [`WaveDriftMode::FullQtf`]; the caller ensures
     /// that the sea is long-crested in that case (the first component's direction is used).
     pub fn new(
-        table: &DriftTable,
+        table: &WaveDriftTable,
         qtf: Option<&QuadraticTransferFunction>,
         components: &[Component],
-        mode: DriftMode,
+        mode: WaveDriftMode,
     ) -> Self {
         let heading_count = (360.0 / HEADING_STEP_DEG).round() as usize;
         let n = components.len();
         let qtf = match (mode, qtf) {
-            (DriftMode::FullQtf, Some(q)) => {
+            (WaveDriftMode::FullQtf, Some(q)) => {
                 let mut matrices = Vec::with_capacity(q.headings_rad.len() * n * n);
                 for h in 0..q.headings_rad.len() {
                     for ci in components {
@@ -113,8 +118,8 @@ impl WaveDrift {
             _ => None,
         };
         WaveDrift {
-            mode: if qtf.is_none() && mode == DriftMode::FullQtf {
-                DriftMode::Newman
+            mode: if qtf.is_none() && mode == WaveDriftMode::FullQtf {
+                WaveDriftMode::Newman
             } else {
                 mode
             },
@@ -141,7 +146,7 @@ impl WaveDrift {
     }
 
     /// The mode actually used (FullQtf falls back to Newman without a QTF).
-    pub fn mode(&self) -> DriftMode {
+    pub fn mode(&self) -> WaveDriftMode {
         self.mode
     }
 
@@ -175,12 +180,12 @@ impl WaveDrift {
             let n = self.amplitude.len();
             let speed = self.speeds_mps[slot / self.heading_count];
             let psi = (slot % self.heading_count) as f64 * HEADING_STEP_DEG.to_radians();
-            let per_dof = if self.mode == DriftMode::Mean {
+            let per_dof = if self.mode == WaveDriftMode::Mean {
                 n
             } else {
                 2 * n
             };
-            let mut values = vec![0.0; DRIFT_DOF * per_dof];
+            let mut values = vec![0.0; WAVE_DRIFT_DOF * per_dof];
             for m in 0..n {
                 let t = self.table.coefficients(
                     self.omega[m],
@@ -188,8 +193,8 @@ impl WaveDrift {
                     speed,
                 );
                 let a = self.amplitude[m];
-                for d in 0..DRIFT_DOF {
-                    if self.mode == DriftMode::Mean {
+                for d in 0..WAVE_DRIFT_DOF {
+                    if self.mode == WaveDriftMode::Mean {
                         values[d * n + m] = a * a * t[d];
                     } else {
                         values[d * 2 * n + m] = a * t[d].max(0.0).sqrt();
@@ -197,10 +202,10 @@ impl WaveDrift {
                     }
                 }
             }
-            let mut nonzero = [[false; 2]; DRIFT_DOF];
+            let mut nonzero = [[false; 2]; WAVE_DRIFT_DOF];
             for (d, flags) in nonzero.iter_mut().enumerate() {
                 for (sign, flag) in flags.iter_mut().enumerate() {
-                    let part = if self.mode == DriftMode::Mean {
+                    let part = if self.mode == WaveDriftMode::Mean {
                         &values[d * n..(d + 1) * n]
                     } else {
                         &values[(2 * d + sign) * n..(2 * d + sign + 1) * n]
@@ -229,12 +234,12 @@ impl WaveDrift {
         east_m: f64,
         heading_rad: f64,
         speed_mps: f64,
-    ) -> [f64; DRIFT_DOF] {
+    ) -> [f64; WAVE_DRIFT_DOF] {
         let n = self.amplitude.len();
         if n == 0 {
-            return [0.0; DRIFT_DOF];
+            return [0.0; WAVE_DRIFT_DOF];
         }
-        if let (DriftMode::FullQtf, Some(q)) = (self.mode, &self.qtf) {
+        if let (WaveDriftMode::FullQtf, Some(q)) = (self.mode, &self.qtf) {
             return self.full_qtf(q, t_s, north_m, east_m, heading_rad);
         }
         let corners = self.corners(heading_rad, speed_mps);
@@ -247,8 +252,8 @@ impl WaveDrift {
             }
         }
         let live = &live[..count];
-        let mut out = [0.0; DRIFT_DOF];
-        if self.mode == DriftMode::Mean {
+        let mut out = [0.0; WAVE_DRIFT_DOF];
+        if self.mode == WaveDriftMode::Mean {
             for (d, slot_out) in out.iter_mut().enumerate() {
                 let mut lanes = [0.0; LANES];
                 for (m, lane) in (0..n).zip((0..LANES).cycle()) {
@@ -279,7 +284,7 @@ impl WaveDrift {
         t_s: f64,
         north_m: f64,
         east_m: f64,
-    ) -> [f64; DRIFT_DOF] {
+    ) -> [f64; WAVE_DRIFT_DOF] {
         self.newman(live, t_s, north_m, east_m)
     }
 
@@ -294,9 +299,9 @@ impl WaveDrift {
         t_s: f64,
         north_m: f64,
         east_m: f64,
-    ) -> [f64; DRIFT_DOF] {
+    ) -> [f64; WAVE_DRIFT_DOF] {
         let n = self.amplitude.len();
-        let mut acc = [[[0.0_f64; LANES]; 4]; DRIFT_DOF];
+        let mut acc = [[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF];
         let mut cos = [0.0; CHUNK];
         let mut sin = [0.0; CHUNK];
         let mut part = [0.0; CHUNK];
@@ -353,7 +358,7 @@ impl WaveDrift {
             }
             m0 += width;
         }
-        let mut out = [0.0; DRIFT_DOF];
+        let mut out = [0.0; WAVE_DRIFT_DOF];
         for (slot_out, acc_d) in out.iter_mut().zip(&acc) {
             // acc_d = [cos+, cos−, sin+, sin−]
             let [pc, mc, ps, ms] = acc_d.map(|lanes| lanes.iter().sum::<f64>());
@@ -369,7 +374,7 @@ impl WaveDrift {
         north_m: f64,
         east_m: f64,
         heading_rad: f64,
-    ) -> [f64; DRIFT_DOF] {
+    ) -> [f64; WAVE_DRIFT_DOF] {
         let n = self.amplitude.len();
         let phasors: Vec<(f64, f64)> = (0..n)
             .map(|m| {
@@ -378,8 +383,8 @@ impl WaveDrift {
             })
             .collect();
         let beta = wrap_angle(q.direction_to_rad - heading_rad);
-        let (h0, h1, w) = super::drift::heading_bracket(&q.headings_rad, beta);
-        let mut out = [0.0; DRIFT_DOF];
+        let (h0, h1, w) = super::wave_drift::heading_bracket(&q.headings_rad, beta);
+        let mut out = [0.0; WAVE_DRIFT_DOF];
         for (h, weight) in [(h0, 1.0 - w), (h1, w)] {
             if weight == 0.0 {
                 continue;
@@ -390,7 +395,7 @@ impl WaveDrift {
                     // e^{i(ϑ_i − ϑ_j)} = (ci + i si)(cj − i sj)
                     let re = ci * cj + si * sj;
                     let im = si * cj - ci * sj;
-                    for d in 0..DRIFT_DOF {
+                    for d in 0..WAVE_DRIFT_DOF {
                         out[d] += weight * (t[d][0] * re - t[d][1] * im);
                     }
                 }
@@ -429,7 +434,7 @@ impl ForceModel for WaveDrift {
 mod tests {
     use super::*;
 
-    fn table() -> DriftTable {
+    fn table() -> WaveDriftTable {
         // T_X = −1e4 (ω/0.6)², T_Y = 5e3 sin β, T_N = 2e5 sin 2β, zero-speed only.
         let headings: Vec<f64> = (-17..=18).map(|k| (k as f64 * 10.0).to_radians()).collect();
         let omegas: Vec<f64> = (1..=30).map(|k| k as f64 * 0.1).collect();
@@ -444,7 +449,7 @@ mod tests {
                 ]);
             }
         }
-        DriftTable {
+        WaveDriftTable {
             speeds_mps: vec![0.0],
             headings_rad: headings,
             omegas_rad_s: omegas,
@@ -482,15 +487,15 @@ mod tests {
                 c
             })
             .collect();
-        let newman = WaveDrift::new(&t, None, &comps, DriftMode::Newman);
-        let full = WaveDrift::new(&t, Some(&q), &comps, DriftMode::FullQtf);
-        assert_eq!(full.mode(), DriftMode::FullQtf);
+        let newman = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
+        let full = WaveDrift::new(&t, Some(&q), &comps, WaveDriftMode::FullQtf);
+        assert_eq!(full.mode(), WaveDriftMode::FullQtf);
         // Headings on the 2° heading grid whose relative wave angle β = 0 − ψ lies on the 10°
         // table and QTF grids, so that both interpolate the same values.
         for (time, psi) in [(0.0, 30f64.to_radians()), (123.4, 320f64.to_radians())] {
             let a = newman.loads_at(time, 10.0, -20.0, psi, 0.0);
             let b = full.loads_at(time, 10.0, -20.0, psi, 0.0);
-            for d in 0..DRIFT_DOF {
+            for d in 0..WAVE_DRIFT_DOF {
                 let scale = a[d].abs().max(b[d].abs()).max(1e-6);
                 assert!(
                     (a[d] - b[d]).abs() < 1e-9 * scale,
@@ -509,9 +514,9 @@ mod tests {
         for c in &mut comps {
             c.amplitude_m = 0.0;
         }
-        for mode in [DriftMode::Mean, DriftMode::Newman] {
+        for mode in [WaveDriftMode::Mean, WaveDriftMode::Newman] {
             let w = WaveDrift::new(&t, None, &comps, mode);
-            assert_eq!(w.loads_at(5.0, 1.0, 2.0, 0.2, 3.0), [0.0; DRIFT_DOF]);
+            assert_eq!(w.loads_at(5.0, 1.0, 2.0, 0.2, 3.0), [0.0; WAVE_DRIFT_DOF]);
         }
     }
 
@@ -519,7 +524,7 @@ mod tests {
     fn mean_mode_is_the_sum_of_regular_wave_drifts() {
         let t = table();
         let comps = components(5, 2.0);
-        let w = WaveDrift::new(&t, None, &comps, DriftMode::Mean);
+        let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Mean);
         let psi = 0.5;
         let got = w.loads_at(0.0, 0.0, 0.0, psi, 0.0);
         let expected: f64 = comps

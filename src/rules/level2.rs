@@ -11,7 +11,7 @@
 //!    - R_AW the mean added resistance in short-crested irregular seas,
 //!      R_AW = −2 ∬ S(ω) D(Δθ) T_X(ω, β₀ + Δθ, U) dω dΔθ (handbook `waves.md` §7), with the
 //!      JONSWAP S (γ 3.3), the cos² spreading D about the mean direction and the ship's mean
-//!      surge drift coefficient T_X = X/ζ_a² ([`crate::physics::drift::DriftTable::coefficients`]),
+//!      surge drift coefficient T_X = X/ζ_a² ([`crate::physics::wave_drift::WaveDriftTable::coefficients`]),
 //!    - R_wind the wind resistance in the mean adverse wind from the same direction, with the
 //!      apparent wind including the ship's own speed (see [`WindAccounting`]);
 //! 2. required thrust T = R/(1 − t);
@@ -31,7 +31,7 @@
 //! the off-bow angle χ is measured from the bow, positive towards starboard (a wind or sea from
 //! the starboard bow has χ > 0; use χ < 0 for the port bow). Internally:
 //! - waves: the relative propagation angle of the mean direction is β_w = wrap(χ + π), so a head
-//!   sea (χ = 0) has β_w = π, the drift tables' head sea (`physics/drift.rs` module docs), and a
+//!   sea (χ = 0) has β_w = π, the drift tables' head sea (`physics/wave_drift.rs` module docs), and a
 //!   sea from 30° on the starboard bow travels towards the port quarter, β_w = −150°
 //!   ([`mean_wave_direction_relative`]);
 //! - wind: the air moves towards χ + π in body axes, V_air = −V_w (cos χ, sin χ); with the ship's
@@ -50,9 +50,9 @@ use std::f64::consts::PI;
 
 use crate::environment::spectrum::{Spectrum, Spreading};
 use crate::physics::Kinematics;
-use crate::physics::drift::{DriftTable, wrap_angle};
 use crate::physics::engine::Engine;
 use crate::physics::ship::ShipModel;
+use crate::physics::wave_drift::{WaveDriftTable, wrap_angle};
 use crate::physics::wind::WindLoadModel;
 use crate::units::{MPS_PER_KNOT, rps_to_rpm};
 
@@ -291,7 +291,7 @@ pub enum Level2Error {
     #[error(
         "the ship has no wave drift data (a [drift] section): the added resistance in waves cannot be computed"
     )]
-    NoDriftData,
+    NoWaveDriftData,
     /// No wind-load model.
     #[error(
         "the ship has no wind-load model (a [wind] section): the wind resistance cannot be computed"
@@ -537,7 +537,7 @@ fn direction_nodes(spreading_exponent: Option<f64>, intervals: usize) -> Vec<(f6
 }
 
 fn surge_drift_integral(
-    table: &DriftTable,
+    table: &WaveDriftTable,
     freq: &[(f64, f64)],
     dirs: &[(f64, f64)],
     beta0: f64,
@@ -562,7 +562,7 @@ fn surge_drift_integral(
 /// `speed_mps`: R_AW = −2 ∬ S(ω) D(Δθ) T_X(ω, β₀ + Δθ, U) dω dΔθ with the drift table's surge
 /// coefficient T_X = X/ζ_a² (`waves.md` §7).
 pub fn added_resistance_in_waves_n(
-    table: &DriftTable,
+    table: &WaveDriftTable,
     hs_m: f64,
     tp_s: f64,
     off_bow_rad: f64,
@@ -718,7 +718,10 @@ pub fn assess(
             engine.rated_rps
         )));
     }
-    let drift = ship.drift.as_ref().ok_or(Level2Error::NoDriftData)?;
+    let drift = ship
+        .wave_drift
+        .as_ref()
+        .ok_or(Level2Error::NoWaveDriftData)?;
     let wind = ship.wind.as_ref().ok_or(Level2Error::NoWindModel)?;
     if ship.propeller.open_water.kq_coefficients.is_none() {
         return Err(Level2Error::NoTorqueCoefficient);
@@ -890,8 +893,8 @@ pub fn assess(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::drift::DriftData;
     use crate::physics::resistance::Resistance;
+    use crate::physics::wave_drift::WaveDriftData;
     use crate::physics::wind::{WindTable, apparent_wind_angle};
     use std::path::Path;
 
@@ -908,7 +911,7 @@ mod tests {
 
     /// A drift table with surge coefficient f(β) at every speed and frequency, on a 1° heading
     /// grid (−179°…180°), frequencies 0.01 to 20 rad/s.
-    fn heading_table(f: impl Fn(f64) -> f64) -> DriftTable {
+    fn heading_table(f: impl Fn(f64) -> f64) -> WaveDriftTable {
         let headings: Vec<f64> = (-179..=180).map(|k| (k as f64).to_radians()).collect();
         let omegas = vec![0.01, 20.0];
         let speeds = vec![0.0, 5.0];
@@ -920,7 +923,7 @@ mod tests {
                 }
             }
         }
-        let t = DriftTable {
+        let t = WaveDriftTable {
             speeds_mps: speeds,
             headings_rad: headings,
             omegas_rad_s: omegas,
@@ -974,7 +977,7 @@ mod tests {
 
     #[test]
     fn direction_conventions() {
-        // model.md §1.1 / physics/drift.rs: β_w = ±π is a head sea, +π/2 travels to starboard
+        // model.md §1.1 / physics/wave_drift.rs: β_w = ±π is a head sea, +π/2 travels to starboard
         // (comes from port). A head sea (χ = 0) must be β_w = π; a sea from the starboard bow
         // travels towards port, β_w < 0.
         assert_eq!(mean_wave_direction_relative(0.0), PI);
@@ -1102,7 +1105,7 @@ mod tests {
             speeds_mps: vec![0.0, 2.0],
             resistance_n: vec![0.0, 2.0e5],
         };
-        ship.drift = Some(DriftData {
+        ship.wave_drift = Some(WaveDriftData {
             table: heading_table(|_| -drift_c),
             qtf: None,
             source: "constant (test)".into(),
@@ -1290,10 +1293,10 @@ mod tests {
         let engine = kvlcc2_engine(&ship);
         let config = Level2Config::default();
         let mut s = ship.clone();
-        s.drift = None;
+        s.wave_drift = None;
         assert_eq!(
             assess(&s, &engine, &config).unwrap_err(),
-            Level2Error::NoDriftData
+            Level2Error::NoWaveDriftData
         );
         let mut s = ship.clone();
         s.wind = None;

@@ -10,9 +10,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::maneuver::simulate::{RunStatus, Trajectory};
-use crate::physics::drift::wrap_angle;
 use crate::physics::ship::ShipModel;
 use crate::physics::state::*;
+use crate::physics::wave_drift::wrap_angle;
 
 /// Which speed the speed criterion measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -10,11 +10,11 @@ use std::path::Path;
 use crate::physics::ship::ShipModel;
 use crate::rules::Particulars;
 
-pub mod drift;
-pub mod drift_csv;
 pub mod raw;
 pub mod resolve;
 pub mod wamit;
+pub mod wave_drift;
+pub mod wave_drift_csv;
 pub mod wind;
 
 /// Everything that can go wrong with a ship file: the one input-file error.

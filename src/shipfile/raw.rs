@@ -22,7 +22,7 @@ pub struct RawShipFile {
     #[serde(default)]
     pub steering: RawSteering,
     /// Second-order wave drift data (needed only in waves).
-    pub drift: Option<super::drift::RawDrift>,
+    pub drift: Option<super::wave_drift::RawWaveDrift>,
     /// Wind-load coefficients (needed only in wind).
     pub wind: Option<super::wind::RawWind>,
     /// Main engine rating.

@@ -8,7 +8,7 @@ use std::path::Path;
 use super::ResolvedShip;
 use super::raw::*;
 use crate::config::check::{number, optional};
-use crate::config::vocabulary::{CrossFlow, EngineEnvelope};
+use crate::config::vocabulary::CrossFlow;
 use crate::config::{Check, FileError, FileKind, ranges};
 use crate::physics::equations::MassProperties;
 use crate::physics::hull::{
@@ -109,10 +109,10 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, FileError
     let added_mass = hull.added_mass_matrix();
     let drift = match &raw.drift {
         None => None,
-        Some(d) => Some(super::drift::resolve(
+        Some(d) => Some(super::wave_drift::resolve(
             d,
             path,
-            &super::drift::HullParticulars {
+            &super::wave_drift::HullParticulars {
                 lpp_m: lpp,
                 beam_m: beam,
                 draught_m: draught,
@@ -178,7 +178,7 @@ pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, FileError
         steering,
         hydrostatics,
         added_mass,
-        drift,
+        wave_drift: drift,
         wind,
         engine,
         machinery,
@@ -732,9 +732,8 @@ fn resolve_engine(
     use crate::physics::engine::{Engine, EnvelopeLine, Machinery};
     let mcr_kw = c.range("engine.mcr_kw", e.mcr_kw, ranges::MCR_KW)?;
     let rated_rpm = c.range("engine.rated_rpm", e.rated_rpm, ranges::SHAFT_RPM)?;
-    let line: EnvelopeLine = c
-        .word_or_default::<EngineEnvelope>("engine.envelope", e.envelope.as_deref())?
-        .into();
+    let line: EnvelopeLine =
+        c.word_or_default::<EnvelopeLine>("engine.envelope", e.envelope.as_deref())?;
     let power_limit_fraction = match e.power_limit_kw {
         Some(p) => Some(
             c.within(

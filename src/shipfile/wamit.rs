@@ -80,9 +80,9 @@ pub struct WamitScaling {
 }
 
 /// The four load components weatherly keeps, in weatherly's body axes. The order (and
-/// [`DriftDof::index`]) is surge, sway, roll, yaw, i.e. (X, Y, K, N).
+/// [`WaveDriftDof::index`]) is surge, sway, roll, yaw, i.e. (X, Y, K, N).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DriftDof {
+pub enum WaveDriftDof {
     /// Surge force X, forward [N per m²] (WAMIT mode 1, unchanged).
     Surge,
     /// Sway force Y, to starboard [N per m²] (WAMIT mode 2, sign flipped).
@@ -93,51 +93,51 @@ pub enum DriftDof {
     Yaw,
 }
 
-impl DriftDof {
+impl WaveDriftDof {
     /// All four, in the order surge, sway, roll, yaw.
-    pub const ALL: [DriftDof; 4] = [
-        DriftDof::Surge,
-        DriftDof::Sway,
-        DriftDof::Roll,
-        DriftDof::Yaw,
+    pub const ALL: [WaveDriftDof; 4] = [
+        WaveDriftDof::Surge,
+        WaveDriftDof::Sway,
+        WaveDriftDof::Roll,
+        WaveDriftDof::Yaw,
     ];
 
     /// Position in (X, Y, K, N) order: 0 surge, 1 sway, 2 roll, 3 yaw.
     pub fn index(self) -> usize {
         match self {
-            DriftDof::Surge => 0,
-            DriftDof::Sway => 1,
-            DriftDof::Roll => 2,
-            DriftDof::Yaw => 3,
+            WaveDriftDof::Surge => 0,
+            WaveDriftDof::Sway => 1,
+            WaveDriftDof::Roll => 2,
+            WaveDriftDof::Yaw => 3,
         }
     }
 
     /// The WAMIT mode index I of this component (1, 2, 4 or 6).
     pub fn wamit_mode(self) -> u8 {
         match self {
-            DriftDof::Surge => 1,
-            DriftDof::Sway => 2,
-            DriftDof::Roll => 4,
-            DriftDof::Yaw => 6,
+            WaveDriftDof::Surge => 1,
+            WaveDriftDof::Sway => 2,
+            WaveDriftDof::Roll => 4,
+            WaveDriftDof::Yaw => 6,
         }
     }
 
     /// Lower-case name used in messages ("surge", "sway", "roll", "yaw").
     pub fn name(self) -> &'static str {
         match self {
-            DriftDof::Surge => "surge",
-            DriftDof::Sway => "sway",
-            DriftDof::Roll => "roll",
-            DriftDof::Yaw => "yaw",
+            WaveDriftDof::Surge => "surge",
+            WaveDriftDof::Sway => "sway",
+            WaveDriftDof::Roll => "roll",
+            WaveDriftDof::Yaw => "yaw",
         }
     }
 
-    fn from_mode(mode: i64) -> Option<DriftDof> {
+    fn from_mode(mode: i64) -> Option<WaveDriftDof> {
         match mode {
-            1 => Some(DriftDof::Surge),
-            2 => Some(DriftDof::Sway),
-            4 => Some(DriftDof::Roll),
-            6 => Some(DriftDof::Yaw),
+            1 => Some(WaveDriftDof::Surge),
+            2 => Some(WaveDriftDof::Sway),
+            4 => Some(WaveDriftDof::Roll),
+            6 => Some(WaveDriftDof::Yaw),
             _ => None,
         }
     }
@@ -145,22 +145,22 @@ impl DriftDof {
     /// Power k of ULEN in the non-dimensionalisation: 1 for forces, 2 for moments.
     fn length_power(self) -> i32 {
         match self {
-            DriftDof::Surge | DriftDof::Sway => 1,
-            DriftDof::Roll | DriftDof::Yaw => 2,
+            WaveDriftDof::Surge | WaveDriftDof::Sway => 1,
+            WaveDriftDof::Roll | WaveDriftDof::Yaw => 2,
         }
     }
 
     /// Sign of the WAMIT (y port, z up) → weatherly (y starboard, z down) conversion.
     fn frame_sign(self) -> f64 {
         match self {
-            DriftDof::Surge | DriftDof::Roll => 1.0,
-            DriftDof::Sway | DriftDof::Yaw => -1.0,
+            WaveDriftDof::Surge | WaveDriftDof::Roll => 1.0,
+            WaveDriftDof::Sway | WaveDriftDof::Yaw => -1.0,
         }
     }
 }
 
-impl std::fmt::Display for DriftDof {
-    /// The lower-case name, as [`DriftDof::name`].
+impl std::fmt::Display for WaveDriftDof {
+    /// The lower-case name, as [`WaveDriftDof::name`].
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
@@ -174,7 +174,7 @@ impl std::fmt::Display for DriftDof {
 /// load needs no cross-direction terms (`waves.md` §7). The mean drift is real; the Im column is
 /// ignored (a warning is collected when |Im| > 1e-6·|Re|).
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeanDriftData {
+pub struct MeanWaveDriftData {
     /// Wave frequencies ω = 2π/PER [rad/s], increasing, unique, > 0.
     pub omegas_rad_s: Vec<f64>,
     /// Relative propagation angles β_w = wrap(−β_WAMIT) \[rad\], increasing, unique, in (−π, π].
@@ -192,20 +192,20 @@ pub struct MeanDriftData {
     pub warnings: Vec<String>,
 }
 
-impl MeanDriftData {
+impl MeanWaveDriftData {
     /// The values of one component, row-major `[heading][omega]`.
-    pub fn values(&self, dof: DriftDof) -> &[f64] {
+    pub fn values(&self, dof: WaveDriftDof) -> &[f64] {
         match dof {
-            DriftDof::Surge => &self.surge,
-            DriftDof::Sway => &self.sway,
-            DriftDof::Roll => &self.roll,
-            DriftDof::Yaw => &self.yaw,
+            WaveDriftDof::Surge => &self.surge,
+            WaveDriftDof::Sway => &self.sway,
+            WaveDriftDof::Roll => &self.roll,
+            WaveDriftDof::Yaw => &self.yaw,
         }
     }
 
     /// The coefficient at heading index `heading` and frequency index `omega`, or `None` when
     /// an index is out of range.
-    pub fn get(&self, heading: usize, omega: usize, dof: DriftDof) -> Option<f64> {
+    pub fn get(&self, heading: usize, omega: usize, dof: WaveDriftDof) -> Option<f64> {
         let n = self.omegas_rad_s.len();
         if heading >= self.headings_rad.len() || omega >= n {
             return None;
@@ -245,18 +245,18 @@ pub struct DifferenceQtf {
 
 impl DifferenceQtf {
     /// The values of one component as `[re, im]`, row-major `[heading][i][j]`.
-    pub fn values(&self, dof: DriftDof) -> &[[f64; 2]] {
+    pub fn values(&self, dof: WaveDriftDof) -> &[[f64; 2]] {
         match dof {
-            DriftDof::Surge => &self.surge,
-            DriftDof::Sway => &self.sway,
-            DriftDof::Roll => &self.roll,
-            DriftDof::Yaw => &self.yaw,
+            WaveDriftDof::Surge => &self.surge,
+            WaveDriftDof::Sway => &self.sway,
+            WaveDriftDof::Roll => &self.roll,
+            WaveDriftDof::Yaw => &self.yaw,
         }
     }
 
     /// T(ω_i, ω_j) as `[re, im]` at heading index `heading` and frequency indices `i`, `j`, or
     /// `None` when an index is out of range.
-    pub fn get(&self, heading: usize, i: usize, j: usize, dof: DriftDof) -> Option<[f64; 2]> {
+    pub fn get(&self, heading: usize, i: usize, j: usize, dof: WaveDriftDof) -> Option<[f64; 2]> {
         let n = self.omegas_rad_s.len();
         if heading >= self.headings_rad.len() || i >= n || j >= n {
             return None;
@@ -316,7 +316,7 @@ pub enum WamitError {
         /// The file.
         file: String,
         /// Component.
-        dof: DriftDof,
+        dof: WaveDriftDof,
         /// The point, in file terms (PER, BETA) and in weatherly terms (ω, β_w).
         point: String,
         /// Line of the first occurrence.
@@ -335,7 +335,7 @@ pub enum WamitError {
         /// The file.
         file: String,
         /// Component.
-        dof: DriftDof,
+        dof: WaveDriftDof,
         /// The missing point, with the lines where its frequency and heading were first seen.
         point: String,
         /// What a complete file holds.
@@ -352,7 +352,7 @@ pub enum WamitError {
         /// The file.
         file: String,
         /// Component.
-        dof: DriftDof,
+        dof: WaveDriftDof,
         /// Line of T(ω_i, ω_j).
         line_ij: usize,
         /// T(ω_i, ω_j): periods, heading and value as written.
@@ -387,7 +387,10 @@ pub enum WamitError {
 }
 
 /// Reads a WAMIT `.8`/`.9` mean drift file; see [`parse_mean_drift`].
-pub fn read_mean_drift(path: &Path, scaling: &WamitScaling) -> Result<MeanDriftData, WamitError> {
+pub fn read_mean_drift(
+    path: &Path,
+    scaling: &WamitScaling,
+) -> Result<MeanWaveDriftData, WamitError> {
     let text = read_text(path)?;
     parse_mean_drift(&text, &path.display().to_string(), scaling)
 }
@@ -411,12 +414,12 @@ fn read_text(path: &Path) -> Result<String, WamitError> {
 
 /// Parses the text of a WAMIT `.8`/`.9` mean drift file (`PER BETA1 BETA2 I |F| phase Re Im`).
 /// `source_name` is only used in messages. Rows with PER = −1 or 0, modes 3 and 5, negative
-/// modes and BETA1 ≠ BETA2 are skipped (see [`MeanDriftData`] and the module documentation).
+/// modes and BETA1 ≠ BETA2 are skipped (see [`MeanWaveDriftData`] and the module documentation).
 pub fn parse_mean_drift(
     text: &str,
     source_name: &str,
     scaling: &WamitScaling,
-) -> Result<MeanDriftData, WamitError> {
+) -> Result<MeanWaveDriftData, WamitError> {
     let Parsed { rows, mut warnings } = parse_rows(text, source_name, scaling, &MEAN_DRIFT)?;
     let omega_pts: Vec<GridInput> = rows
         .iter()
@@ -461,7 +464,7 @@ pub fn parse_mean_drift(
     }
 
     let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::new());
-    for dof in DriftDof::ALL {
+    for dof in WaveDriftDof::ALL {
         let d = dof.index();
         if cells[d].iter().all(Option::is_none) {
             warnings.push(absent_warning(source_name, dof));
@@ -494,7 +497,7 @@ pub fn parse_mean_drift(
         out[d] = v;
     }
     let [surge, sway, roll, yaw] = out;
-    Ok(MeanDriftData {
+    Ok(MeanWaveDriftData {
         omegas_rad_s: omegas.iter().map(|g| g.value).collect(),
         headings_rad: headings.iter().map(|g| heading_rad(g.value)).collect(),
         surge,
@@ -564,7 +567,7 @@ pub fn parse_difference_qtf(
     }
 
     let mut out: [Vec<[f64; 2]>; 4] = std::array::from_fn(|_| Vec::new());
-    for dof in DriftDof::ALL {
+    for dof in WaveDriftDof::ALL {
         let d = dof.index();
         if cells[d].iter().all(Option::is_none) {
             warnings.push(absent_warning(source_name, dof));
@@ -689,7 +692,7 @@ struct Row {
     /// BETA as written [deg] (the first direction column).
     beta_deg: f64,
     /// Component.
-    dof: DriftDof,
+    dof: WaveDriftDof,
     /// (Re, Im) as written, non-dimensional.
     raw: [f64; 2],
     /// Dimensional, weatherly axes (mean drift: Im set to 0).
@@ -836,7 +839,7 @@ fn parse_rows(
             negative_modes = Some((count + 1, first));
             continue;
         }
-        let Some(dof) = DriftDof::from_mode(mode as i64) else {
+        let Some(dof) = WaveDriftDof::from_mode(mode as i64) else {
             continue; // heave or pitch
         };
         let (h1, h2) = (wrap_deg(-beta1), wrap_deg(-beta2));
@@ -917,8 +920,8 @@ fn parse_rows(
     Ok(Parsed { rows, warnings })
 }
 
-fn absent_warning(file: &str, dof: DriftDof) -> String {
-    let hint = if dof == DriftDof::Roll {
+fn absent_warning(file: &str, dof: WaveDriftDof) -> String {
+    let hint = if dof == WaveDriftDof::Roll {
         " (a momentum-conservation .8 file has modes 1, 2 and 6 only; the pressure-integration \
          .9 file gives roll)"
     } else {
@@ -1141,13 +1144,13 @@ mod tests {
             for beta in [0.0, 90.0, 180.0] {
                 let h = heading_index(beta);
                 let v = md_values(per, beta);
-                let x = d.get(h, w, DriftDof::Surge).unwrap();
+                let x = d.get(h, w, WaveDriftDof::Surge).unwrap();
                 assert!(close(x, force * v[0]), "surge {x} at PER {per} BETA {beta}");
-                let y = d.get(h, w, DriftDof::Sway).unwrap();
+                let y = d.get(h, w, WaveDriftDof::Sway).unwrap();
                 assert!(close(y, -force * v[1]), "sway {y}");
-                let n = d.get(h, w, DriftDof::Yaw).unwrap();
+                let n = d.get(h, w, WaveDriftDof::Yaw).unwrap();
                 assert!(close(n, -moment * v[2]), "yaw {n}");
-                assert_eq!(d.get(h, w, DriftDof::Roll), Some(0.0));
+                assert_eq!(d.get(h, w, WaveDriftDof::Roll), Some(0.0));
             }
         }
         // WAMIT sway +1 at BETA = 90° (waves to port) → weatherly sway −ρgL at β_w = −90°.
@@ -1166,8 +1169,8 @@ mod tests {
             d.warnings[0]
         );
         assert!(d.warnings[1].contains("roll (mode 4)"), "{}", d.warnings[1]);
-        assert_eq!(d.get(3, 0, DriftDof::Surge), None);
-        assert_eq!(d.get(0, 2, DriftDof::Surge), None);
+        assert_eq!(d.get(3, 0, WaveDriftDof::Surge), None);
+        assert_eq!(d.get(0, 2, WaveDriftDof::Surge), None);
     }
 
     #[test]
@@ -1311,23 +1314,23 @@ mod tests {
         let m = RHO * G * L * L;
         let t = |i, j, dof| q.get(0, i, j, dof).unwrap();
         // Surge: unchanged; (PER 10, PER 5) is (i = 0, j = 1).
-        assert!(close(t(0, 1, DriftDof::Surge)[0], -0.5 * f));
-        assert!(close(t(0, 1, DriftDof::Surge)[1], 0.25 * f));
-        assert!(close(t(1, 0, DriftDof::Surge)[0], -0.5 * f));
-        assert!(close(t(1, 0, DriftDof::Surge)[1], -0.25 * f));
-        assert!(close(t(1, 1, DriftDof::Surge)[0], -2.0 * f));
+        assert!(close(t(0, 1, WaveDriftDof::Surge)[0], -0.5 * f));
+        assert!(close(t(0, 1, WaveDriftDof::Surge)[1], 0.25 * f));
+        assert!(close(t(1, 0, WaveDriftDof::Surge)[0], -0.5 * f));
+        assert!(close(t(1, 0, WaveDriftDof::Surge)[1], -0.25 * f));
+        assert!(close(t(1, 1, WaveDriftDof::Surge)[0], -2.0 * f));
         // Sway: sign flipped on Re and Im, then conjugated for the lower triangle.
-        assert!(close(t(0, 1, DriftDof::Sway)[0], -0.3 * f));
-        assert!(close(t(0, 1, DriftDof::Sway)[1], -0.4 * f));
-        assert!(close(t(1, 0, DriftDof::Sway)[0], -0.3 * f));
-        assert!(close(t(1, 0, DriftDof::Sway)[1], 0.4 * f));
+        assert!(close(t(0, 1, WaveDriftDof::Sway)[0], -0.3 * f));
+        assert!(close(t(0, 1, WaveDriftDof::Sway)[1], -0.4 * f));
+        assert!(close(t(1, 0, WaveDriftDof::Sway)[0], -0.3 * f));
+        assert!(close(t(1, 0, WaveDriftDof::Sway)[1], 0.4 * f));
         // Yaw: ρgL², flipped.
-        assert!(close(t(0, 1, DriftDof::Yaw)[0], -0.02 * m));
-        assert!(close(t(0, 1, DriftDof::Yaw)[1], 0.03 * m));
-        assert!(close(t(1, 0, DriftDof::Yaw)[1], -0.03 * m));
-        assert_eq!(t(0, 1, DriftDof::Roll), [0.0, 0.0]);
-        assert_eq!(q.get(0, 2, 0, DriftDof::Surge), None);
-        assert_eq!(q.get(1, 0, 0, DriftDof::Surge), None);
+        assert!(close(t(0, 1, WaveDriftDof::Yaw)[0], -0.02 * m));
+        assert!(close(t(0, 1, WaveDriftDof::Yaw)[1], 0.03 * m));
+        assert!(close(t(1, 0, WaveDriftDof::Yaw)[1], -0.03 * m));
+        assert_eq!(t(0, 1, WaveDriftDof::Roll), [0.0, 0.0]);
+        assert_eq!(q.get(0, 2, 0, WaveDriftDof::Surge), None);
+        assert_eq!(q.get(1, 0, 0, WaveDriftDof::Surge), None);
         assert_eq!(q.warnings.len(), 2, "{:?}", q.warnings);
         assert!(q.warnings[0].contains("line 11"), "{}", q.warnings[0]);
         assert!(q.warnings[1].contains("roll"), "{}", q.warnings[1]);
@@ -1339,16 +1342,19 @@ mod tests {
         let text = "10 10 0 0 1 1 0 -1.0 0\n5 10 0 0 1 1 0 -0.5 -0.25\n5 5 0 0 1 1 0 -2.0 0\n";
         let q = parse_difference_qtf(text, "low.12d", &scaling()).unwrap();
         let f = RHO * G * L;
-        assert!(close(q.get(0, 0, 1, DriftDof::Surge).unwrap()[1], 0.25 * f));
+        assert!(close(
+            q.get(0, 0, 1, WaveDriftDof::Surge).unwrap()[1],
+            0.25 * f
+        ));
         // Both triangles, consistent to printing precision.
         let text = format!("{}10 5 0 0 1 1 0 -0.5 0.2500001\n", text);
         let q = parse_difference_qtf(&text, "both.12d", &scaling()).unwrap();
         assert!(close(
-            q.get(0, 1, 0, DriftDof::Surge).unwrap()[1],
+            q.get(0, 1, 0, WaveDriftDof::Surge).unwrap()[1],
             -0.25 * f
         ));
         assert!(close(
-            q.get(0, 0, 1, DriftDof::Surge).unwrap()[1],
+            q.get(0, 0, 1, WaveDriftDof::Surge).unwrap()[1],
             0.2500001 * f
         ));
     }

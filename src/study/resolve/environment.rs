@@ -9,10 +9,10 @@ use super::{
 use crate::config::Check;
 use crate::config::ranges;
 use crate::config::vocabulary::{
-    GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WaveDriftMode, WindSpeedFrom, Word,
+    GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WindSpeedFrom, Word,
 };
 use crate::environment::scatter::ScatterDiagram;
-use crate::physics::waves::DriftMode;
+use crate::physics::waves::WaveDriftMode;
 use crate::study::distribution::Distribution;
 use crate::study::raw::RawEnvironment;
 use crate::units::MPS_PER_KNOT;
@@ -245,10 +245,9 @@ pub(super) fn resolve_environment(
         e.gust_components.unwrap_or(200),
         ranges::COMPONENTS,
     )?;
-    let drift: DriftMode = ctx
-        .word_or_default::<WaveDriftMode>("environment.drift", e.drift.as_deref())?
-        .into();
-    if drift == DriftMode::FullQtf && spreading != SpreadingModel::LongCrested {
+    let drift: WaveDriftMode =
+        ctx.word_or_default::<WaveDriftMode>("environment.drift", e.drift.as_deref())?;
+    if drift == WaveDriftMode::FullQtf && spreading != SpreadingModel::LongCrested {
         return Err(ctx.invalid(
             "environment.drift",
             "\"qtf\"",
@@ -289,9 +288,9 @@ pub(super) fn check_environment_needs(
                 ),
             )
         };
-        match &v.ship.drift {
+        match &v.ship.wave_drift {
             None => return Err(lacks("[drift] section (wave drift loads)")),
-            Some(d) if env.drift == DriftMode::FullQtf && d.qtf.is_none() => {
+            Some(d) if env.drift == WaveDriftMode::FullQtf && d.qtf.is_none() => {
                 return Err(lacks("difference-frequency QTF ([drift] qtf_file)"));
             }
             _ => {}

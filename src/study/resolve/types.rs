@@ -6,7 +6,7 @@ use crate::config::vocabulary::SpreadingModel;
 use crate::environment::gust::GustSpectrum;
 use crate::environment::scatter::ScatterDiagram;
 use crate::physics::ship::ShipModel;
-use crate::physics::waves::DriftMode;
+use crate::physics::waves::WaveDriftMode;
 use crate::scenario::Scenario;
 use crate::study::distribution::Distribution;
 use crate::study::sampling::{Design, Sampler};
@@ -145,7 +145,7 @@ pub struct EnvironmentModel {
     /// Gust components.
     pub gust_components: usize,
     /// Second-order loads.
-    pub drift: DriftMode,
+    pub drift: WaveDriftMode,
 }
 
 /// A scenario of the study with its sampled initial conditions.

@@ -14,14 +14,14 @@ use std::f64::consts::PI;
 use crate::math::{bracket, segment_index};
 
 /// Number of load components in a drift table (surge, sway, roll, yaw).
-pub const DRIFT_DOF: usize = 4;
+pub const WAVE_DRIFT_DOF: usize = 4;
 
 /// Mean drift coefficients on a (speed, heading, frequency) grid, interpolated linearly in
 /// each, periodically in heading and held constant beyond the speed and frequency ranges,
 /// except below the first frequency, where the coefficient tapers linearly to 0 at ω = 0 (very
 /// long waves carry no drift).
 #[derive(Debug, Clone, PartialEq)]
-pub struct DriftTable {
+pub struct WaveDriftTable {
     /// Ship speeds U [m/s], increasing (one entry for zero-speed data).
     pub speeds_mps: Vec<f64>,
     /// Relative headings β_w [rad], increasing, within (−π, π], covering the full circle (the
@@ -30,7 +30,7 @@ pub struct DriftTable {
     /// Wave frequencies ω [rad/s], increasing, > 0.
     pub omegas_rad_s: Vec<f64>,
     /// Coefficients, `[speed][heading][omega][dof]` flattened, dof order (X, Y, K, N).
-    pub values: Vec<[f64; DRIFT_DOF]>,
+    pub values: Vec<[f64; WAVE_DRIFT_DOF]>,
 }
 
 /// Heading bracket on an increasing grid covering the full circle, with wrap-around from the
@@ -61,8 +61,8 @@ pub fn wrap_angle(a: f64) -> f64 {
     if w == -PI { PI } else { w }
 }
 
-impl DriftTable {
-    fn at(&self, s: usize, h: usize, o: usize) -> [f64; DRIFT_DOF] {
+impl WaveDriftTable {
+    fn at(&self, s: usize, h: usize, o: usize) -> [f64; WAVE_DRIFT_DOF] {
         let nh = self.headings_rad.len();
         let no = self.omegas_rad_s.len();
         self.values[(s * nh + h) * no + o]
@@ -74,7 +74,7 @@ impl DriftTable {
         omega_rad_s: f64,
         beta_w_rad: f64,
         speed_mps: f64,
-    ) -> [f64; DRIFT_DOF] {
+    ) -> [f64; WAVE_DRIFT_DOF] {
         let (s0, ws) = bracket(&self.speeds_mps, speed_mps);
         let s1 = (s0 + 1).min(self.speeds_mps.len() - 1);
         let (h0, h1, wh) = heading_bracket(&self.headings_rad, beta_w_rad);
@@ -86,14 +86,14 @@ impl DriftTable {
             (i, w, 1.0)
         };
         let o1 = (o0 + 1).min(self.omegas_rad_s.len() - 1);
-        let mut out = [0.0; DRIFT_DOF];
+        let mut out = [0.0; WAVE_DRIFT_DOF];
         for (s, w_s) in [(s0, 1.0 - ws), (s1, ws)] {
             for (h, w_h) in [(h0, 1.0 - wh), (h1, wh)] {
                 for (o, w_o) in [(o0, 1.0 - wo), (o1, wo)] {
                     let w = w_s * w_h * w_o;
                     if w != 0.0 {
                         let v = self.at(s, h, o);
-                        for d in 0..DRIFT_DOF {
+                        for d in 0..WAVE_DRIFT_DOF {
                             out[d] += w * v[d];
                         }
                     }
@@ -162,9 +162,9 @@ impl DriftTable {
 
 /// A ship's second-order wave data.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DriftData {
+pub struct WaveDriftData {
     /// Mean drift coefficients (also the diagonal used by Newman's approximation).
-    pub table: DriftTable,
+    pub table: WaveDriftTable,
     /// Full difference-frequency QTF, if one was given.
     pub qtf: Option<QuadraticTransferFunction>,
     /// Where the data came from, for reports.
@@ -181,31 +181,31 @@ pub struct QuadraticTransferFunction {
     /// Headings β_w [rad], increasing, full circle.
     pub headings_rad: Vec<f64>,
     /// `[heading][i][j][dof]` flattened: (re, im) per dof (X, Y, K, N).
-    pub values: Vec<[[f64; 2]; DRIFT_DOF]>,
+    pub values: Vec<[[f64; 2]; WAVE_DRIFT_DOF]>,
 }
 
 impl QuadraticTransferFunction {
-    fn at(&self, h: usize, i: usize, j: usize) -> [[f64; 2]; DRIFT_DOF] {
+    fn at(&self, h: usize, i: usize, j: usize) -> [[f64; 2]; WAVE_DRIFT_DOF] {
         let n = self.omegas_rad_s.len();
         self.values[(h * n + i) * n + j]
     }
 
     /// Bilinear interpolation in (ω_i, ω_j) on heading slice `h`, zero below the first
     /// frequency (tapered to ω = 0) and held beyond the last.
-    pub fn on_slice(&self, h: usize, omega_i: f64, omega_j: f64) -> [[f64; 2]; DRIFT_DOF] {
+    pub fn on_slice(&self, h: usize, omega_i: f64, omega_j: f64) -> [[f64; 2]; WAVE_DRIFT_DOF] {
         let first = self.omegas_rad_s[0];
         let taper = (omega_i / first).clamp(0.0, 1.0) * (omega_j / first).clamp(0.0, 1.0);
         let (i0, wi) = bracket(&self.omegas_rad_s, omega_i);
         let (j0, wj) = bracket(&self.omegas_rad_s, omega_j);
         let last = self.omegas_rad_s.len() - 1;
         let (i1, j1) = ((i0 + 1).min(last), (j0 + 1).min(last));
-        let mut out = [[0.0; 2]; DRIFT_DOF];
+        let mut out = [[0.0; 2]; WAVE_DRIFT_DOF];
         for (i, w_i) in [(i0, 1.0 - wi), (i1, wi)] {
             for (j, w_j) in [(j0, 1.0 - wj), (j1, wj)] {
                 let w = w_i * w_j * taper;
                 if w != 0.0 {
                     let v = self.at(h, i, j);
-                    for d in 0..DRIFT_DOF {
+                    for d in 0..WAVE_DRIFT_DOF {
                         out[d][0] += w * v[d][0];
                         out[d][1] += w * v[d][1];
                     }
@@ -223,19 +223,19 @@ impl QuadraticTransferFunction {
     /// The QTF built from a diagonal (mean drift) by the rule that makes the full double sum
     /// identical to Newman's approximation in Standing's single-sum form:
     /// T_ij = √(T⁺_i T⁺_j) − √(T⁻_i T⁻_j), T⁺ = max(T, 0), T⁻ = max(−T, 0) (real).
-    pub fn from_diagonal(table: &DriftTable, speed_mps: f64) -> QuadraticTransferFunction {
+    pub fn from_diagonal(table: &WaveDriftTable, speed_mps: f64) -> QuadraticTransferFunction {
         let n = table.omegas_rad_s.len();
         let mut values = Vec::with_capacity(table.headings_rad.len() * n * n);
         for &beta in &table.headings_rad {
-            let diag: Vec<[f64; DRIFT_DOF]> = table
+            let diag: Vec<[f64; WAVE_DRIFT_DOF]> = table
                 .omegas_rad_s
                 .iter()
                 .map(|&w| table.coefficients(w, beta, speed_mps))
                 .collect();
             for a in &diag {
                 for b in &diag {
-                    let mut v = [[0.0; 2]; DRIFT_DOF];
-                    for d in 0..DRIFT_DOF {
+                    let mut v = [[0.0; 2]; WAVE_DRIFT_DOF];
+                    for d in 0..WAVE_DRIFT_DOF {
                         v[d][0] = (a[d].max(0.0) * b[d].max(0.0)).sqrt()
                             - ((-a[d]).max(0.0) * (-b[d]).max(0.0)).sqrt();
                     }
@@ -255,7 +255,7 @@ impl QuadraticTransferFunction {
 mod tests {
     use super::*;
 
-    fn table() -> DriftTable {
+    fn table() -> WaveDriftTable {
         // X = −(ω + U), Y = sin β·ω, K = 0, N = β·ω on a 2 speed × 4 heading × 3 frequency grid.
         let speeds = vec![0.0, 4.0];
         let headings: Vec<f64> = [-90.0_f64, 0.0, 90.0, 180.0]
@@ -271,7 +271,7 @@ mod tests {
                 }
             }
         }
-        DriftTable {
+        WaveDriftTable {
             speeds_mps: speeds,
             headings_rad: headings,
             omegas_rad_s: omegas,

@@ -4,17 +4,19 @@
 //!   surge drift at any heading and speed, and the Faltinsen et al. (1980) short-wave asymptote
 //!   (with the finite-draught factor of seed eq. 30) for sway and yaw; no roll moment (the
 //!   reflected-wave pressure acts at the waterline, so about the waterline origin K = 0).
-//! - `model = "table"`: a drift-table CSV ([`super::drift_csv`]), path relative to the ship file.
+//! - `model = "table"`: a drift-table CSV ([`super::wave_drift_csv`]), path relative to the ship file.
 //! - `model = "wamit"`: WAMIT `.8`/`.9` mean drift (zero speed) and optionally a `.12d` QTF.
 
 use std::path::Path;
 
 use serde::Deserialize;
 
-use super::{drift_csv, wamit};
+use super::{wamit, wave_drift_csv};
 use crate::config::{Check, FileError, FileKind};
-use crate::physics::drift::{DRIFT_DOF, DriftData, DriftTable, QuadraticTransferFunction};
-use crate::physics::drift_empirical::{HullForm, SpeedTerm, Waterline, snnm_surge_drift};
+use crate::physics::wave_drift::{
+    QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftData, WaveDriftTable,
+};
+use crate::physics::wave_drift_empirical::{HullForm, SpeedTerm, Waterline, snnm_surge_drift};
 use crate::units::GRAVITY_MPS2;
 
 /// Frequencies of a generated table: 0.10 to 3.00 rad/s every 0.05 rad/s (wavelengths from
@@ -35,7 +37,7 @@ pub const EMPIRICAL_SPEEDS_MPS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8
 /// `[drift]` as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawDrift {
+pub enum RawWaveDrift {
     /// SNNM + Faltinsen from the hull form.
     Empirical {
         /// Length of entrance L_E [m]: from the forward perpendicular to where the waterline
@@ -135,7 +137,7 @@ pub fn hull_form(
 }
 
 /// The empirical drift table of a hull form on the standard grid.
-pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> DriftTable {
+pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
     let waterline = Waterline::from_hull(form);
     let omegas = empirical_frequencies();
     let headings = empirical_headings();
@@ -149,7 +151,7 @@ pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> DriftTable {
             }
         }
     }
-    DriftTable {
+    WaveDriftTable {
         speeds_mps: EMPIRICAL_SPEEDS_MPS.to_vec(),
         headings_rad: headings,
         omegas_rad_s: omegas,
@@ -159,13 +161,13 @@ pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> DriftTable {
 
 /// Resolves `[drift]` for the ship file at `path`.
 pub fn resolve(
-    raw: &RawDrift,
+    raw: &RawWaveDrift,
     path: &Path,
     hull: &HullParticulars,
-) -> Result<DriftData, FileError> {
+) -> Result<WaveDriftData, FileError> {
     let beside = |file: &str| path.parent().unwrap_or(Path::new(".")).join(file);
     match raw {
-        RawDrift::Empirical {
+        RawWaveDrift::Empirical {
             entrance_length_m,
             run_length_m,
             draught_fore_m,
@@ -179,7 +181,7 @@ pub fn resolve(
                 *draught_fore_m,
                 *draught_aft_m,
             )?;
-            Ok(DriftData {
+            Ok(WaveDriftData {
                 table: empirical_table(&form, hull.density_kg_m3),
                 qtf: None,
                 source: format!(
@@ -187,17 +189,17 @@ pub fn resolve(
                 ),
             })
         }
-        RawDrift::Table { file } => {
+        RawWaveDrift::Table { file } => {
             let full = beside(file);
-            let table = drift_csv::read(&full)
+            let table = wave_drift_csv::read(&full)
                 .map_err(|e| invalid(path, "drift.file", format!("\"{file}\""), &e.to_string()))?;
-            Ok(DriftData {
+            Ok(WaveDriftData {
                 table,
                 qtf: None,
                 source: format!("table {}", full.display()),
             })
         }
-        RawDrift::Wamit {
+        RawWaveDrift::Wamit {
             mean_file,
             qtf_file,
             length_m,
@@ -212,7 +214,7 @@ pub fn resolve(
             let (x_o, z_o) = (*origin_forward_of_midship_m, *origin_depth_m);
             // Moments about midship: N_mid = N_o + x_o·Y, K_mid = K_o − z_o·Y.
             let to_midship =
-                |v: [f64; DRIFT_DOF]| [v[0], v[1], v[2] - z_o * v[1], v[3] + x_o * v[1]];
+                |v: [f64; WAVE_DRIFT_DOF]| [v[0], v[1], v[2] - z_o * v[1], v[3] + x_o * v[1]];
             let mean = wamit::read_mean_drift(&beside(mean_file), &scaling).map_err(|e| {
                 invalid(
                     path,
@@ -234,7 +236,7 @@ pub fn resolve(
                     ]));
                 }
             }
-            let table = DriftTable {
+            let table = WaveDriftTable {
                 speeds_mps: vec![0.0],
                 headings_rad: mean.headings_rad.clone(),
                 omegas_rad_s: mean.omegas_rad_s.clone(),
@@ -279,7 +281,7 @@ pub fn resolve(
                     })
                 }
             };
-            Ok(DriftData {
+            Ok(WaveDriftData {
                 table,
                 qtf,
                 source: format!(

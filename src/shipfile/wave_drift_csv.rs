@@ -17,14 +17,14 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::physics::drift::{DRIFT_DOF, DriftTable, wrap_angle};
+use crate::physics::wave_drift::{WAVE_DRIFT_DOF, WaveDriftTable, wrap_angle};
 
 /// The header line, exactly.
 pub const HEADER: &str =
     "omega_rad_s,heading_deg,speed_mps,surge_n_m2,sway_n_m2,roll_nm_m2,yaw_nm_m2";
 
 /// Reads a drift table file; errors name the file and line.
-pub fn read(path: &Path) -> Result<DriftTable, TableError> {
+pub fn read(path: &Path) -> Result<WaveDriftTable, TableError> {
     let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
         what: WHAT,
         path: path.to_path_buf(),
@@ -37,7 +37,7 @@ pub fn read(path: &Path) -> Result<DriftTable, TableError> {
 const WHAT: &str = "drift table";
 
 /// Parses drift-table text; `source` names it in messages.
-pub fn parse(text: &str, source: &str) -> Result<DriftTable, TableError> {
+pub fn parse(text: &str, source: &str) -> Result<WaveDriftTable, TableError> {
     let at = |line: usize, problem: String| TableError::Line {
         what: WHAT,
         source_name: source.to_string(),
@@ -51,7 +51,7 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, TableError> {
     };
     let mut header_seen = false;
     // Keys are bit patterns of the grid values (exactly as written), kept sorted by value.
-    let mut points: BTreeMap<(u64, u64, u64), [f64; DRIFT_DOF]> = BTreeMap::new();
+    let mut points: BTreeMap<(u64, u64, u64), [f64; WAVE_DRIFT_DOF]> = BTreeMap::new();
     let mut speeds = Vec::new();
     let mut headings = Vec::new();
     let mut omegas = Vec::new();
@@ -135,7 +135,7 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, TableError> {
             }
         }
     }
-    let table = DriftTable {
+    let table = WaveDriftTable {
         speeds_mps: speeds,
         headings_rad: headings,
         omegas_rad_s: omegas,
@@ -146,7 +146,7 @@ pub fn parse(text: &str, source: &str) -> Result<DriftTable, TableError> {
 }
 
 /// Formats a table in the file format, with a comment line describing its origin.
-pub fn format(table: &DriftTable, comment: &str) -> String {
+pub fn format(table: &WaveDriftTable, comment: &str) -> String {
     let mut out = String::new();
     for line in comment.lines() {
         let _ = writeln!(out, "# {line}");
@@ -177,7 +177,7 @@ pub fn format(table: &DriftTable, comment: &str) -> String {
 }
 
 /// Writes a table atomically (temporary file, then rename).
-pub fn write(path: &Path, table: &DriftTable, comment: &str) -> Result<(), TableError> {
+pub fn write(path: &Path, table: &WaveDriftTable, comment: &str) -> Result<(), TableError> {
     crate::output::write_text_atomic(path, &format(table, comment)).map_err(|source| {
         TableError::Write {
             what: WHAT,

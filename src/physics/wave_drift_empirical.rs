@@ -403,7 +403,7 @@ pub fn snnm_surge_drift(
 
 /// Mean wave drift loads per ζ_a², in weatherly body axes about midship.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct DriftLoads {
+pub struct WaveDriftLoads {
     /// Surge force X/ζ_a² [N/m²], positive forward (an added resistance is negative).
     pub surge_n_m2: f64,
     /// Sway force Y/ζ_a² [N/m²], positive to starboard.
@@ -412,17 +412,17 @@ pub struct DriftLoads {
     pub yaw_nm_m2: f64,
 }
 
-impl DriftLoads {
+impl WaveDriftLoads {
     /// All components zero.
-    pub const ZERO: DriftLoads = DriftLoads {
+    pub const ZERO: WaveDriftLoads = WaveDriftLoads {
         surge_n_m2: 0.0,
         sway_n_m2: 0.0,
         yaw_nm_m2: 0.0,
     };
 
     /// Every component multiplied by `factor` (e.g. ζ_a² or 2 S(ω) Δω).
-    pub fn scaled(self, factor: f64) -> DriftLoads {
-        DriftLoads {
+    pub fn scaled(self, factor: f64) -> WaveDriftLoads {
+        WaveDriftLoads {
             surge_n_m2: self.surge_n_m2 * factor,
             sway_n_m2: self.sway_n_m2 * factor,
             yaw_nm_m2: self.yaw_nm_m2 * factor,
@@ -430,10 +430,10 @@ impl DriftLoads {
     }
 }
 
-impl Add for DriftLoads {
-    type Output = DriftLoads;
-    fn add(self, o: DriftLoads) -> DriftLoads {
-        DriftLoads {
+impl Add for WaveDriftLoads {
+    type Output = WaveDriftLoads;
+    fn add(self, o: WaveDriftLoads) -> WaveDriftLoads {
+        WaveDriftLoads {
             surge_n_m2: self.surge_n_m2 + o.surge_n_m2,
             sway_n_m2: self.sway_n_m2 + o.sway_n_m2,
             yaw_nm_m2: self.yaw_nm_m2 + o.yaw_nm_m2,
@@ -441,8 +441,8 @@ impl Add for DriftLoads {
     }
 }
 
-impl AddAssign for DriftLoads {
-    fn add_assign(&mut self, o: DriftLoads) {
+impl AddAssign for WaveDriftLoads {
+    fn add_assign(&mut self, o: WaveDriftLoads) {
         *self = *self + o;
     }
 }
@@ -483,16 +483,16 @@ pub enum SpeedTerm {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ShortWaveDriftParts {
     /// Zero-speed asymptote (total reflection on the exposed waterline).
-    pub zero_speed: DriftLoads,
+    pub zero_speed: WaveDriftLoads,
     /// The [`SpeedTerm::Faltinsen1980`] forward-speed contribution (zero at U = 0).
-    pub speed_faltinsen1980: DriftLoads,
+    pub speed_faltinsen1980: WaveDriftLoads,
     /// The [`SpeedTerm::HeadingCosine`] forward-speed contribution (zero at U = 0).
-    pub speed_heading_cosine: DriftLoads,
+    pub speed_heading_cosine: WaveDriftLoads,
 }
 
 impl ShortWaveDriftParts {
     /// Zero-speed part plus the chosen forward-speed contribution.
-    pub fn total(&self, term: SpeedTerm) -> DriftLoads {
+    pub fn total(&self, term: SpeedTerm) -> WaveDriftLoads {
         match term {
             SpeedTerm::None => self.zero_speed,
             SpeedTerm::Faltinsen1980 => self.zero_speed + self.speed_faltinsen1980,
@@ -667,7 +667,7 @@ impl Waterline {
             }
             // t_x (t·k̂): sense-free, = cos θ cos(θ − β_w) with θ the tangent angle.
             let tt = seg.tx * (seg.tx * kx + seg.ty * ky);
-            let add = |acc: &mut DriftLoads, weight: f64| {
+            let add = |acc: &mut WaveDriftLoads, weight: f64| {
                 let fx = -q * weight * seg.nx * seg.length;
                 let fy = -q * weight * seg.ny * seg.length;
                 acc.surge_n_m2 += fx;
@@ -692,7 +692,7 @@ impl Waterline {
         beta_w_rad: f64,
         density_kg_m3: f64,
         speed_term: SpeedTerm,
-    ) -> DriftLoads {
+    ) -> WaveDriftLoads {
         self.drift_parts(omega_rad_s, speed_mps, beta_w_rad, density_kg_m3)
             .total(speed_term)
     }
@@ -707,7 +707,7 @@ pub fn short_wave_drift(
     speed_mps: f64,
     beta_w_rad: f64,
     density_kg_m3: f64,
-) -> DriftLoads {
+) -> WaveDriftLoads {
     Waterline::from_hull(hull).drift(
         omega_rad_s,
         speed_mps,
@@ -1106,8 +1106,8 @@ mod tests {
         let wl = Waterline::from_hull(&hull);
         for deg in [0.0_f64, 45.0, 90.0, 135.0, 180.0] {
             let p = wl.drift_parts(1.2, 0.0, deg.to_radians(), RHO);
-            assert_eq!(p.speed_faltinsen1980, DriftLoads::ZERO);
-            assert_eq!(p.speed_heading_cosine, DriftLoads::ZERO);
+            assert_eq!(p.speed_faltinsen1980, WaveDriftLoads::ZERO);
+            assert_eq!(p.speed_heading_cosine, WaveDriftLoads::ZERO);
             assert_eq!(p.total(SpeedTerm::Faltinsen1980), p.zero_speed);
         }
     }
