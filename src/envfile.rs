@@ -47,7 +47,7 @@ use crate::physics::weather::{Weather, WindForcing};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
 /// Errors of an environment file, or of combining it with a ship: the one input-file error.
-pub use crate::config::FileError;
+pub(crate) use crate::config::FileError;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -158,41 +158,41 @@ pub struct WaveSpec {
     /// The waves.
     pub sea: Sea,
     /// Directional spreading.
-    pub spreading: Spreading,
+    pub(crate) spreading: Spreading,
     /// Mean travel-to direction [rad], clockwise from north.
-    pub mean_direction_to_rad: f64,
+    pub(crate) mean_direction_to_rad: f64,
     /// Number of components.
-    pub components: usize,
+    pub(crate) components: usize,
     /// Which second-order loads to synthesise.
-    pub drift: WaveDriftMode,
+    pub(crate) drift: WaveDriftMode,
 }
 
 /// A validated wind.
 #[derive(Debug, Clone, PartialEq)]
-pub struct WindSpec {
+pub(crate) struct WindSpec {
     /// Mean speed at the reference height [m/s].
-    pub mean_speed_mps: f64,
+    pub(crate) mean_speed_mps: f64,
     /// Travel-to direction [rad].
-    pub direction_to_rad: f64,
+    pub(crate) direction_to_rad: f64,
     /// Gust spectrum.
-    pub gust: GustSpectrum,
+    pub(crate) gust: GustSpectrum,
     /// Reference height [m].
-    pub reference_height_m: f64,
+    pub(crate) reference_height_m: f64,
     /// Gust components.
-    pub gust_components: usize,
+    pub(crate) gust_components: usize,
 }
 
 /// A validated environment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvironmentSpec {
     /// Seed of all random streams.
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// Waves, if any.
     pub waves: Option<WaveSpec>,
     /// Wind, if any.
-    pub wind: Option<WindSpec>,
+    pub(crate) wind: Option<WindSpec>,
     /// Where it came from, for messages.
-    pub source: PathBuf,
+    pub(crate) source: PathBuf,
 }
 
 /// Reads and validates an environment file.

@@ -54,7 +54,6 @@
 //! `shared/reference/model.md` §1.1 of the project handbook.
 #![warn(missing_docs)]
 
-pub mod cli;
 pub mod config;
 pub mod envfile;
 pub mod environment;

@@ -4,9 +4,11 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+mod cli;
+
 fn main() -> ExitCode {
-    let cli = weatherly::cli::Cli::parse();
-    match weatherly::cli::run(cli) {
+    let cli = cli::Cli::parse();
+    match cli::run(cli) {
         Ok(code) => code,
         // A reader that closed the pipe (`| head`) wanted no more output; that is not an error
         // of the run (any file output was already written atomically).

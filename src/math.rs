@@ -11,7 +11,7 @@
 /// NaN, so a diverged state propagates to the result (where the caller's divergence check sees
 /// it) instead of indexing out of bounds.
 #[inline]
-pub fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
+pub(crate) fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
     let n = grid.len();
     if x.is_nan() {
         return (0, f64::NAN);
@@ -31,7 +31,7 @@ pub fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
 /// segment range, so it never underflows or overflows, whatever the predicate (a NaN `x`
 /// makes every comparison false and gives 0). `n` must be at least 2.
 #[inline]
-pub fn segment_index(n: usize, at_or_below: impl Fn(usize) -> bool) -> usize {
+pub(crate) fn segment_index(n: usize, at_or_below: impl Fn(usize) -> bool) -> usize {
     debug_assert!(n >= 2, "a segment needs two nodes");
     // Binary search for the first node above x, on indices (the nodes may be tuples).
     let (mut lo, mut hi) = (0usize, n);
@@ -48,14 +48,14 @@ pub fn segment_index(n: usize, at_or_below: impl Fn(usize) -> bool) -> usize {
 
 /// Linear interpolation between `a` (t = 0) and `b` (t = 1).
 #[inline]
-pub fn lerp(a: f64, b: f64, t: f64) -> f64 {
+pub(crate) fn lerp(a: f64, b: f64, t: f64) -> f64 {
     a + t * (b - a)
 }
 
 /// Gaussian elimination with partial pivoting for a 4×4 system. The mass matrix of a validated
 /// ship is symmetric positive definite, so a zero pivot cannot occur; should one appear the
 /// corresponding unknown is set to zero rather than dividing by zero.
-pub fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
+pub(crate) fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
     for col in 0..4 {
         let pivot = (col..4)
             .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
@@ -92,7 +92,7 @@ pub fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
 /// one per wave component per evaluation. For |x| beyond about 1e9 the reduction loses
 /// accuracy as any f64 phase does.
 #[inline]
-pub fn fast_sin_cos(x: f64) -> (f64, f64) {
+pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_PI_2;
     // Nearest quadrant q by the 1.5·2⁵² trick: pure floating-point arithmetic (no libm
     // `round`, which is a function call on baseline x86-64, and no float-to-int conversion,
@@ -142,17 +142,17 @@ pub fn fast_sin_cos(x: f64) -> (f64, f64) {
 /// 64-bit FNV-1a of `bytes`, continuing from `state` (start with [`FNV1A_OFFSET`]). Not a
 /// cryptographic hash: used for input digests and element ids, where it only has to change
 /// when the input does.
-pub fn fnv1a_continue(state: u64, bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a_continue(state: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(state, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
 }
 
 /// The FNV-1a 64 offset basis.
-pub const FNV1A_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+pub(crate) const FNV1A_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// 64-bit FNV-1a of `bytes`.
-pub fn fnv1a(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     fnv1a_continue(FNV1A_OFFSET, bytes)
 }
 

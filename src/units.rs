@@ -1,10 +1,10 @@
 //! Unit conversions used at the edges (ship files, CLI flags, summaries). The core is SI only.
 
 /// Metres per second in one knot (1852 m per hour, exact).
-pub const MPS_PER_KNOT: f64 = 1852.0 / 3600.0;
+pub(crate) const MPS_PER_KNOT: f64 = 1852.0 / 3600.0;
 
 /// Standard gravity [m/s²].
-pub const GRAVITY_MPS2: f64 = 9.80665;
+pub(crate) const GRAVITY_MPS2: f64 = 9.80665;
 
 /// Knots to metres per second.
 pub fn knots_to_mps(knots: f64) -> f64 {

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
-use crate::shipfile;
+use weatherly::shipfile;
 
 /// Runs `drift ...`.
 pub(super) fn run(cmd: &Drift) -> Result<ExitCode> {

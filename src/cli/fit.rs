@@ -1,5 +1,5 @@
 //! `weatherly fit hull|grid-uncertainty`: hull derivatives from captive tests
-//! ([`crate::fit::ship_file`]) and CFD grid verification ([`crate::fit::grid_uncertainty`]).
+//! ([`weatherly::fit::ship_file`]) and CFD grid verification ([`weatherly::fit::grid_uncertainty`]).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -10,8 +10,8 @@ use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 
 use super::check_flag;
-use crate::fit;
-use crate::shipfile;
+use weatherly::fit;
+use weatherly::shipfile;
 
 /// Runs `fit ...`.
 pub(super) fn run(cmd: &Fit) -> Result<ExitCode> {
@@ -172,7 +172,7 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
             .map_err(|e| anyhow::anyhow!("ship file `{}`: {e}", a.ship.display()))?;
         // The written file must itself be a valid ship file.
         shipfile::parse_and_resolve(&edited, path)?;
-        crate::output::write_text_atomic(path, &edited)
+        weatherly::output::write_text_atomic(path, &edited)
             .map_err(|e| anyhow::anyhow!("cannot write `{}`: {e}", path.display()))?;
         eprintln!("wrote {} ({} coefficients)", path.display(), values.len());
     }

@@ -1,5 +1,5 @@
 //! `weatherly imo level1|level2`: the IMO minimum propulsion power checks of
-//! [`crate::rules`].
+//! [`weatherly::rules`].
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -9,7 +9,7 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use serde_json::json;
 
-use crate::shipfile;
+use weatherly::shipfile;
 
 /// Runs `imo ...`; the exit code is 1 if the check fails.
 pub(super) fn run(cmd: &Imo) -> Result<ExitCode> {
@@ -45,7 +45,7 @@ pub struct Level1Args {
 fn run_level1(a: &Level1Args) -> Result<ExitCode> {
     let shipfile::ResolvedShip { model, particulars } = shipfile::load_ship(&a.ship)?;
     let file = a.ship.display();
-    let l1 = crate::rules::level1::assess_ship(&particulars, model.engine.as_ref())
+    let l1 = weatherly::rules::level1::assess_ship(&particulars, model.engine.as_ref())
         .map_err(|e| anyhow::anyhow!("ship file `{file}`: {e}"))?;
     let result = l1.result;
     let mut out = std::io::stdout().lock();
@@ -94,7 +94,7 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
 }
 
 fn run_level2(a: &Level1Args) -> Result<ExitCode> {
-    use crate::rules::level2::{Level2Config, assess};
+    use weatherly::rules::level2::{Level2Config, assess};
     let ship = shipfile::load(&a.ship)?;
     let file = a.ship.display();
     // The engine with its envelope line and any EPL, simulated or not.

@@ -10,15 +10,15 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
-use crate::config::ranges;
-use crate::envfile;
-use crate::maneuver::simulate::{
+use weatherly::config::ranges;
+use weatherly::envfile;
+use weatherly::maneuver::simulate::{
     DEFAULT_MAX_STEP_S, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice, RunStatus, Trajectory,
 };
-use crate::maneuver::{trim, turning, zigzag};
-use crate::physics::ship::ShipModel;
-use crate::physics::weather::Weather;
-use crate::units::*;
+use weatherly::maneuver::{trim, turning, zigzag};
+use weatherly::physics::ship::ShipModel;
+use weatherly::physics::weather::Weather;
+use weatherly::units::*;
 
 /// Runs `maneuver ...`; the exit code is 1 if the run diverged.
 pub(super) fn run(cmd: &Maneuver) -> Result<ExitCode> {
@@ -235,7 +235,8 @@ fn common_json(p: &Prepared, traj: &Trajectory) -> serde_json::Map<String, Value
         json!(if p.ship.has_roll() { 4 } else { 3 }),
     );
     // Delivered power on the straight approach, where the ship's K_Q is known.
-    let approach = crate::physics::state::MotionState::straight_ahead(p.speed_mps, 0.0).to_vector();
+    let approach =
+        weatherly::physics::state::MotionState::straight_ahead(p.speed_mps, 0.0).to_vector();
     let op = p
         .ship
         .propeller

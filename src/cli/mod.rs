@@ -12,13 +12,13 @@ use anyhow::{Result, bail};
 use clap::{Args, Parser, Subcommand};
 use serde_json::Value;
 
-use crate::config::Range;
-use crate::config::check::number;
-use crate::maneuver::simulate::Trajectory;
-use crate::output::{parquet, timeseries};
-use crate::physics::ship::ShipModel;
-use crate::physics::weather::Weather;
-use crate::shipfile;
+use weatherly::config::Range;
+use weatherly::config::check::number;
+use weatherly::maneuver::simulate::Trajectory;
+use weatherly::output::{parquet, timeseries};
+use weatherly::physics::ship::ShipModel;
+use weatherly::physics::weather::Weather;
+use weatherly::shipfile;
 
 // One module per subcommand; each handler parses and checks its flags, calls the library and
 // prints the result.

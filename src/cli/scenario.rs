@@ -10,11 +10,11 @@ use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
-use crate::config::ranges;
-use crate::envfile;
-use crate::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
-use crate::physics::weather::Weather;
-use crate::units::*;
+use weatherly::config::ranges;
+use weatherly::envfile;
+use weatherly::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
+use weatherly::physics::weather::Weather;
+use weatherly::units::*;
 
 /// `weatherly scenario ...`.
 #[derive(Debug, Subcommand)]
@@ -128,7 +128,7 @@ pub struct CourseKeepingArgs {
 
 /// Runs `scenario ...`; the exit code is 1 unless the run completed.
 pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
-    use crate::scenario::{self, Propulsion, Scenario};
+    use weatherly::scenario::{self, Propulsion, Scenario};
     let c = match cmd {
         ScenarioCommand::Advance(a) => &a.common,
         ScenarioCommand::Escape(a) => &a.common,

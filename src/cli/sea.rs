@@ -8,8 +8,8 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{check_flag, check_quantity};
-use crate::config::ranges;
-use crate::environment::spectrum::{Spectrum, default_jonswap_gamma};
+use weatherly::config::ranges;
+use weatherly::environment::spectrum::{Spectrum, default_jonswap_gamma};
 
 /// Runs `sea ...`.
 pub(super) fn run(cmd: &Sea) -> Result<ExitCode> {

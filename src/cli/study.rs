@@ -9,9 +9,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
 
-use crate::study::resolve::{self, EMBEDDED_DEFAULT_STUDY, RunCount, Study};
-use crate::study::runner::{self, RunOptions, Shard};
-use crate::study::slurm::{self, SlurmPlan};
+use weatherly::study::resolve::{self, EMBEDDED_DEFAULT_STUDY, RunCount, Study};
+use weatherly::study::runner::{self, RunOptions, Shard};
+use weatherly::study::slurm::{self, SlurmPlan};
 
 /// `weatherly study ...`.
 #[derive(Debug, Subcommand)]
@@ -86,7 +86,7 @@ pub struct ReportArgs {
 
 /// Writes the report of a finished study.
 pub fn report(a: &ReportArgs) -> Result<ExitCode> {
-    let (md, html) = crate::report::build::write(&a.dir)?;
+    let (md, html) = weatherly::report::build::write(&a.dir)?;
     writeln!(
         std::io::stdout(),
         "wrote {} and {}",
@@ -290,10 +290,10 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
     }
     let mut stdout = std::io::stdout().lock();
     if shard == Shard::WHOLE {
-        let verdict = crate::study::verdict::read(&out)?;
-        let md = crate::report::verdict_md::write(&out, &verdict)?;
+        let verdict = weatherly::study::verdict::read(&out)?;
+        let md = weatherly::report::verdict_md::write(&out, &verdict)?;
         if !a.no_report {
-            let (_, html) = crate::report::build::write(&out)?;
+            let (_, html) = weatherly::report::build::write(&out)?;
             writeln!(stdout, "report: {}", html.display())?;
         }
         writeln!(
@@ -305,7 +305,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             md.display()
         )?;
         for v in &verdict.variants {
-            let status = crate::report::cells::word(&v.minimum_power_status);
+            let status = weatherly::report::cells::word(&v.minimum_power_status);
             writeln!(
                 stdout,
                 "  {}: pass probability {:.3} [{:.3}, {:.3}] at {:.0} kW; minimum power {}",
@@ -349,8 +349,9 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
         },
     };
     let runs = runner::merge(&study, &a.dir)?;
-    let md = crate::report::verdict_md::write(&a.dir, &crate::study::verdict::read(&a.dir)?)?;
-    let (_, html) = crate::report::build::write(&a.dir)?;
+    let md =
+        weatherly::report::verdict_md::write(&a.dir, &weatherly::study::verdict::read(&a.dir)?)?;
+    let (_, html) = weatherly::report::build::write(&a.dir)?;
     writeln!(
         std::io::stdout(),
         "merged {runs} runs of study `{}`: {} and {}",
@@ -419,14 +420,14 @@ fn diff(a: &DiffArgs) -> Result<ExitCode> {
     if !(a.level > 0.0 && a.level < 1.0) {
         bail!("--level = {}: must be in (0, 1)", a.level);
     }
-    let old = crate::study::verdict::read(&a.old)?;
-    let new = crate::study::verdict::read(&a.new)?;
-    let d = crate::study::diff::diff(&old, &new, a.level);
+    let old = weatherly::study::verdict::read(&a.old)?;
+    let new = weatherly::study::verdict::read(&a.new)?;
+    let d = weatherly::study::diff::diff(&old, &new, a.level);
     let mut out = std::io::stdout().lock();
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&d)?)?;
     } else {
-        writeln!(out, "{}", crate::study::diff::text(&d))?;
+        writeln!(out, "{}", weatherly::study::diff::text(&d))?;
     }
     Ok(if d.any_flip {
         ExitCode::from(1)

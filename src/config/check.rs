@@ -154,18 +154,18 @@ pub fn number(x: f64) -> String {
 }
 
 /// An optional number as written, or `(not given)`.
-pub fn optional(x: Option<f64>) -> String {
+pub(crate) fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "(not given)".to_string(), number)
 }
 
 /// A list of numbers as TOML writes it: `[1, 2.5, 1e9]`.
-pub fn list(xs: &[f64]) -> String {
+pub(crate) fn list(xs: &[f64]) -> String {
     let items: Vec<String> = xs.iter().map(|x| number(*x)).collect();
     format!("[{}]", items.join(", "))
 }
 
 /// A computed number (not one the user wrote) to `significant` digits, as [`number`] prints it.
-pub fn rounded(x: f64, significant: usize) -> String {
+pub(crate) fn rounded(x: f64, significant: usize) -> String {
     match format!("{:.*e}", significant.saturating_sub(1), x).parse::<f64>() {
         Ok(r) => number(r),
         Err(_) => number(x),
@@ -182,17 +182,17 @@ pub struct Check<'a> {
 
 impl<'a> Check<'a> {
     /// A validator for `path`, a file of `kind`.
-    pub fn new(kind: FileKind, path: &'a Path) -> Self {
+    pub(crate) fn new(kind: FileKind, path: &'a Path) -> Self {
         Check { kind, path }
     }
 
     /// The file.
-    pub fn path(&self) -> &'a Path {
+    pub(crate) fn path(&self) -> &'a Path {
         self.path
     }
 
     /// The kind of file.
-    pub fn kind(&self) -> FileKind {
+    pub(crate) fn kind(&self) -> FileKind {
         self.kind
     }
 
@@ -211,7 +211,7 @@ impl<'a> Check<'a> {
     }
 
     /// A parse error with `message` (trailing whitespace trimmed).
-    pub fn parse_error(&self, message: &dyn fmt::Display) -> FileError {
+    pub(crate) fn parse_error(&self, message: &dyn fmt::Display) -> FileError {
         FileError::Parse {
             kind: self.kind,
             path: self.path.to_path_buf(),
@@ -220,7 +220,7 @@ impl<'a> Check<'a> {
     }
 
     /// An invalid value of `key`: `value` as written, `allowed` what would be accepted.
-    pub fn invalid(
+    pub(crate) fn invalid(
         &self,
         key: &str,
         value: impl fmt::Display,
@@ -236,7 +236,7 @@ impl<'a> Check<'a> {
     }
 
     /// `v` if it is finite and in the quantity's range `r`.
-    pub fn range(&self, key: &str, v: f64, r: Range) -> Result<f64, FileError> {
+    pub(crate) fn range(&self, key: &str, v: f64, r: Range) -> Result<f64, FileError> {
         if r.contains(v) {
             Ok(v)
         } else {
@@ -246,12 +246,12 @@ impl<'a> Check<'a> {
 
     /// `v` if it is finite and in [lo, hi], for bounds that follow from other values (a
     /// fraction of Lpp, the simulated duration).
-    pub fn within(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, FileError> {
+    pub(crate) fn within(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, FileError> {
         self.range(key, v, Range::new(lo, hi))
     }
 
     /// `v` if it is finite and > 0.
-    pub fn positive(&self, key: &str, v: f64) -> Result<f64, FileError> {
+    pub(crate) fn positive(&self, key: &str, v: f64) -> Result<f64, FileError> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
@@ -260,7 +260,7 @@ impl<'a> Check<'a> {
     }
 
     /// A count `n` in [lo, hi].
-    pub fn count<N>(&self, key: &str, n: N, (lo, hi): (N, N)) -> Result<N, FileError>
+    pub(crate) fn count<N>(&self, key: &str, n: N, (lo, hi): (N, N)) -> Result<N, FileError>
     where
         N: PartialOrd + fmt::Display + Copy,
     {
@@ -272,14 +272,14 @@ impl<'a> Check<'a> {
     }
 
     /// The word `s` of the vocabulary `T` (its own spelling or an accepted older one).
-    pub fn word<T: Word>(&self, key: &str, s: &str) -> Result<T, FileError> {
+    pub(crate) fn word<T: Word>(&self, key: &str, s: &str) -> Result<T, FileError> {
         T::from_word(s).ok_or_else(|| {
             self.invalid(key, format!("\"{s}\""), format!("one of {}", T::allowed()))
         })
     }
 
     /// The word of an optional key, or the vocabulary's default.
-    pub fn word_or_default<T: Word + Default>(
+    pub(crate) fn word_or_default<T: Word + Default>(
         &self,
         key: &str,
         s: Option<&str>,

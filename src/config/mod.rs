@@ -7,7 +7,7 @@
 
 pub mod check;
 pub mod ranges;
-pub mod vocabulary;
+pub(crate) mod vocabulary;
 
 pub use check::{Check, FileError, FileKind, TableError};
 pub use ranges::Range;

@@ -23,12 +23,12 @@ impl Range {
     }
 
     /// Whether `v` is finite and in [lo, hi].
-    pub fn contains(&self, v: f64) -> bool {
+    pub(crate) fn contains(&self, v: f64) -> bool {
         v.is_finite() && v >= self.lo && v <= self.hi
     }
 
     /// `(lo, hi)`.
-    pub fn bounds(&self) -> (f64, f64) {
+    pub(crate) fn bounds(&self) -> (f64, f64) {
         (self.lo, self.hi)
     }
 }
@@ -48,12 +48,12 @@ impl fmt::Display for Range {
 /// Maximum continuous rating of the main engine [kW]. The largest marine two-stroke engines
 /// deliver about 80 MW (e.g. 14-cylinder 96-bore engines); 200 MW leaves room for multi-engine
 /// plants while still catching a power typed in W.
-pub const MCR_KW: Range = Range::new(1.0, 2.0e5);
+pub(crate) const MCR_KW: Range = Range::new(1.0, 2.0e5);
 /// Rated (or commanded) propeller shaft speed [rpm]: slow-speed two-strokes turn at 60-130 rpm,
 /// geared medium-speed engines drive propellers up to a few hundred; 3000 catches rad/s slips.
-pub const SHAFT_RPM: Range = Range::new(0.1, 3000.0);
+pub(crate) const SHAFT_RPM: Range = Range::new(0.1, 3000.0);
 /// Lower bound of an engine power limit (EPL / ShaPoLi) [kW]; the upper bound is the MCR.
-pub const POWER_LIMIT_MIN_KW: f64 = 1.0;
+pub(crate) const POWER_LIMIT_MIN_KW: f64 = 1.0;
 /// Ship speed through the water [kn] (an initial speed, a reference speed).
 pub const SHIP_SPEED_KN: Range = Range::new(0.0, 40.0);
 /// A signed speed threshold [kn] (a criterion may require negative speed made good).
@@ -64,15 +64,15 @@ pub const WAVE_HEIGHT_M: Range = Range::new(0.0, 30.0);
 /// Wave period (peak, mean or regular) [s].
 pub const WAVE_PERIOD_S: Range = Range::new(1.0, 40.0);
 /// JONSWAP peak enhancement γ [-]; DNV-RP-C205 §3.5.5 gives 1 ≤ γ ≤ 7 for its rule.
-pub const JONSWAP_GAMMA: Range = Range::new(1.0, 10.0);
+pub(crate) const JONSWAP_GAMMA: Range = Range::new(1.0, 10.0);
 /// Spreading exponent, n of cosⁿ or s of cos-2s [-].
-pub const SPREADING_EXPONENT: Range = Range::new(0.5, 100.0);
+pub(crate) const SPREADING_EXPONENT: Range = Range::new(0.5, 100.0);
 /// A direction or relative angle [deg] (one turn either way).
-pub const DIRECTION_DEG: Range = Range::new(-360.0, 360.0);
+pub(crate) const DIRECTION_DEG: Range = Range::new(-360.0, 360.0);
 /// Mean wind speed at the reference height [m/s]; 80 m/s is above any recorded 1-hour mean.
-pub const WIND_SPEED_MPS: Range = Range::new(0.0, 80.0);
+pub(crate) const WIND_SPEED_MPS: Range = Range::new(0.0, 80.0);
 /// Mean wind speed at the reference height [kn] (the same bound as [`WIND_SPEED_MPS`]).
-pub const WIND_SPEED_KN: Range = Range::new(0.0, 155.0);
+pub(crate) const WIND_SPEED_KN: Range = Range::new(0.0, 155.0);
 /// Number of regular wave components or gust components.
 pub const COMPONENTS: (usize, usize) = (1, 5000);
 /// Simulated time of a scenario [s].

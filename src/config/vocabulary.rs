@@ -33,12 +33,12 @@ use serde::{Deserialize, Serialize};
 use crate::environment::gust::GustSpectrum;
 use crate::physics::engine::EnvelopeLine;
 use crate::physics::waves::WaveDriftMode;
-pub use crate::scenario::ScenarioKind;
-pub use crate::scenario::criteria::SpeedMeasure;
+pub(crate) use crate::scenario::ScenarioKind;
+pub(crate) use crate::scenario::criteria::SpeedMeasure;
 
 /// A closed set of words: serde gives the spelling (and any older spelling as an alias),
 /// [`Word::ALL`] the list shown in messages.
-pub trait Word: Copy + Serialize + DeserializeOwned + 'static {
+pub(crate) trait Word: Copy + Serialize + DeserializeOwned + 'static {
     /// Every word, in the order messages list them.
     const ALL: &'static [Self];
 
@@ -74,7 +74,7 @@ pub trait Word: Copy + Serialize + DeserializeOwned + 'static {
 /// `model`); studies sample the parametric ones.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum SpectrumModel {
+pub(crate) enum SpectrumModel {
     /// JONSWAP (Hasselmann et al. 1973), the North Sea fetch-limited spectrum.
     #[default]
     Jonswap,
@@ -107,7 +107,7 @@ impl Word for SpectrumModel {
 /// Directional spreading of the wave energy about the mean direction. The default is none
 /// (long-crested): a spread sea needs its exponent, which has no neutral value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum SpreadingModel {
+pub(crate) enum SpreadingModel {
     /// All energy travels in the mean direction.
     #[default]
     #[serde(rename = "long_crested", alias = "none")]
@@ -132,7 +132,7 @@ impl Word for SpreadingModel {
 /// DNV-RP-C205 §2.3 recommend for wind over the sea (steady wind is `none`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum GustModel {
+pub(crate) enum GustModel {
     /// NPD / Frøya.
     #[default]
     Npd,
@@ -171,7 +171,7 @@ impl Word for WaveDriftMode {
 /// How a study draws its sea states (required: no default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum SeaModelKind {
+pub(crate) enum SeaModelKind {
     /// MEPC.1/Circ.850/Rev.3 adverse conditions for the ship's Lpp.
     ImoAdverse,
     /// A scatter diagram over (H_s, T_z).
@@ -191,7 +191,7 @@ impl Word for SeaModelKind {
 /// Where a study's wind speed comes from when it is not sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum WindSpeedFrom {
+pub(crate) enum WindSpeedFrom {
     /// The 10-m wind of a fully developed Pierson–Moskowitz sea of the sampled H_s.
     PiersonMoskowitz,
     /// The Rev.3 adverse-conditions wind for the ship's Lpp.
@@ -209,7 +209,7 @@ impl Word for EnvelopeLine {
 /// The cross-flow drag constants of the unified low-speed hull model (required).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum CrossFlow {
+pub(crate) enum CrossFlow {
     /// Yoshimura's regression of the constants on L/d and L/B.
     Yoshimura,
     /// Hoerner's cross-flow drag coefficient with strip theory (C_r = 1).

@@ -11,10 +11,10 @@ use std::f64::consts::TAU;
 use rand::{Rng, RngExt};
 
 /// Davenport's length scale [m] in x = 1200 f/U₁₀ (wind.md §6) [M].
-pub const DAVENPORT_LENGTH_M: f64 = 1200.0;
+pub(crate) const DAVENPORT_LENGTH_M: f64 = 1200.0;
 
 /// NPD/Frøya spectral shape exponent n (wind.md §6) [M].
-pub const NPD_EXPONENT: f64 = 0.468;
+pub(crate) const NPD_EXPONENT: f64 = 0.468;
 
 /// Upper end [Hz] of the frequency band a [`GustRealisation`] covers.
 ///
@@ -25,7 +25,7 @@ pub const NPD_EXPONENT: f64 = 0.468;
 /// lie 11 %, 14 %, 17 % and 19 % of the NPD variance for U₀ = 10, 20, 30, 40 m/s, and 7 %
 /// (10 %) of the Davenport variance for U₁₀ = 10 (20) m/s (computed with
 /// [`GustSpectrum::variance_in_band`]).
-pub const GUST_BAND_TOP_HZ: f64 = 0.5;
+pub(crate) const GUST_BAND_TOP_HZ: f64 = 0.5;
 
 /// Simpson intervals per decade of frequency in the numerical variance integrals. The
 /// integrands f·S(f) are smooth in ln f and vary over about two decades, so this is far
@@ -38,7 +38,7 @@ const CORE_DECADES: f64 = 8.0;
 
 /// A gust spectrum S(f) of the along-wind speed (wind.md §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GustSpectrum {
+pub(crate) enum GustSpectrum {
     /// NPD / Frøya spectrum (ISO 19901-1, DNV-RP-C205 §2.3; constants from memory, [M]):
     ///
     /// ```text
@@ -70,7 +70,7 @@ impl GustSpectrum {
     /// S(f) [(m/s)²/Hz] at `frequency_hz` for the mean speed at 10 m `mean_speed_10m_mps` and
     /// the height `height_m` (NPD only). Zero for f < 0, a mean speed ≤ 0, a height ≤ 0 (NPD)
     /// or κ ≤ 0 (Davenport); finite for all other finite inputs.
-    pub fn density(&self, frequency_hz: f64, mean_speed_10m_mps: f64, height_m: f64) -> f64 {
+    pub(crate) fn density(&self, frequency_hz: f64, mean_speed_10m_mps: f64, height_m: f64) -> f64 {
         let f = frequency_hz;
         let u = mean_speed_10m_mps;
         if f < 0.0 || u <= 0.0 {
@@ -107,7 +107,7 @@ impl GustSpectrum {
 
     /// The variance σ² = ∫₀^∞ S(f) df [(m/s)²], by numerical integration
     /// ([`GustSpectrum::variance_in_band`] over [0, ∞)).
-    pub fn variance(&self, mean_speed_10m_mps: f64, height_m: f64) -> f64 {
+    pub(crate) fn variance(&self, mean_speed_10m_mps: f64, height_m: f64) -> f64 {
         self.variance_in_band(0.0, f64::INFINITY, mean_speed_10m_mps, height_m)
     }
 
@@ -118,7 +118,7 @@ impl GustSpectrum {
     /// a trapezoid below it, where S is flat (NPD) or linear (Davenport) in f; and above it
     /// the exact integral of the f^(−5/3) inertial-range tail both spectra share. The tails
     /// are below 10⁻⁵ of σ², the Simpson error far below that.
-    pub fn variance_in_band(
+    pub(crate) fn variance_in_band(
         &self,
         low_hz: f64,
         high_hz: f64,
@@ -204,7 +204,7 @@ fn simpson_log(a: f64, b: f64, s: &dyn Fn(f64) -> f64) -> f64 {
 /// One realisation of the gust speed u'(t) = Σ aᵢ cos(ωᵢ t + φᵢ) [m/s], to be added to the mean
 /// wind speed along the mean wind direction.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct GustRealisation {
+pub(crate) struct GustRealisation {
     /// (ωᵢ [rad/s], aᵢ [m/s], φᵢ [rad]) in increasing frequency.
     components: Vec<(f64, f64, f64)>,
     /// u'(t) sampled every [`SAMPLE_INTERVAL_S`] from t = 0 over the realised duration, so
@@ -215,11 +215,11 @@ pub struct GustRealisation {
 
 /// Interval of the precomputed gust samples [s]: 20 samples per period at the band top
 /// (0.5 Hz), interpolated by Catmull–Rom cubics (error below 1e-3 of a component's amplitude).
-pub const SAMPLE_INTERVAL_S: f64 = 0.1;
+pub(crate) const SAMPLE_INTERVAL_S: f64 = 0.1;
 
 impl GustRealisation {
     /// A realisation with no components: u'(t) ≡ 0.
-    pub fn none() -> Self {
+    pub(crate) fn none() -> Self {
         GustRealisation::default()
     }
 
@@ -247,7 +247,7 @@ impl GustRealisation {
     /// A [`GustSpectrum::None`] spectrum, a mean speed ≤ 0, a duration that is not finite or
     /// not above 1/[`GUST_BAND_TOP_HZ`], or zero components give no components at all, so
     /// [`GustRealisation::speed_fluctuation`] is exactly 0.
-    pub fn realise(
+    pub(crate) fn realise(
         spectrum: GustSpectrum,
         mean_speed_10m_mps: f64,
         height_m: f64,
@@ -315,17 +315,17 @@ impl GustRealisation {
     }
 
     /// The components (ωᵢ [rad/s], aᵢ [m/s], φᵢ [rad]), in increasing frequency.
-    pub fn components(&self) -> &[(f64, f64, f64)] {
+    pub(crate) fn components(&self) -> &[(f64, f64, f64)] {
         &self.components
     }
 
     /// The realisation's variance Σ aᵢ²/2 [(m/s)²], the long-record mean of u'(t)².
-    pub fn variance(&self) -> f64 {
+    pub(crate) fn variance(&self) -> f64 {
         self.components.iter().map(|&(_, a, _)| 0.5 * a * a).sum()
     }
 
     /// The gust speed u'(t) = Σ aᵢ cos(ωᵢ t + φᵢ) [m/s] at time `t_s` [s].
-    pub fn speed_fluctuation(&self, t_s: f64) -> f64 {
+    pub(crate) fn speed_fluctuation(&self, t_s: f64) -> f64 {
         let x = t_s / SAMPLE_INTERVAL_S;
         let k = x.floor();
         let n = self.samples.len();

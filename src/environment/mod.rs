@@ -2,11 +2,11 @@
 //! gusts, and the deterministic random streams they are drawn from. Loads on the ship are in
 //! [`crate::physics`].
 
-pub mod gust;
+pub(crate) mod gust;
 /// Wave scatter diagrams (H_s, T_z occurrence tables such as IACS Rec. 34) and deterministic
 /// sampling of sea states from them.
-pub mod scatter;
-pub mod sea;
+pub(crate) mod scatter;
+pub(crate) mod sea;
 pub mod seeding;
 pub mod spectrum;
-pub mod wind_field;
+pub(crate) mod wind_field;

@@ -39,40 +39,40 @@ const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
 
 /// One class of a scatter diagram: an H_s × T_z rectangle and how often it occurs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cell {
+pub(crate) struct Cell {
     /// Lower bound of the H_s class [m] (inclusive).
-    pub hs_min_m: f64,
+    pub(crate) hs_min_m: f64,
     /// Upper bound of the H_s class [m] (exclusive).
-    pub hs_max_m: f64,
+    pub(crate) hs_max_m: f64,
     /// Lower bound of the T_z class [s] (inclusive).
-    pub tz_min_s: f64,
+    pub(crate) tz_min_s: f64,
     /// Upper bound of the T_z class [s] (exclusive).
-    pub tz_max_s: f64,
+    pub(crate) tz_max_s: f64,
     /// Occurrence count, in the units of the source (e.g. per 100,000 observations); ≥ 0.
-    pub count: f64,
+    pub(crate) count: f64,
 }
 
 impl Cell {
     /// Midpoint of the H_s class [m].
-    pub fn hs_mid_m(&self) -> f64 {
+    pub(crate) fn hs_mid_m(&self) -> f64 {
         0.5 * (self.hs_min_m + self.hs_max_m)
     }
 
     /// Midpoint of the T_z class [s].
-    pub fn tz_mid_s(&self) -> f64 {
+    pub(crate) fn tz_mid_s(&self) -> f64 {
         0.5 * (self.tz_min_s + self.tz_max_s)
     }
 }
 
 /// A sea state drawn from a scatter diagram by [`ScatterDiagram::sample`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ScatterSample {
+pub(crate) struct ScatterSample {
     /// Significant wave height [m].
-    pub hs_m: f64,
+    pub(crate) hs_m: f64,
     /// Mean zero-up-crossing period [s].
-    pub tz_s: f64,
+    pub(crate) tz_s: f64,
     /// Index of the drawn cell in [`ScatterDiagram::cells`].
-    pub cell_index: usize,
+    pub(crate) cell_index: usize,
 }
 
 /// A wave scatter diagram: occurrence counts over (H_s, T_z) classes.
@@ -80,7 +80,7 @@ pub struct ScatterSample {
 /// Cells are kept in a fixed order, row-major by H_s then T_z (ascending lower bounds), whatever
 /// the order of the input; sampling depends on that order, so it is part of the contract.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ScatterDiagram {
+pub(crate) struct ScatterDiagram {
     /// Name and provenance (the source label given to [`ScatterDiagram::parse`], plus any
     /// conditioning applied).
     name: String,
@@ -113,7 +113,7 @@ struct RawRow {
 /// What is wrong with a scatter table, or with a conditioning of it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum ScatterError {
+pub(crate) enum ScatterError {
     /// A problem on one line (1-based) of the table text.
     #[error("{source_name}:{line}: {problem}")]
     Line {
@@ -375,7 +375,7 @@ impl ScatterDiagram {
     /// rows are added (see the file header). Rec. 34 prescribes a two-parameter Pierson–Moskowitz
     /// spectrum in (H_s, T_z) with cos² spreading and all headings equally likely [M/S,
     /// `regulation.md` §6.1].
-    pub fn iacs_rec34_north_atlantic() -> ScatterDiagram {
+    pub(crate) fn iacs_rec34_north_atlantic() -> ScatterDiagram {
         // The text is compiled in and the unit test `shipped_table_parses_and_matches_the_source`
         // parses exactly this text, so this cannot fail in a build whose tests pass.
         ScatterDiagram::parse(
@@ -403,28 +403,28 @@ impl ScatterDiagram {
     }
 
     /// Name and provenance of the diagram (the parse source plus any conditioning).
-    pub fn name(&self) -> &str {
+    pub(crate) fn name(&self) -> &str {
         &self.name
     }
 
     /// The cells, row-major by H_s then T_z.
-    pub fn cells(&self) -> &[Cell] {
+    pub(crate) fn cells(&self) -> &[Cell] {
         &self.cells
     }
 
     /// Sum of all counts (in the source's units; 68,563.9 for the shipped partial table).
-    pub fn total(&self) -> f64 {
+    pub(crate) fn total(&self) -> f64 {
         self.cumulative.last().copied().unwrap_or(0.0)
     }
 
     /// Occurrence-weighted mean H_s [m]; with the uniform-within-cell assumption each cell
     /// contributes its class midpoint.
-    pub fn mean_hs_m(&self) -> f64 {
+    pub(crate) fn mean_hs_m(&self) -> f64 {
         self.weighted_mean(Cell::hs_mid_m)
     }
 
     /// Occurrence-weighted mean T_z [s] (class midpoints, as for [`Self::mean_hs_m`]).
-    pub fn mean_tz_s(&self) -> f64 {
+    pub(crate) fn mean_tz_s(&self) -> f64 {
         self.weighted_mean(Cell::tz_mid_s)
     }
 
@@ -437,7 +437,7 @@ impl ScatterDiagram {
     /// T_z ∈ [tz_min_s, tz_max_s), taking each cell as uniform in both variables, so partly
     /// covered cells count in proportion to the covered area. Infinite bounds are allowed; an
     /// empty or NaN range gives 0.
-    pub fn probability_of(
+    pub(crate) fn probability_of(
         &self,
         hs_min_m: f64,
         hs_max_m: f64,
@@ -464,7 +464,7 @@ impl ScatterDiagram {
     ///
     /// # Errors
     /// If a bound is NaN, if hs_min_m ≥ hs_max_m, or if no cell with a positive count is left.
-    pub fn conditioned(
+    pub(crate) fn conditioned(
         &self,
         hs_min_m: f64,
         hs_max_m: f64,
@@ -517,7 +517,7 @@ impl ScatterDiagram {
     ///
     /// Deterministic and panic-free: each u is clamped to [0, 1) (NaN is taken as 0), and cells
     /// with a zero count are never drawn.
-    pub fn sample(&self, u1: f64, u2: f64, u3: f64) -> ScatterSample {
+    pub(crate) fn sample(&self, u1: f64, u2: f64, u3: f64) -> ScatterSample {
         let target = clamp_unit(u1) * self.total();
         // First cell whose cumulative count exceeds the target. Zero-count cells do not raise
         // the cumulative sum and so are skipped; the min() guards the case u1·total rounding up
@@ -615,7 +615,7 @@ fn grid_width(rows: &[RawRow], col: usize, name: &str, source: &str) -> Result<f
 ///
 /// Cost: one 8000-interval Simpson integration (tens of µs). Returns NaN when tz_s is not finite
 /// and positive or γ is not finite and ≥ 1.
-pub fn peak_period_from_zero_crossing(tz_s: f64, gamma: f64) -> f64 {
+pub(crate) fn peak_period_from_zero_crossing(tz_s: f64, gamma: f64) -> f64 {
     if !(tz_s.is_finite() && tz_s > 0.0 && gamma.is_finite() && gamma >= 1.0) {
         return f64::NAN;
     }

@@ -21,25 +21,25 @@ const FALLBACK_BAND_RAD_S: (f64, f64) = (0.2, 2.0);
 
 /// One regular, deep-water wave component of a realised sea.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WaveComponent {
+pub(crate) struct WaveComponent {
     /// Circular frequency ω [rad/s].
-    pub omega_rad_s: f64,
+    pub(crate) omega_rad_s: f64,
     /// Deep-water wavenumber k = ω²/g [rad/m].
-    pub wavenumber_rad_m: f64,
+    pub(crate) wavenumber_rad_m: f64,
     /// Amplitude a = √(2 S(ω) Δω) [m].
-    pub amplitude_m: f64,
+    pub(crate) amplitude_m: f64,
     /// Travel-to direction θ in the earth frame, clockwise from north [rad]. Not wrapped: only its
     /// cosine and sine are used.
-    pub direction_to_rad: f64,
+    pub(crate) direction_to_rad: f64,
     /// Phase φ ∈ [0, 2π) [rad].
-    pub phase_rad: f64,
+    pub(crate) phase_rad: f64,
 }
 
 /// A realised sea state: the wave components in ascending frequency.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SeaState {
+pub(crate) struct SeaState {
     /// The components, one per frequency bin, in ascending ω.
-    pub components: Vec<WaveComponent>,
+    pub(crate) components: Vec<WaveComponent>,
 }
 
 /// ∫ S dω over [lo, lo + width] by Simpson's rule with 8 intervals.
@@ -89,7 +89,7 @@ impl SeaState {
     /// spreading does not change the frequencies or phases.
     ///
     /// A spectrum that is identically zero (H_s = 0) gives amplitudes of exactly 0.0.
-    pub fn realise(
+    pub(crate) fn realise(
         spectrum: &Spectrum,
         spreading: &Spreading,
         mean_direction_to_rad: f64,
@@ -130,7 +130,7 @@ impl SeaState {
 
     /// Surface elevation η [m] (positive up) at time t [s] and earth position (north, east) [m]:
     /// η = Σ a_i cos(ω_i t − k_i (x cos θ_i + y sin θ_i) + φ_i).
-    pub fn elevation(&self, t_s: f64, north_m: f64, east_m: f64) -> f64 {
+    pub(crate) fn elevation(&self, t_s: f64, north_m: f64, east_m: f64) -> f64 {
         self.components
             .iter()
             .map(|c| {
@@ -143,7 +143,7 @@ impl SeaState {
     }
 
     /// Variance of the realised elevation Σ a_i²/2 [m²]: the realised m₀.
-    pub fn variance_m2(&self) -> f64 {
+    pub(crate) fn variance_m2(&self) -> f64 {
         self.components
             .iter()
             .map(|c| 0.5 * c.amplitude_m * c.amplitude_m)
@@ -151,7 +151,7 @@ impl SeaState {
     }
 
     /// Significant height of the realised sea, 4√(Σ a_i²/2) [m].
-    pub fn significant_height_m(&self) -> f64 {
+    pub(crate) fn significant_height_m(&self) -> f64 {
         4.0 * self.variance_m2().sqrt()
     }
 }

@@ -52,7 +52,7 @@ const LANCZOS_COEFFICIENTS: [f64; 9] = [
 ///
 /// Relative accuracy about 1e-15 for moderate x. Returns +∞ at the poles x = 0, −1, −2, … and NaN
 /// for NaN or −∞.
-pub fn ln_gamma(x: f64) -> f64 {
+pub(crate) fn ln_gamma(x: f64) -> f64 {
     if x < 0.5 {
         // Reflection Γ(x)Γ(1−x) = π/sin(πx) keeps the series in its accurate range x ≥ ½.
         let sin_pi_x = (PI * x).sin().abs();
@@ -76,7 +76,7 @@ fn ln_gamma_lanczos(x: f64) -> f64 {
 /// The Gamma function Γ(x), including its sign for negative non-integer x.
 ///
 /// Overflows to +∞ above x ≈ 171.6; use [`ln_gamma`] for ratios of large arguments.
-pub fn gamma(x: f64) -> f64 {
+pub(crate) fn gamma(x: f64) -> f64 {
     if x < 0.5 {
         // Reflection, so the sign of Γ for negative x comes out of sin(πx).
         PI / ((PI * x).sin() * ln_gamma_lanczos(1.0 - x).exp())
@@ -104,7 +104,7 @@ pub fn default_jonswap_gamma(hs_m: f64, tp_s: f64) -> f64 {
 /// The approximate JONSWAP normaliser of DNV-RP-C205, A_γ = 1 − 0.287 ln γ (`waves.md` §2.3).
 ///
 /// Multiplying S_PM·γ^r by A_γ gives H_m0 within −0.9 … +0.1 % of H_s for 1 ≤ γ ≤ 7.
-pub fn jonswap_a_gamma(gamma: f64) -> f64 {
+pub(crate) fn jonswap_a_gamma(gamma: f64) -> f64 {
     1.0 - 0.287 * gamma.ln()
 }
 
@@ -115,7 +115,7 @@ pub fn jonswap_a_gamma(gamma: f64) -> f64 {
 /// tabulates 0.8028, 0.6558, 0.5381 and 0.4494 for γ = 2, 3.3, 5 and 7. If the integral is not a
 /// positive finite number (γ ≤ 0 or NaN), A_γ is returned instead so that the caller still gets
 /// the formula's value rather than a division artefact.
-pub fn jonswap_normaliser(gamma: f64) -> f64 {
+pub(crate) fn jonswap_normaliser(gamma: f64) -> f64 {
     if gamma == 1.0 {
         return 1.0;
     }
@@ -138,16 +138,16 @@ pub fn jonswap_normaliser(gamma: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OchiHubbleFamily {
     /// Significant wave height of this family, H_sj [m].
-    pub hs_m: f64,
+    pub(crate) hs_m: f64,
     /// Modal (peak) frequency of this family, ω_mj [rad/s].
-    pub omega_m_rad_s: f64,
+    pub(crate) omega_m_rad_s: f64,
     /// Shape parameter λ_j [-]; λ = 1 is Pierson–Moskowitz, larger λ is peakier.
-    pub lambda: f64,
+    pub(crate) lambda: f64,
 }
 
 impl OchiHubbleFamily {
     /// A family that contributes nothing (H_s = 0); use it for a single-family spectrum.
-    pub const NONE: OchiHubbleFamily = OchiHubbleFamily {
+    pub(crate) const NONE: OchiHubbleFamily = OchiHubbleFamily {
         hs_m: 0.0,
         omega_m_rad_s: 1.0,
         lambda: 1.0,
@@ -423,7 +423,7 @@ impl Spectrum {
     /// JONSWAP exactly as written in DNV-RP-C205/IEC, with A_γ = 1 − 0.287 ln γ. It reproduces the
     /// handbook reference values (`waves.md` §3), but its H_m0 differs from H_s by −0.9 … +0.1 %
     /// (H_m0 = 4.0048 m for H_s = 4 m, γ = 3.3).
-    pub fn jonswap_dnv(hs_m: f64, tp_s: f64, gamma: f64) -> Spectrum {
+    pub(crate) fn jonswap_dnv(hs_m: f64, tp_s: f64, gamma: f64) -> Spectrum {
         Spectrum::Jonswap {
             hs_m,
             tp_s,
@@ -449,14 +449,14 @@ impl Spectrum {
     }
 
     /// Ochi–Hubble spectrum from two families; pass [`OchiHubbleFamily::NONE`] for a single one.
-    pub fn ochi_hubble(families: [OchiHubbleFamily; 2]) -> Spectrum {
+    pub(crate) fn ochi_hubble(families: [OchiHubbleFamily; 2]) -> Spectrum {
         Spectrum::OchiHubble { families }
     }
 
     /// A tabulated spectrum. Pairs beyond the shorter vector and pairs with a non-finite value are
     /// dropped, the rest are sorted by frequency, and negative densities are set to 0 (a spectrum
     /// is a variance density, and a negative one would make component amplitudes NaN).
-    pub fn tabulated(omega_rad_s: Vec<f64>, density_m2_s_rad: Vec<f64>) -> Spectrum {
+    pub(crate) fn tabulated(omega_rad_s: Vec<f64>, density_m2_s_rad: Vec<f64>) -> Spectrum {
         let mut pairs: Vec<(f64, f64)> = omega_rad_s
             .into_iter()
             .zip(density_m2_s_rad)
@@ -570,7 +570,7 @@ impl Spectrum {
     }
 
     /// H_m0 = 4√m₀ [m].
-    pub fn significant_height_m(&self) -> f64 {
+    pub(crate) fn significant_height_m(&self) -> f64 {
         self.moments().significant_height_m()
     }
 
@@ -632,7 +632,7 @@ impl Spectrum {
     /// A spectrum with zero energy but a defined shape (H_s = 0) returns the band of the same shape
     /// at unit height, so that downstream frequencies stay positive; an all-zero table returns its
     /// extent; a spectrum with no shape at all (invalid period, empty table) returns (0, 0).
-    pub fn frequency_range(&self, energy_fraction: f64) -> (f64, f64) {
+    pub(crate) fn frequency_range(&self, energy_fraction: f64) -> (f64, f64) {
         let fraction = if energy_fraction.is_nan() {
             1.0
         } else {
@@ -728,7 +728,7 @@ fn tabulated_density(omega: &[f64], density: &[f64], w: f64) -> f64 {
 /// Built once by [`Spreading::cos2s`] / [`Spreading::cos_n`]; fields are private so that the table
 /// always matches its parameter.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SpreadingTable {
+pub(crate) struct SpreadingTable {
     /// Half-width of the support: the table spans [−half_width, +half_width].
     half_width: f64,
     /// CDF at −half_width + j·step, from 0 to exactly 1; empty if the density could not be
@@ -810,7 +810,7 @@ fn wrap_pi(angle: f64) -> f64 {
 /// build the inverse-CDF table used by [`Spreading::sample`]. The IMO MEPC.1/Circ.850 short-crested
 /// sea (cos² over ±90°) is `Spreading::cos_n(2.0)`.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Spreading {
+pub(crate) enum Spreading {
     /// No spreading: every component travels in the mean direction (D is a Dirac delta).
     LongCrested,
     /// Longuet-Higgins cos-2s over |Δθ| ≤ π:
@@ -833,13 +833,13 @@ pub enum Spreading {
 
 impl Spreading {
     /// A long-crested (unidirectional) sea.
-    pub fn long_crested() -> Spreading {
+    pub(crate) fn long_crested() -> Spreading {
         Spreading::LongCrested
     }
 
     /// cos-2s spreading with exponent s. If the density cannot be normalised (s ≤ −½ or NaN),
     /// [`Spreading::sample`] returns 0, i.e. the sea samples as long-crested.
-    pub fn cos2s(s: f64) -> Spreading {
+    pub(crate) fn cos2s(s: f64) -> Spreading {
         let c = cos2s_constant(s);
         Spreading::Cos2s {
             s,
@@ -849,7 +849,7 @@ impl Spreading {
 
     /// cosⁿ spreading with exponent n. If the density cannot be normalised (n ≤ −1 or NaN),
     /// [`Spreading::sample`] returns 0, i.e. the sea samples as long-crested.
-    pub fn cos_n(n: f64) -> Spreading {
+    pub(crate) fn cos_n(n: f64) -> Spreading {
         let c = cos_n_constant(n);
         Spreading::CosN {
             n,
@@ -858,7 +858,7 @@ impl Spreading {
     }
 
     /// The normalising constant C of D = C·shape (`waves.md` §4), None for a long-crested sea.
-    pub fn normalisation(&self) -> Option<f64> {
+    pub(crate) fn normalisation(&self) -> Option<f64> {
         match self {
             Spreading::LongCrested => None,
             Spreading::Cos2s { s, .. } => Some(cos2s_constant(*s)),
@@ -867,7 +867,7 @@ impl Spreading {
     }
 
     /// Half-width of the support [rad]: π for cos-2s, π/2 for cosⁿ, 0 for long-crested.
-    pub fn support_half_width(&self) -> f64 {
+    pub(crate) fn support_half_width(&self) -> f64 {
         match self {
             Spreading::LongCrested => 0.0,
             Spreading::Cos2s { .. } => PI,
@@ -880,7 +880,7 @@ impl Spreading {
     /// Integrates to 1 over its support. The long-crested delta has no density and returns 0
     /// everywhere: integrals over direction must treat that case as a single direction. Returns 0
     /// for a non-finite Δθ.
-    pub fn density(&self, dtheta_rad: f64) -> f64 {
+    pub(crate) fn density(&self, dtheta_rad: f64) -> f64 {
         if !dtheta_rad.is_finite() {
             return 0.0;
         }
@@ -897,7 +897,7 @@ impl Spreading {
     /// Deterministic: linear interpolation in a 2001-point CDF table built at construction (which
     /// holds the CDF to ~1e-12; the interpolated inverse is within ~1e-6 rad). u is clamped to
     /// [0, 1]; NaN gives 0. Long-crested always gives 0.
-    pub fn sample(&self, u: f64) -> f64 {
+    pub(crate) fn sample(&self, u: f64) -> f64 {
         if u.is_nan() {
             return 0.0;
         }

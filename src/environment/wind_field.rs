@@ -6,18 +6,18 @@ use super::gust::GustRealisation;
 
 /// Air velocity field, uniform in space.
 #[derive(Debug, Clone)]
-pub struct WindField {
+pub(crate) struct WindField {
     /// Mean wind speed at the reference height [m/s].
-    pub mean_speed_mps: f64,
+    pub(crate) mean_speed_mps: f64,
     /// Direction the air moves to [rad], clockwise from north (coming-from + π).
-    pub direction_to_rad: f64,
+    pub(crate) direction_to_rad: f64,
     /// Gust speed fluctuations along the mean direction, if any.
-    pub gusts: Option<GustRealisation>,
+    pub(crate) gusts: Option<GustRealisation>,
 }
 
 impl WindField {
     /// Wind speed at time `t_s` [m/s] (never negative).
-    pub fn speed_mps(&self, t_s: f64) -> f64 {
+    pub(crate) fn speed_mps(&self, t_s: f64) -> f64 {
         let gust = self
             .gusts
             .as_ref()
@@ -26,7 +26,7 @@ impl WindField {
     }
 
     /// Air velocity (north, east) at time `t_s` [m/s].
-    pub fn air_velocity_mps(&self, t_s: f64) -> [f64; 2] {
+    pub(crate) fn air_velocity_mps(&self, t_s: f64) -> [f64; 2] {
         let u = self.speed_mps(t_s);
         let (s, c) = self.direction_to_rad.sin_cos();
         [u * c, u * s]

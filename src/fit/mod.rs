@@ -24,13 +24,13 @@ pub struct CaptivePoint {
     /// Speed of the test [kn] (information only).
     pub speed_kn: Option<f64>,
     /// v' = v/U (weatherly sign: v > 0 to starboard; a positive drift angle β has v' = −sin β).
-    pub v_prime: f64,
+    pub(crate) v_prime: f64,
     /// r' = r L/U (positive turning to starboard).
-    pub r_prime: f64,
+    pub(crate) r_prime: f64,
     /// X', Y', N' and optionally K' (same basis as N').
     pub loads: [Option<f64>; 4],
     /// Standard uncertainties of the loads, if given; the fit then weights by 1/u².
-    pub uncertainty: [Option<f64>; 4],
+    pub(crate) uncertainty: [Option<f64>; 4],
 }
 
 /// A polynomial term's value as a function of (v', r').
@@ -56,7 +56,7 @@ impl Component {
     }
 
     /// The polynomial terms: (suffix, regressor).
-    pub fn terms(self) -> Vec<(&'static str, Regressor)> {
+    pub(crate) fn terms(self) -> Vec<(&'static str, Regressor)> {
         match self {
             Component::Surge => vec![
                 ("0", |_, _| 1.0),

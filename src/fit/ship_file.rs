@@ -15,14 +15,14 @@ use crate::physics::ship::ShipModel;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AddedMassCorrection {
     /// m'_x [-].
-    pub surge_prime: f64,
+    pub(crate) surge_prime: f64,
     /// m'_y [-].
-    pub sway_prime: f64,
+    pub(crate) sway_prime: f64,
 }
 
 impl AddedMassCorrection {
     /// The correction of `hull` in water of density `density_kg_m3` [kg/m³].
-    pub fn of(hull: &MmgHull, density_kg_m3: f64) -> Self {
+    pub(crate) fn of(hull: &MmgHull, density_kg_m3: f64) -> Self {
         let half_rho_l2d = 0.5 * density_kg_m3 * hull.lpp_m * hull.lpp_m * hull.draught_m;
         AddedMassCorrection {
             surge_prime: hull.added_mass_surge_kg / half_rho_l2d,
@@ -97,11 +97,11 @@ pub fn fit_ship_hull(
 #[derive(Debug, Clone, PartialEq)]
 pub struct FittedValue {
     /// Ship-file key, e.g. `y_v`.
-    pub key: String,
+    pub(crate) key: String,
     /// Value as the ship file takes it (added-mass corrected) [-].
-    pub value: f64,
+    pub(crate) value: f64,
     /// Standard error of the fit [-].
-    pub standard_error: f64,
+    pub(crate) standard_error: f64,
 }
 
 impl ShipHullFit {

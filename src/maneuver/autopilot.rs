@@ -11,7 +11,7 @@ use crate::physics::state::{IX_HEADING, IX_YAW_RATE, StateVector};
 use crate::physics::wave_drift::wrap_angle;
 
 /// Default controller sample interval [s].
-pub const DEFAULT_SAMPLE_S: f64 = 1.0;
+pub(crate) const DEFAULT_SAMPLE_S: f64 = 1.0;
 
 /// PID gains and limits of a heading autopilot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,9 +33,9 @@ pub struct AutopilotGains {
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeadingAutopilot {
     /// Gains and limits.
-    pub gains: AutopilotGains,
+    pub(crate) gains: AutopilotGains,
     /// Heading to hold [rad], clockwise from north.
-    pub target_heading_rad: f64,
+    pub(crate) target_heading_rad: f64,
     integral: f64,
     last_sample_s: f64,
     initial_command: f64,
@@ -56,7 +56,7 @@ impl HeadingAutopilot {
     }
 
     /// The heading error e = wrap(ψ_ref − ψ) [rad].
-    pub fn error(&self, y: &StateVector) -> f64 {
+    pub(crate) fn error(&self, y: &StateVector) -> f64 {
         wrap_angle(self.target_heading_rad - y[IX_HEADING])
     }
 

@@ -10,7 +10,7 @@ use crate::units::MPS_PER_KNOT;
 /// Delivered power P_D = 2π n Q [W] at the calm-water self-propulsion point at `speed_kn` [kn];
 /// `None` without K_Q; infinite when no propeller rate up to the trim limit gives enough
 /// thrust (the ship cannot reach that speed at any power the search knows).
-pub fn delivered_power_w(ship: &ShipModel, speed_kn: f64) -> Option<f64> {
+pub(crate) fn delivered_power_w(ship: &ShipModel, speed_kn: f64) -> Option<f64> {
     let speed = speed_kn * MPS_PER_KNOT;
     let Some(n) = self_propulsion_rate(ship, speed) else {
         return Some(f64::INFINITY);
@@ -33,7 +33,7 @@ pub fn delivered_power_w(ship: &ShipModel, speed_kn: f64) -> Option<f64> {
 /// This uses the ship model's draught, resistance, propulsion factors and open-water curves as
 /// they are, in deep water, with relative rotative efficiency 1 (as
 /// [`crate::physics::propeller::Propeller::torque_and_power`]).
-pub fn speed_at_delivered_power_kn(
+pub(crate) fn speed_at_delivered_power_kn(
     ship: &ShipModel,
     delivered_power_w: f64,
     range_kn: (f64, f64),

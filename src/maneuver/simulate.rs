@@ -17,11 +17,11 @@ pub const DEFAULT_RTOL: f64 = 1e-6;
 /// Default largest adaptive step [s].
 pub const DEFAULT_MAX_STEP_S: f64 = 20.0;
 /// First adaptive step [s].
-pub const FIRST_ADAPTIVE_STEP_S: f64 = 0.5;
+pub(crate) const FIRST_ADAPTIVE_STEP_S: f64 = 0.5;
 
 /// Most accepted steps in one run; a run that needs more is treated as diverged (an adaptive
 /// integrator that keeps shrinking its step is the symptom of a blow-up).
-pub const MAX_STEPS: usize = 10_000_000;
+pub(crate) const MAX_STEPS: usize = 10_000_000;
 
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,7 +59,7 @@ pub struct Sample {
     /// State.
     pub y: StateVector,
     /// dy/dt.
-    pub dydt: StateVector,
+    pub(crate) dydt: StateVector,
 }
 
 /// How a run ended.
@@ -81,7 +81,7 @@ pub struct Trajectory {
     /// Accepted steps, starting with the initial state.
     pub samples: Vec<Sample>,
     /// Steering gear state after each command, with the command time [s].
-    pub steering: Vec<(f64, SteeringGear)>,
+    pub(crate) steering: Vec<(f64, SteeringGear)>,
     /// Commanded propeller rate [rev/s] (the actual rate is the state entry `IX_SHAFT_RATE`).
     pub commanded_rate_rps: f64,
     /// Outcome.
@@ -133,7 +133,13 @@ impl Trajectory {
 
 /// Crossing of `level` by component `index` within one step, in the given direction, located
 /// by bisection on the cubic Hermite interpolant (60 halvings: to round-off).
-pub fn crossing_in(a: &Sample, b: &Sample, index: usize, level: f64, rising: bool) -> Option<f64> {
+pub(crate) fn crossing_in(
+    a: &Sample,
+    b: &Sample,
+    index: usize,
+    level: f64,
+    rising: bool,
+) -> Option<f64> {
     let sign = if rising { 1.0 } else { -1.0 };
     let g = |y: &StateVector| sign * (y[index] - level);
     let (g0, g1) = (g(&a.y), g(&b.y));
@@ -319,7 +325,7 @@ pub fn simulate(
 }
 
 /// Heading change Δψ = ψ(t) − ψ(0) [rad] of a sample.
-pub fn heading_change(traj: &Trajectory, y: &StateVector) -> f64 {
+pub(crate) fn heading_change(traj: &Trajectory, y: &StateVector) -> f64 {
     y[IX_HEADING] - traj.samples[0].y[IX_HEADING]
 }
 
@@ -348,7 +354,7 @@ pub fn max_abs(traj: &Trajectory, index: usize, rate_index: usize) -> f64 {
 }
 
 /// Times in the trajectory at which the yaw rate crosses zero, between `from` and `to` [s].
-pub fn yaw_rate_zeros(traj: &Trajectory, from: f64, to: f64) -> Vec<f64> {
+pub(crate) fn yaw_rate_zeros(traj: &Trajectory, from: f64, to: f64) -> Vec<f64> {
     traj.samples
         .windows(2)
         .filter(|w| w[1].t > from && w[0].t < to)

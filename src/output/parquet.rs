@@ -56,24 +56,24 @@ use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
 /// Arrow field-metadata key holding a column's unit (e.g. `"m/s"`).
-pub const UNIT_KEY: &str = "unit";
+pub(crate) const UNIT_KEY: &str = "unit";
 
 /// Arrow field-metadata key holding a column's human-readable description.
-pub const DESCRIPTION_KEY: &str = "description";
+pub(crate) const DESCRIPTION_KEY: &str = "description";
 
 /// ZSTD compression level used for every column chunk.
-pub const ZSTD_LEVEL: i32 = 3;
+pub(crate) const ZSTD_LEVEL: i32 = 3;
 
 /// Maximum number of rows in one Parquet row group; longer tables are split into several groups.
-pub const MAX_ROW_GROUP_ROWS: usize = 65_536;
+pub(crate) const MAX_ROW_GROUP_ROWS: usize = 65_536;
 
 /// Key-value metadata key under which parquet-rs stores the serialised Arrow schema. It is
 /// reserved: passing it in `file_metadata` is an error.
-pub const ARROW_SCHEMA_KEY: &str = "ARROW:schema";
+pub(crate) const ARROW_SCHEMA_KEY: &str = "ARROW:schema";
 
 /// The values of one column. All columns of a table must have the same length.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ColumnValues {
+pub(crate) enum ColumnValues {
     /// 64-bit floats (Arrow `Float64`, Parquet `DOUBLE`), e.g. time-series channels in SI units.
     F64(Vec<f64>),
     /// Unsigned 64-bit integers (Arrow `UInt64`, Parquet `INT64` with an unsigned logical type),
@@ -89,7 +89,7 @@ pub enum ColumnValues {
 
 impl ColumnValues {
     /// Number of values (rows).
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         match self {
             Self::F64(v) => v.len(),
             Self::U64(v) => v.len(),
@@ -100,12 +100,12 @@ impl ColumnValues {
     }
 
     /// `true` if there are no values.
-    pub fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
     /// The Arrow data type these values are written as.
-    pub fn data_type(&self) -> DataType {
+    pub(crate) fn data_type(&self) -> DataType {
         match self {
             Self::F64(_) => DataType::Float64,
             Self::U64(_) => DataType::UInt64,
@@ -131,19 +131,19 @@ impl ColumnValues {
 pub struct Column {
     /// Column name, ending in a unit suffix for physical quantities (e.g. `u_mps`, `psi_rad`).
     /// Must be unique within a table.
-    pub name: String,
+    pub(crate) name: String,
     /// Unit of the values (e.g. `"m/s"`, `"rad"`, `"1"`; empty for non-physical columns), stored in
     /// the Arrow field metadata under [`UNIT_KEY`].
-    pub unit: String,
+    pub(crate) unit: String,
     /// Human-readable description, stored in the Arrow field metadata under [`DESCRIPTION_KEY`].
-    pub description: String,
+    pub(crate) description: String,
     /// The values.
-    pub values: ColumnValues,
+    pub(crate) values: ColumnValues,
 }
 
 impl Column {
     /// A column of arbitrary values.
-    pub fn new(
+    pub(crate) fn new(
         name: impl Into<String>,
         unit: impl Into<String>,
         description: impl Into<String>,
@@ -158,7 +158,7 @@ impl Column {
     }
 
     /// A `Float64` column.
-    pub fn f64(
+    pub(crate) fn f64(
         name: impl Into<String>,
         unit: impl Into<String>,
         description: impl Into<String>,
@@ -168,7 +168,7 @@ impl Column {
     }
 
     /// A `UInt64` column.
-    pub fn u64(
+    pub(crate) fn u64(
         name: impl Into<String>,
         unit: impl Into<String>,
         description: impl Into<String>,
@@ -178,7 +178,7 @@ impl Column {
     }
 
     /// A `Utf8` (string) column.
-    pub fn utf8(
+    pub(crate) fn utf8(
         name: impl Into<String>,
         unit: impl Into<String>,
         description: impl Into<String>,
@@ -188,7 +188,7 @@ impl Column {
     }
 
     /// A `Boolean` column.
-    pub fn bool(
+    pub(crate) fn bool(
         name: impl Into<String>,
         unit: impl Into<String>,
         description: impl Into<String>,
@@ -198,17 +198,17 @@ impl Column {
     }
 
     /// Number of values (rows).
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.values.len()
     }
 
     /// `true` if the column has no values.
-    pub fn is_empty(&self) -> bool {
+    pub(crate) fn is_empty(&self) -> bool {
         self.values.is_empty()
     }
 
     /// The Arrow field for this column: non-nullable, with `unit` and `description` metadata.
-    pub fn field(&self) -> Field {
+    pub(crate) fn field(&self) -> Field {
         // arrow-schema 60 stores field metadata as its own `Metadata` type (a sorted map).
         Field::new(self.name.clone(), self.values.data_type(), false).with_metadata([
             (UNIT_KEY, self.unit.as_str()),

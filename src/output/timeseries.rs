@@ -11,68 +11,68 @@ use crate::physics::weather::Weather;
 /// Names of the fixed columns of a time series, shared by its writer ([`columns`]) and its
 /// readers (the study report). The loads of each force model follow as `{model}_x_n`,
 /// `{model}_y_n`, `{model}_k_nm` and `{model}_n_nm`.
-pub mod column {
+pub(crate) mod column {
     /// Time since the first execute [s].
-    pub const T_S: &str = "t_s";
+    pub(crate) const T_S: &str = "t_s";
     /// North position of midship [m].
-    pub const X_NORTH_M: &str = "x_north_m";
+    pub(crate) const X_NORTH_M: &str = "x_north_m";
     /// East position of midship [m].
-    pub const Y_EAST_M: &str = "y_east_m";
+    pub(crate) const Y_EAST_M: &str = "y_east_m";
     /// Heading, clockwise from north, not wrapped [rad].
-    pub const PSI_RAD: &str = "psi_rad";
+    pub(crate) const PSI_RAD: &str = "psi_rad";
     /// Heel, starboard down positive [rad].
-    pub const PHI_RAD: &str = "phi_rad";
+    pub(crate) const PHI_RAD: &str = "phi_rad";
     /// Surge velocity of midship [m/s].
-    pub const U_MPS: &str = "u_mps";
+    pub(crate) const U_MPS: &str = "u_mps";
     /// Sway velocity of midship, to starboard [m/s].
-    pub const V_MPS: &str = "v_mps";
+    pub(crate) const V_MPS: &str = "v_mps";
     /// Yaw rate [rad/s].
-    pub const R_RAD_S: &str = "r_rad_s";
+    pub(crate) const R_RAD_S: &str = "r_rad_s";
     /// Roll rate [rad/s].
-    pub const P_RAD_S: &str = "p_rad_s";
+    pub(crate) const P_RAD_S: &str = "p_rad_s";
     /// Speed U of midship [m/s].
-    pub const SPEED_MPS: &str = "speed_mps";
+    pub(crate) const SPEED_MPS: &str = "speed_mps";
     /// Drift angle atan2(-v, u) [rad].
-    pub const DRIFT_RAD: &str = "drift_rad";
+    pub(crate) const DRIFT_RAD: &str = "drift_rad";
     /// Rudder angle, positive to starboard [rad].
-    pub const RUDDER_ANGLE_RAD: &str = "rudder_angle_rad";
+    pub(crate) const RUDDER_ANGLE_RAD: &str = "rudder_angle_rad";
     /// Propeller revolutions per second [1/s].
-    pub const PROPELLER_RATE_RPS: &str = "propeller_rate_rps";
+    pub(crate) const PROPELLER_RATE_RPS: &str = "propeller_rate_rps";
     /// Propeller advance ratio J [-].
-    pub const ADVANCE_RATIO: &str = "advance_ratio";
+    pub(crate) const ADVANCE_RATIO: &str = "advance_ratio";
     /// Propeller open-water thrust T [N].
-    pub const THRUST_N: &str = "thrust_n";
+    pub(crate) const THRUST_N: &str = "thrust_n";
     /// Propeller open-water torque Q [N*m].
-    pub const TORQUE_NM: &str = "torque_nm";
+    pub(crate) const TORQUE_NM: &str = "torque_nm";
     /// Delivered power 2 pi n Q [W].
-    pub const DELIVERED_POWER_W: &str = "delivered_power_w";
+    pub(crate) const DELIVERED_POWER_W: &str = "delivered_power_w";
     /// Governor set point n_c [1/s].
-    pub const COMMANDED_RATE_RPS: &str = "commanded_rate_rps";
+    pub(crate) const COMMANDED_RATE_RPS: &str = "commanded_rate_rps";
     /// Engine brake torque Q_E [N*m].
-    pub const ENGINE_TORQUE_NM: &str = "engine_torque_nm";
+    pub(crate) const ENGINE_TORQUE_NM: &str = "engine_torque_nm";
     /// Engine envelope torque limit Q_max(n) [N*m].
-    pub const ENGINE_TORQUE_LIMIT_NM: &str = "engine_torque_limit_nm";
+    pub(crate) const ENGINE_TORQUE_LIMIT_NM: &str = "engine_torque_limit_nm";
     /// Engine brake power 2 pi n Q_E [W].
-    pub const BRAKE_POWER_W: &str = "brake_power_w";
+    pub(crate) const BRAKE_POWER_W: &str = "brake_power_w";
 }
 
 /// File metadata keys of a study's time series (`timeseries/*.parquet`), shared by the study
 /// runner that writes them and the report that reads them.
-pub mod meta {
+pub(crate) mod meta {
     /// weatherly version.
-    pub const VERSION: &str = "weatherly.version";
+    pub(crate) const VERSION: &str = "weatherly.version";
     /// Study name.
-    pub const STUDY: &str = "weatherly.study";
+    pub(crate) const STUDY: &str = "weatherly.study";
     /// Run index.
-    pub const RUN_INDEX: &str = "weatherly.run_index";
+    pub(crate) const RUN_INDEX: &str = "weatherly.run_index";
     /// Variant name.
-    pub const VARIANT: &str = "weatherly.variant";
+    pub(crate) const VARIANT: &str = "weatherly.variant";
     /// Scenario name.
-    pub const SCENARIO: &str = "weatherly.scenario";
+    pub(crate) const SCENARIO: &str = "weatherly.scenario";
     /// Why the run was kept: `worst` or `chosen`.
-    pub const SELECTED: &str = "weatherly.selected";
+    pub(crate) const SELECTED: &str = "weatherly.selected";
     /// `true` when the run passes at nominal power, else `false`.
-    pub const PASS: &str = "weatherly.pass";
+    pub(crate) const PASS: &str = "weatherly.pass";
 }
 
 /// Selects one force model's loads from a breakdown.

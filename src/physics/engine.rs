@@ -20,22 +20,22 @@ use std::f64::consts::PI;
 use crate::math::segment_index;
 
 /// WinGD X72DF line 5 (continuous) break points, (speed %, power %) of CMCR, plus line 1.
-pub const CONTINUOUS_LIMIT: [(f64, f64); 4] =
+pub(crate) const CONTINUOUS_LIMIT: [(f64, f64); 4] =
     [(40.0, 20.0), (60.0, 36.0), (96.0, 96.0), (100.0, 100.0)];
 
 /// WinGD X72DF line 6 (transient) break points, (speed %, power %) of CMCR, then line 2
 /// (constant MEP, 102.3/96 = 110/103.2) to the 110 % power cap.
-pub const TRANSIENT_LIMIT: [(f64, f64); 4] =
+pub(crate) const TRANSIENT_LIMIT: [(f64, f64); 4] =
     [(40.0, 24.0), (60.0, 40.0), (96.0, 102.3), (103.2, 110.0)];
 
 /// Speed limit in % of the MCR speed (WinGD line 3, 104 %).
-pub const SPEED_LIMIT_PERCENT: f64 = 104.0;
+pub(crate) const SPEED_LIMIT_PERCENT: f64 = 104.0;
 
 /// Which limit line applies; in ship files `engine.envelope = "continuous"` (the default) or
 /// `"transient"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum EnvelopeLine {
+pub(crate) enum EnvelopeLine {
     /// Continuous operation (the default, and the IMO check's).
     #[default]
     Continuous,
@@ -51,7 +51,7 @@ pub struct Engine {
     /// Engine speed at MCR [rev/s].
     pub rated_rps: f64,
     /// Limit line.
-    pub line: EnvelopeLine,
+    pub(crate) line: EnvelopeLine,
     /// Engine or shaft power limitation as a fraction of MCR (EPL/ShaPoLi), if any.
     pub power_limit_fraction: Option<f64>,
 }
@@ -65,7 +65,7 @@ impl Engine {
     }
 
     /// Maximum available power [W] at engine speed `rate_rps` [rev/s].
-    pub fn max_power_w(&self, rate_rps: f64) -> f64 {
+    pub(crate) fn max_power_w(&self, rate_rps: f64) -> f64 {
         if rate_rps.is_nan() || rate_rps <= 0.0 || self.rated_rps <= 0.0 {
             return 0.0;
         }
@@ -127,9 +127,9 @@ impl Engine {
 pub struct Machinery {
     /// Polar moment of inertia of engine, shafting and propeller with entrained water, about
     /// the shaft [kg·m²].
-    pub shaft_inertia_kg_m2: f64,
+    pub(crate) shaft_inertia_kg_m2: f64,
     /// Governor time constant τ [s].
-    pub governor_time_constant_s: f64,
+    pub(crate) governor_time_constant_s: f64,
     /// Shaft (transmission) efficiency η_S [-].
     pub shaft_efficiency: f64,
 }
@@ -144,13 +144,13 @@ pub struct EngineOperatingPoint {
     /// Brake power P_B = 2π n Q_E [W].
     pub brake_power_w: f64,
     /// Shaft acceleration ṅ [rev/s²].
-    pub shaft_acceleration_rps2: f64,
+    pub(crate) shaft_acceleration_rps2: f64,
 }
 
 impl Machinery {
     /// Torque, limit and shaft acceleration of `engine` at rate `rate_rps` with commanded
     /// rate `commanded_rps`, when the propeller absorbs `propeller_torque_nm`.
-    pub fn operating_point(
+    pub(crate) fn operating_point(
         &self,
         engine: &Engine,
         rate_rps: f64,

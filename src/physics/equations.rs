@@ -38,28 +38,28 @@ pub struct MassProperties {
     /// Mass m = ρ∇ [kg].
     pub mass_kg: f64,
     /// x_G: centre of gravity forward of midship [m].
-    pub lcg_m: f64,
+    pub(crate) lcg_m: f64,
     /// z_G: centre of gravity below the waterline [m] (negative above).
-    pub vcg_below_waterline_m: f64,
+    pub(crate) vcg_below_waterline_m: f64,
     /// Roll inertia about G, I_xx,G [kg·m²].
-    pub roll_inertia_kgm2: f64,
+    pub(crate) roll_inertia_kgm2: f64,
     /// Pitch inertia about G, I_yy,G [kg·m²] (enters only through sin²φ).
-    pub pitch_inertia_kgm2: f64,
+    pub(crate) pitch_inertia_kgm2: f64,
     /// Yaw inertia about G, I_zz,G [kg·m²].
-    pub yaw_inertia_kgm2: f64,
+    pub(crate) yaw_inertia_kgm2: f64,
 }
 
 /// Body accelerations.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Accelerations {
+pub(crate) struct Accelerations {
     /// u̇ [m/s²].
-    pub surge: f64,
+    pub(crate) surge: f64,
     /// v̇ [m/s²].
-    pub sway: f64,
+    pub(crate) sway: f64,
     /// ṗ [rad/s²].
-    pub roll: f64,
+    pub(crate) roll: f64,
     /// ṙ [rad/s²].
-    pub yaw: f64,
+    pub(crate) yaw: f64,
 }
 
 /// Solves the equations of motion for the accelerations.
@@ -67,7 +67,7 @@ pub struct Accelerations {
 /// `loads` are the external loads about O, `added_mass` the hull's added-mass matrix about O
 /// (DOF order u, v, p, r), `(u, v, r, p, phi)` the current motion. With `with_roll == false`
 /// the roll acceleration is zero and the roll loads are ignored.
-pub fn accelerations(
+pub(crate) fn accelerations(
     mass: &MassProperties,
     added_mass: &Matrix4,
     loads: &Loads,

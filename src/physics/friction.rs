@@ -4,11 +4,11 @@
 
 /// Reynolds numbers below this are clamped before the ITTC-1957 line is evaluated: the line
 /// has a pole at Rn = 100 and no meaning in laminar flow.
-pub const MIN_FRICTION_REYNOLDS: f64 = 1.0e5;
+pub(crate) const MIN_FRICTION_REYNOLDS: f64 = 1.0e5;
 
 /// ITTC-1957 model–ship correlation line C_F = 0.075/(log₁₀Rn − 2)² [-] (8th ITTC, Madrid
 /// 1957), with the Reynolds number Rn [-] clamped below at [`MIN_FRICTION_REYNOLDS`].
-pub fn ittc1957_friction(reynolds: f64) -> f64 {
+pub(crate) fn ittc1957_friction(reynolds: f64) -> f64 {
     let l = reynolds.max(MIN_FRICTION_REYNOLDS).log10() - 2.0;
     0.075 / (l * l)
 }

@@ -37,14 +37,14 @@ use crate::physics::friction::ittc1957_friction;
 /// Gravity \[m/s²\] used by Holtrop & Mennen and by both worked examples (handbook §3.2:
 /// "g = 9.81 m/s²"). The crate's standard gravity is 9.80665; the 0.035 % difference changes Fn
 /// and R_W slightly, so pass this value to reproduce the published numbers.
-pub const HOLTROP_GRAVITY_MPS2: f64 = 9.81;
+pub(crate) const HOLTROP_GRAVITY_MPS2: f64 = 9.81;
 
 /// Sea-water density \[kg/m³\] of the Holtrop–Mennen 1982 example (handbook §3.1, 15 °C).
-pub const SEA_WATER_DENSITY_KG_M3: f64 = 1025.0;
+pub(crate) const SEA_WATER_DENSITY_KG_M3: f64 = 1025.0;
 
 /// Sea-water kinematic viscosity \[m²/s\] at 15 °C, the value of the Holtrop–Mennen 1982 example
 /// (handbook §3.1).
-pub const SEA_WATER_VISCOSITY_M2_S: f64 = 1.18831e-6;
+pub(crate) const SEA_WATER_VISCOSITY_M2_S: f64 = 1.18831e-6;
 
 /// Below this Froude number R_W is returned as 0 \[-\].
 ///
@@ -54,7 +54,7 @@ pub const SEA_WATER_VISCOSITY_M2_S: f64 = 1.18831e-6;
 /// m₁ ≈ −2 to −3 for real hulls (−2.13 and −2.63 for the two worked examples) this is below
 /// 10⁻³⁰, so cutting there leaves no visible step in R_T. Below Fn ≈ 0.02 the cosine argument
 /// λFn^−2 > 1000 rad also oscillates faster than any physical meaning the regression has.
-pub const WAVE_RESISTANCE_MIN_FROUDE: f64 = 0.02;
+pub(crate) const WAVE_RESISTANCE_MIN_FROUDE: f64 = 0.02;
 
 /// Smallest base allowed in a fractional power \[-\]: bases are clamped to at least this so that a
 /// hull outside the method's structural limits (e.g. C_P ≥ 1, i_E ≥ 90°) gives large but finite
@@ -70,65 +70,65 @@ const MAX_EXP_ARGUMENT: f64 = 700.0;
 /// Symbols follow the handbook (`propulsion.md` §3.2–§3.7). All lengths refer to the waterline
 /// length L = L_WL (handbook §3.2 convention). SI units except where a field name says otherwise.
 #[derive(Debug, Clone, PartialEq)]
-pub struct HoltropHull {
+pub(crate) struct HoltropHull {
     /// Waterline length L_WL \[m\]; the method's L everywhere.
-    pub length_wl_m: f64,
+    pub(crate) length_wl_m: f64,
     /// Moulded breadth B \[m\].
-    pub beam_m: f64,
+    pub(crate) beam_m: f64,
     /// Draught at the forward perpendicular T_F \[m\] (used by the bulb terms and c₄).
-    pub draught_fore_m: f64,
+    pub(crate) draught_fore_m: f64,
     /// Draught at the aft perpendicular T_A \[m\]; the method's T is ½(T_A + T_F).
-    pub draught_aft_m: f64,
+    pub(crate) draught_aft_m: f64,
     /// Moulded displacement volume ∇ \[m³\].
-    pub displacement_m3: f64,
+    pub(crate) displacement_m3: f64,
     /// Longitudinal centre of buoyancy lcb in **percent of L**, positive forward of ½L
     /// (the 1982 example has −0.75).
-    pub lcb_percent_l: f64,
+    pub(crate) lcb_percent_l: f64,
     /// Midship-section coefficient C_M \[-\].
-    pub midship_coefficient: f64,
+    pub(crate) midship_coefficient: f64,
     /// Waterplane-area coefficient C_WP \[-\].
-    pub waterplane_coefficient: f64,
+    pub(crate) waterplane_coefficient: f64,
     /// Transverse area of the bulbous bow A_BT at the forward perpendicular \[m²\]; 0 for no bulb.
-    pub bulb_area_m2: f64,
+    pub(crate) bulb_area_m2: f64,
     /// Height h_B of the centroid of A_BT above the keel \[m\] (ignored when A_BT = 0).
-    pub bulb_centre_height_m: f64,
+    pub(crate) bulb_centre_height_m: f64,
     /// Immersed transom area A_T at rest \[m²\]; 0 for no immersed transom.
-    pub transom_area_m2: f64,
+    pub(crate) transom_area_m2: f64,
     /// Wetted surface of the bare hull S \[m²\]; `None` estimates it with the 1982 formula
     /// (handbook §3.4), which includes the bulb term 2.38 A_BT/C_B.
-    pub wetted_surface_m2: Option<f64>,
+    pub(crate) wetted_surface_m2: Option<f64>,
     /// Stern-shape coefficient C_stern \[-\]: −25 pram with gondola, −10 V-shaped sections,
     /// 0 normal, +10 U-shaped with Hogner stern (handbook §3.3 table, \[M\]).
-    pub stern_coefficient: f64,
+    pub(crate) stern_coefficient: f64,
     /// Total wetted area of the appendages S_APP \[m²\]; 0 for none.
-    pub appendage_area_m2: f64,
+    pub(crate) appendage_area_m2: f64,
     /// Equivalent appendage form factor (1 + k₂)_eq \[-\], the S-weighted mean of the individual
     /// 1 + k₂ (see [`equivalent_appendage_form_factor`]; values in the handbook §3.7 table are \[M\];
     /// note the convention is 1 + k₂, not k₂).
-    pub appendage_form_factor: f64,
+    pub(crate) appendage_form_factor: f64,
     /// Bow-thruster tunnel diameter d \[m\]; 0 for none. Its resistance is part of R_APP
     /// (handbook §3.7, \[M\]).
-    pub bow_thruster_diameter_m: f64,
+    pub(crate) bow_thruster_diameter_m: f64,
     /// Bow-thruster tunnel drag coefficient C_BTO \[-\], ≈ 0.003–0.012 (handbook §3.7, \[M\]).
-    pub bow_thruster_drag_coefficient: f64,
+    pub(crate) bow_thruster_drag_coefficient: f64,
     /// Half angle of entrance of the waterline i_E \[rad\]; `None` estimates it with the 1982
     /// formula (handbook §3.4). The method itself works in degrees.
-    pub half_entrance_angle_rad: Option<f64>,
+    pub(crate) half_entrance_angle_rad: Option<f64>,
     /// Equivalent sand roughness of the hull k_S \[m\]; `None` is the standard 150 µm for which
     /// C_A is calibrated. Above 150 µm ΔC_A = (0.105 k_S^(1/3) − 0.005579)/L^(1/3) is added to C_A
     /// (handbook §3.7, **\[M\]**; ΔC_A is 0 at k_S = 150 µm).
-    pub hull_roughness_m: Option<f64>,
+    pub(crate) hull_roughness_m: Option<f64>,
     /// Water density ρ \[kg/m³\].
-    pub water_density_kg_m3: f64,
+    pub(crate) water_density_kg_m3: f64,
     /// Kinematic viscosity ν \[m²/s\].
-    pub kinematic_viscosity_m2_s: f64,
+    pub(crate) kinematic_viscosity_m2_s: f64,
     /// Gravity g \[m/s²\]; the method and its examples use [`HOLTROP_GRAVITY_MPS2`] = 9.81.
-    pub gravity_mps2: f64,
+    pub(crate) gravity_mps2: f64,
 }
 
 /// Which published form of the form factor 1 + k₁ to use (handbook §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FormFactorVariant {
+pub(crate) enum FormFactorVariant {
     /// Holtrop & Mennen (1982): c₁₃{0.93 + c₁₂ (B/L_R)^0.92497 (0.95 − C_P)^−0.521448 …}.
     Holtrop1982,
     /// Holtrop (1984): 0.93 + 0.487118 c₁₄ (B/L)^1.06806 (T/L)^0.46106 ….
@@ -138,7 +138,7 @@ pub enum FormFactorVariant {
 
 /// Which published form of the wave resistance R_W to use (handbook §3.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WaveResistanceVariant {
+pub(crate) enum WaveResistanceVariant {
     /// Holtrop & Mennen (1982): one formula with m₂ = c₁₅ C_P² exp(−0.1 Fn^−2), at every Fn.
     Holtrop1982,
     /// Holtrop (1984): m₄ = 0.4 c₁₅ exp(−0.034 Fn^−3.29); R_W-A up to Fn 0.40, R_W-B from
@@ -149,21 +149,21 @@ pub enum WaveResistanceVariant {
 
 /// The choice of variant for each part that differs between the 1982 and 1984 papers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct HoltropOptions {
+pub(crate) struct HoltropOptions {
     /// Form factor 1 + k₁.
-    pub form_factor: FormFactorVariant,
+    pub(crate) form_factor: FormFactorVariant,
     /// Wave resistance R_W.
-    pub wave_resistance: WaveResistanceVariant,
+    pub(crate) wave_resistance: WaveResistanceVariant,
 }
 
 impl HoltropOptions {
     /// Holtrop (1984) throughout: what [`resistance`] uses.
-    pub const HOLTROP_1984: HoltropOptions = HoltropOptions {
+    pub(crate) const HOLTROP_1984: HoltropOptions = HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1984,
         wave_resistance: WaveResistanceVariant::Holtrop1984,
     };
     /// Holtrop & Mennen (1982) throughout: reproduces the worked example of handbook §3.9.
-    pub const HOLTROP_MENNEN_1982: HoltropOptions = HoltropOptions {
+    pub(crate) const HOLTROP_MENNEN_1982: HoltropOptions = HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1982,
         wave_resistance: WaveResistanceVariant::Holtrop1982,
     };
@@ -172,90 +172,90 @@ impl HoltropOptions {
 /// The speed-independent coefficients of the method for one hull (handbook §3.3–§3.7 symbols).
 /// Exposed for reports and for checking against printed intermediate values.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HoltropCoefficients {
+pub(crate) struct HoltropCoefficients {
     /// Mean draught T = ½(T_A + T_F) \[m\].
-    pub mean_draught_m: f64,
+    pub(crate) mean_draught_m: f64,
     /// Block coefficient C_B = ∇/(L B T) \[-\].
-    pub block_coefficient: f64,
+    pub(crate) block_coefficient: f64,
     /// Prismatic coefficient C_P = C_B/C_M \[-\].
-    pub prismatic_coefficient: f64,
+    pub(crate) prismatic_coefficient: f64,
     /// Length of run L_R \[m\].
-    pub length_of_run_m: f64,
+    pub(crate) length_of_run_m: f64,
     /// Wetted surface S used \[m²\] (given or estimated).
-    pub wetted_surface_m2: f64,
+    pub(crate) wetted_surface_m2: f64,
     /// Half angle of entrance i_E used \[rad\] (given or estimated).
-    pub half_entrance_angle_rad: f64,
+    pub(crate) half_entrance_angle_rad: f64,
     /// c₁₂ of the 1982 form factor \[-\].
-    pub c12: f64,
+    pub(crate) c12: f64,
     /// Form factor 1 + k₁ by Holtrop & Mennen (1982) \[-\].
-    pub form_factor_1982: f64,
+    pub(crate) form_factor_1982: f64,
     /// Form factor 1 + k₁ by Holtrop (1984) \[-\].
-    pub form_factor_1984: f64,
+    pub(crate) form_factor_1984: f64,
     /// c₁ \[-\].
-    pub c1: f64,
+    pub(crate) c1: f64,
     /// c₂ = exp(−1.89 √c₃), the bulb's reduction of R_W \[-\].
-    pub c2: f64,
+    pub(crate) c2: f64,
     /// c₃ \[-\].
-    pub c3: f64,
+    pub(crate) c3: f64,
     /// c₅ = 1 − 0.8 A_T/(B T C_M), the transom's influence on R_W \[-\] (clamped ≥ 0).
-    pub c5: f64,
+    pub(crate) c5: f64,
     /// c₇ \[-\].
-    pub c7: f64,
+    pub(crate) c7: f64,
     /// c₁₅ \[-\].
-    pub c15: f64,
+    pub(crate) c15: f64,
     /// c₁₆ \[-\].
-    pub c16: f64,
+    pub(crate) c16: f64,
     /// c₁₇ of the 1984 high-speed branch \[-\].
-    pub c17: f64,
+    pub(crate) c17: f64,
     /// m₁ \[-\].
-    pub m1: f64,
+    pub(crate) m1: f64,
     /// m₃ of the 1984 high-speed branch \[-\].
-    pub m3: f64,
+    pub(crate) m3: f64,
     /// λ \[-\].
-    pub lambda: f64,
+    pub(crate) lambda: f64,
     /// Correlation allowance C_A, including ΔC_A when a roughness above 150 µm is given \[-\].
-    pub correlation_allowance: f64,
+    pub(crate) correlation_allowance: f64,
 }
 
 /// Resistance components at one speed, in N (positive, opposing forward motion).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HoltropComponents {
+pub(crate) struct HoltropComponents {
     /// Frictional resistance of the bare hull R_F = ½ρV²S C_F \[N\] (without 1 + k₁).
-    pub frictional_n: f64,
+    pub(crate) frictional_n: f64,
     /// Form factor 1 + k₁ used \[-\] (multiplies R_F in the total).
-    pub form_factor: f64,
+    pub(crate) form_factor: f64,
     /// Appendage resistance R_APP \[N\], including a bow-thruster tunnel if one is given.
-    pub appendage_n: f64,
+    pub(crate) appendage_n: f64,
     /// Wave resistance R_W \[N\]; 0 below [`WAVE_RESISTANCE_MIN_FROUDE`].
-    pub wave_n: f64,
+    pub(crate) wave_n: f64,
     /// Additional pressure resistance of the bulbous bow near the surface R_B \[N\].
-    pub bulb_n: f64,
+    pub(crate) bulb_n: f64,
     /// Additional pressure resistance of the immersed transom R_TR \[N\].
-    pub transom_n: f64,
+    pub(crate) transom_n: f64,
     /// Model–ship correlation resistance R_A = ½ρV²S C_A \[N\]. Signed, as the regression is:
     /// C_A < 0 only for L ≳ 700 m.
-    pub correlation_n: f64,
+    pub(crate) correlation_n: f64,
     /// Total R_T = R_F (1 + k₁) + R_APP + R_W + R_B + R_TR + R_A \[N\].
-    pub total_n: f64,
+    pub(crate) total_n: f64,
     /// Wetted surface S used \[m²\].
-    pub wetted_surface_m2: f64,
+    pub(crate) wetted_surface_m2: f64,
     /// Froude number Fn = V/√(gL) \[-\].
-    pub froude_number: f64,
+    pub(crate) froude_number: f64,
     /// Reynolds number Rn = VL/ν \[-\].
-    pub reynolds_number: f64,
+    pub(crate) reynolds_number: f64,
     /// ITTC-1957 friction coefficient C_F \[-\] (Rn clamped as in
     /// [`crate::physics::friction::ittc1957_friction`]).
-    pub friction_coefficient: f64,
+    pub(crate) friction_coefficient: f64,
     /// Correlation allowance C_A used \[-\].
-    pub correlation_allowance: f64,
+    pub(crate) correlation_allowance: f64,
     /// Effective power P_E = R_T V \[W\].
-    pub effective_power_w: f64,
+    pub(crate) effective_power_w: f64,
 }
 
 /// (1 + k₂)_eq = Σ(1 + k₂)ᵢ Sᵢ / Σ Sᵢ (handbook §3.7, \[V\]) and the total area Σ Sᵢ, from
 /// `(area_m2, one_plus_k2)` pairs. Returns `(total_area_m2, equivalent_one_plus_k2)`;
 /// the equivalent factor is 1 when the total area is not positive.
-pub fn equivalent_appendage_form_factor(appendages: &[(f64, f64)]) -> (f64, f64) {
+pub(crate) fn equivalent_appendage_form_factor(appendages: &[(f64, f64)]) -> (f64, f64) {
     let area: f64 = appendages.iter().map(|&(s, _)| s).sum();
     let weighted: f64 = appendages.iter().map(|&(s, k)| s * k).sum();
     if area > 0.0 {
@@ -271,7 +271,7 @@ fn ppow(base: f64, exponent: f64) -> f64 {
 }
 
 /// Computes the speed-independent coefficients for `hull` (handbook §3.3–§3.5, §3.7).
-pub fn hull_coefficients(hull: &HoltropHull) -> HoltropCoefficients {
+pub(crate) fn hull_coefficients(hull: &HoltropHull) -> HoltropCoefficients {
     let l = hull.length_wl_m;
     let b = hull.beam_m;
     let tf = hull.draught_fore_m;
@@ -492,12 +492,12 @@ fn wave_resistance_per_weight(
 ///
 /// Negative speeds are treated as 0 (the method is for ahead motion only); the result is finite
 /// and every component except the signed R_A is ≥ 0 for every finite speed; R(0) = 0 exactly.
-pub fn resistance(hull: &HoltropHull, speed_mps: f64) -> HoltropComponents {
+pub(crate) fn resistance(hull: &HoltropHull, speed_mps: f64) -> HoltropComponents {
     resistance_with(hull, speed_mps, HoltropOptions::HOLTROP_1984)
 }
 
 /// As [`resistance`], with the 1982/1984 variant of 1 + k₁ and R_W chosen by `options`.
-pub fn resistance_with(
+pub(crate) fn resistance_with(
     hull: &HoltropHull,
     speed_mps: f64,
     options: HoltropOptions,
@@ -510,20 +510,20 @@ pub fn resistance_with(
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedHoltrop {
     /// The hull form.
-    pub hull: HoltropHull,
+    pub(crate) hull: HoltropHull,
     /// [`hull_coefficients`] of `hull`.
-    pub coefficients: HoltropCoefficients,
+    pub(crate) coefficients: HoltropCoefficients,
 }
 
 impl PreparedHoltrop {
     /// Prepares `hull`.
-    pub fn new(hull: HoltropHull) -> Self {
+    pub(crate) fn new(hull: HoltropHull) -> Self {
         let coefficients = hull_coefficients(&hull);
         PreparedHoltrop { hull, coefficients }
     }
 
     /// The Holtrop (1984) resistance at `speed_mps`, as [`resistance`].
-    pub fn resistance(&self, speed_mps: f64) -> HoltropComponents {
+    pub(crate) fn resistance(&self, speed_mps: f64) -> HoltropComponents {
         resistance_for(
             &self.hull,
             &self.coefficients,
@@ -694,7 +694,7 @@ const SAMPLE_RANGES: [SampleRange; 5] = [
 /// this module), and the approximate regression ranges of the 1982 sample by ship type \[M\].
 /// An empty vector means no warning. The ranges do not depend on the variant; note that the
 /// 1984 revision extends R_W beyond the 1982 Fn limits through the R_W-B branch.
-pub fn validity_warnings(hull: &HoltropHull, speed_mps: f64) -> Vec<String> {
+pub(crate) fn validity_warnings(hull: &HoltropHull, speed_mps: f64) -> Vec<String> {
     let mut w = Vec::new();
     let positive = [
         ("L_WL", hull.length_wl_m),

@@ -12,75 +12,75 @@ use super::lowspeed::{LowSpeedBlend, UnifiedLowSpeedHull};
 use super::{ForceInput, ForceModel, Kinematics, Loads};
 
 /// A 4×4 matrix in the DOF order (u, v, p, r).
-pub type Matrix4 = [[f64; 4]; 4];
+pub(crate) type Matrix4 = [[f64; 4]; 4];
 
 /// MMG non-dimensional hull derivatives on the L·d basis (forces ÷ ½ρLdU², yaw moment
 /// ÷ ½ρL²dU²), as in Yasukawa & Yoshimura (2015), handbook `model.md` §3.2.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[allow(missing_docs)] // the fields are the coefficients named in the formula above
 pub struct MmgDerivatives {
-    pub x_vv: f64,
-    pub x_vr: f64,
-    pub x_rr: f64,
-    pub x_vvvv: f64,
-    pub y_v: f64,
-    pub y_r: f64,
-    pub y_vvv: f64,
-    pub y_vvr: f64,
-    pub y_vrr: f64,
-    pub y_rrr: f64,
+    pub(crate) x_vv: f64,
+    pub(crate) x_vr: f64,
+    pub(crate) x_rr: f64,
+    pub(crate) x_vvvv: f64,
+    pub(crate) y_v: f64,
+    pub(crate) y_r: f64,
+    pub(crate) y_vvv: f64,
+    pub(crate) y_vvr: f64,
+    pub(crate) y_vrr: f64,
+    pub(crate) y_rrr: f64,
     pub n_v: f64,
-    pub n_r: f64,
-    pub n_vvv: f64,
-    pub n_vvr: f64,
-    pub n_vrr: f64,
-    pub n_rrr: f64,
+    pub(crate) n_r: f64,
+    pub(crate) n_vvv: f64,
+    pub(crate) n_vvr: f64,
+    pub(crate) n_vrr: f64,
+    pub(crate) n_rrr: f64,
 }
 
 /// Roll coupling of an MMG hull (roll-coupled MMG, handbook `model.md` §3.5, a design choice
 /// [R]): the hull side force acts at depth `lateral_force_depth_m` below O, so K_H = −z_H·Y_H,
 /// plus a linear roll damping.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MmgRoll {
+pub(crate) struct MmgRoll {
     /// Depth z_H of the point of action of Y_H below O [m] (negative above the waterline).
-    pub lateral_force_depth_m: f64,
+    pub(crate) lateral_force_depth_m: f64,
     /// Linear roll damping K_p [N·m·s/rad] (negative).
-    pub roll_damping_nms: f64,
+    pub(crate) roll_damping_nms: f64,
     /// Added roll inertia J_x [kg·m²].
-    pub added_roll_inertia_kgm2: f64,
+    pub(crate) added_roll_inertia_kgm2: f64,
 }
 
 /// The MMG standard hull model (3-DOF, optional roll coupling).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MmgHull {
     /// Lpp [m].
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Draught d [m].
-    pub draught_m: f64,
+    pub(crate) draught_m: f64,
     /// Water density ρ [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
     /// Non-dimensional derivatives.
     pub derivatives: MmgDerivatives,
     /// Added mass in surge m_x [kg].
-    pub added_mass_surge_kg: f64,
+    pub(crate) added_mass_surge_kg: f64,
     /// Added mass in sway m_y [kg].
-    pub added_mass_sway_kg: f64,
+    pub(crate) added_mass_sway_kg: f64,
     /// Added yaw inertia J_z about O [kg·m²].
-    pub added_yaw_inertia_kgm2: f64,
+    pub(crate) added_yaw_inertia_kgm2: f64,
     /// Roll coupling, if the ship has roll data.
-    pub roll: Option<MmgRoll>,
+    pub(crate) roll: Option<MmgRoll>,
     /// Low-speed, large-drift model blended in where the polynomials are not valid; `None`
     /// uses the polynomials everywhere.
-    pub low_speed: Option<LowSpeedModel>,
+    pub(crate) low_speed: Option<LowSpeedModel>,
 }
 
 /// The unified low-speed hull model and where it takes over from the MMG polynomials.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LowSpeedModel {
+pub(crate) struct LowSpeedModel {
     /// Yoshimura-type unified model (linear derivatives + cross-flow drag).
-    pub hull: UnifiedLowSpeedHull,
+    pub(crate) hull: UnifiedLowSpeedHull,
     /// Weight of the polynomials against speed and drift angle.
-    pub blend: LowSpeedBlend,
+    pub(crate) blend: LowSpeedBlend,
 }
 
 impl MmgHull {
@@ -168,43 +168,43 @@ impl ForceModel for MmgHull {
 /// ÷ ½ρL³U²), as coded in MSS `container.m` (handbook `ships.md` §2.3). The twelve entries of
 /// each of Y, K, N multiply, in order: v', r', p', φ, v'³, r'³, v'²r', v'r'², v'²φ, v'φ², r'²φ, r'φ².
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SonNomotoCoefficients {
+pub(crate) struct SonNomotoCoefficients {
     /// X_vr, X_vv, X_rr, X_φφ (X_uu is the calm-water resistance, kept in the resistance model).
-    pub surge: [f64; 4],
+    pub(crate) surge: [f64; 4],
     /// Y coefficients in the order given above.
-    pub sway: [f64; 12],
+    pub(crate) sway: [f64; 12],
     /// K coefficients in the order given above.
-    pub roll: [f64; 12],
+    pub(crate) roll: [f64; 12],
     /// N coefficients in the order given above.
-    pub yaw: [f64; 12],
+    pub(crate) yaw: [f64; 12],
 }
 
 /// The Son & Nomoto 4-DOF container-ship hull model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SonNomotoHull {
     /// Ship length L [m].
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Water density ρ [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
     /// Depth below O of the point the coefficients refer to [m] (the centre of gravity for the
     /// Son & Nomoto data, which is above the waterline, so negative).
-    pub reference_depth_m: f64,
+    pub(crate) reference_depth_m: f64,
     /// Non-dimensional coefficients.
-    pub coefficients: SonNomotoCoefficients,
+    pub(crate) coefficients: SonNomotoCoefficients,
     /// Added mass m_x [kg].
-    pub added_mass_surge_kg: f64,
+    pub(crate) added_mass_surge_kg: f64,
     /// Added mass m_y [kg].
-    pub added_mass_sway_kg: f64,
+    pub(crate) added_mass_sway_kg: f64,
     /// Added roll inertia J_x about the reference point [kg·m²].
-    pub added_roll_inertia_kgm2: f64,
+    pub(crate) added_roll_inertia_kgm2: f64,
     /// Added yaw inertia J_z [kg·m²].
-    pub added_yaw_inertia_kgm2: f64,
+    pub(crate) added_yaw_inertia_kgm2: f64,
     /// Vertical lever of the surge added mass l_x [m] (centrifugal roll term m_x l_x u r).
-    pub surge_added_mass_lever_m: f64,
+    pub(crate) surge_added_mass_lever_m: f64,
     /// Vertical lever of the sway added mass l_y [m] (sway–roll coupling −m_y l_y).
-    pub sway_added_mass_lever_m: f64,
+    pub(crate) sway_added_mass_lever_m: f64,
     /// Longitudinal lever of the sway added mass α_y [m] (sway–yaw coupling m_y α_y).
-    pub sway_yaw_added_mass_lever_m: f64,
+    pub(crate) sway_yaw_added_mass_lever_m: f64,
 }
 
 fn son_nomoto_terms(vp: f64, rp: f64, pp: f64, phi: f64) -> [f64; 12] {
@@ -266,7 +266,7 @@ impl Hull {
     ///
     /// Son & Nomoto give it about their reference point; with ν_ref = H ν_O, where H is the
     /// identity except H[v][p] = −z_ref, the matrix about O is Hᵀ M_ref H.
-    pub fn added_mass_matrix(&self) -> Matrix4 {
+    pub(crate) fn added_mass_matrix(&self) -> Matrix4 {
         match self {
             Hull::Mmg(h) => {
                 let jx = h.roll.map_or(0.0, |r| r.added_roll_inertia_kgm2);
@@ -295,7 +295,7 @@ impl Hull {
     }
 
     /// Whether the hull model carries roll terms (4-DOF) or not (3-DOF).
-    pub fn has_roll(&self) -> bool {
+    pub(crate) fn has_roll(&self) -> bool {
         match self {
             Hull::Mmg(h) => h.roll.is_some(),
             Hull::SonNomoto(_) => true,
@@ -321,7 +321,7 @@ fn diag(d: [f64; 4]) -> Matrix4 {
 }
 
 /// Hᵀ M H with H = I except H[1][2] = −depth (DOF order u, v, p, r).
-pub fn transform_to_origin(m: &Matrix4, depth_m: f64) -> Matrix4 {
+pub(crate) fn transform_to_origin(m: &Matrix4, depth_m: f64) -> Matrix4 {
     let mut h = diag([1.0; 4]);
     h[1][2] = -depth_m;
     let mut mh = [[0.0; 4]; 4];
@@ -340,7 +340,7 @@ pub fn transform_to_origin(m: &Matrix4, depth_m: f64) -> Matrix4 {
 }
 
 /// Convenience for tests and trims: hull loads at a kinematic state with no rudder/propeller.
-pub fn hull_loads_at(hull: &Hull, kinematics: Kinematics) -> Loads {
+pub(crate) fn hull_loads_at(hull: &Hull, kinematics: Kinematics) -> Loads {
     hull.loads(&ForceInput {
         time_s: 0.0,
         pose: Default::default(),

@@ -11,9 +11,9 @@ use super::{ForceInput, ForceModel, Loads};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hydrostatics {
     /// Displacement weight ρg∇ [N].
-    pub displacement_weight_n: f64,
+    pub(crate) displacement_weight_n: f64,
     /// Metacentric height GM [m].
-    pub metacentric_height_m: f64,
+    pub(crate) metacentric_height_m: f64,
 }
 
 impl ForceModel for Hydrostatics {

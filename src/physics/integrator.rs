@@ -14,8 +14,8 @@
 
 /// Dormand–Prince 5(4) tableau (Dormand & Prince 1980).
 mod dp {
-    pub const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-    pub const A: [[f64; 6]; 7] = [
+    pub(crate) const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+    pub(crate) const A: [[f64; 6]; 7] = [
         [0.0; 6],
         [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
@@ -46,7 +46,7 @@ mod dp {
         ],
     ];
     /// 5th-order weights minus 4th-order weights (error estimator), for k1..k7.
-    pub const E: [f64; 7] = [
+    pub(crate) const E: [f64; 7] = [
         35.0 / 384.0 - 5179.0 / 57600.0,
         0.0,
         500.0 / 1113.0 - 7571.0 / 16695.0,
@@ -59,39 +59,39 @@ mod dp {
 
 /// Smallest step [s] the adaptive integrator will try; below it a step is accepted whatever
 /// its error (the caller then sees the non-finite or diverging state and stops).
-pub const MIN_ADAPTIVE_STEP_S: f64 = 1e-9;
+pub(crate) const MIN_ADAPTIVE_STEP_S: f64 = 1e-9;
 
 /// One accepted step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Step<const N: usize> {
+pub(crate) struct Step<const N: usize> {
     /// End time [s].
-    pub t: f64,
+    pub(crate) t: f64,
     /// State at the end.
-    pub y: [f64; N],
+    pub(crate) y: [f64; N],
     /// f(t, y) at the end.
-    pub dydt: [f64; N],
+    pub(crate) dydt: [f64; N],
 }
 
 /// Fixed-step classical RK4.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rk4 {
+pub(crate) struct Rk4 {
     /// Step [s].
-    pub step_s: f64,
+    pub(crate) step_s: f64,
 }
 
 /// Adaptive Dormand–Prince 5(4).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DormandPrince<const N: usize> {
+pub(crate) struct DormandPrince<const N: usize> {
     /// Relative tolerance [-].
-    pub rtol: f64,
+    pub(crate) rtol: f64,
     /// Absolute tolerance per component (state units).
-    pub atol: [f64; N],
+    pub(crate) atol: [f64; N],
     /// Largest step [s].
-    pub max_step_s: f64,
+    pub(crate) max_step_s: f64,
     /// Next step to try [s].
-    pub proposed_step_s: f64,
+    pub(crate) proposed_step_s: f64,
     /// Number of rejected steps so far.
-    pub rejected: usize,
+    pub(crate) rejected: usize,
 }
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(&[f64; N], f64)]) -> [f64; N] {
@@ -109,7 +109,7 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(&[f64; N], f64)]) -> [f6
 
 impl Rk4 {
     /// One step from `(t, y, dydt)`, of length `min(step_s, t_limit − t)`.
-    pub fn step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    pub(crate) fn step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
         &self,
         f: &mut F,
         t: f64,
@@ -148,7 +148,7 @@ impl Rk4 {
 
 impl<const N: usize> DormandPrince<N> {
     /// A new integrator with the given tolerances, first step and step limit.
-    pub fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
+    pub(crate) fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
         DormandPrince {
             rtol,
             atol,
@@ -159,7 +159,7 @@ impl<const N: usize> DormandPrince<N> {
     }
 
     /// One accepted step from `(t, y, dydt)`, ending at or before `t_limit`.
-    pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    pub(crate) fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
         &mut self,
         f: &mut F,
         t: f64,
@@ -260,7 +260,7 @@ impl<const N: usize> DormandPrince<N> {
 }
 
 /// Cubic Hermite interpolation between (t0, y0, f0) and (t1, y1, f1) at time t.
-pub fn hermite<const N: usize>(
+pub(crate) fn hermite<const N: usize>(
     (t0, y0, f0): (f64, &[f64; N], &[f64; N]),
     (t1, y1, f1): (f64, &[f64; N], &[f64; N]),
     t: f64,

@@ -43,7 +43,7 @@ use std::f64::consts::PI;
 /// Umeda & de Conti (1998), Applied Ocean Research 20; original curve in Hoerner (1965),
 /// *Fluid-Dynamic Drag* (handbook `lowspeed.md` §1.2). The steep drop near B/(2T) ≈ 0.45–0.5 is
 /// the change from a deep, plate-like section to a bluff one.
-pub const HOERNER_TABLE: [(f64, f64); 20] = [
+pub(crate) const HOERNER_TABLE: [(f64, f64); 20] = [
     (0.0108623, 1.96608),
     (0.176606, 1.96573),
     (0.353025, 1.89756),
@@ -74,7 +74,7 @@ pub const HOERNER_TABLE: [(f64, f64); 20] = [
 /// current MSS version does). KVLCC2, B/(2T) = 58/41.6 = 1.394: C_D = 0.742.
 ///
 /// Returns NaN only for a NaN argument.
-pub fn hoerner_drag_coefficient(beam_over_twice_draught: f64) -> f64 {
+pub(crate) fn hoerner_drag_coefficient(beam_over_twice_draught: f64) -> f64 {
     let x = beam_over_twice_draught;
     if x.is_nan() {
         return f64::NAN;
@@ -100,13 +100,13 @@ pub fn hoerner_drag_coefficient(beam_over_twice_draught: f64) -> f64 {
 /// The constants of the cross-flow strip integrals
 /// ∫ |v + C_r·x·r|·(v + C_r·x·r) dx (handbook `lowspeed.md` §1.1, §1.4).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CrossFlowConstants {
+pub(crate) struct CrossFlowConstants {
     /// Cross-flow drag coefficient C_D [-], on the lateral area L·d.
-    pub drag_coefficient: f64,
+    pub(crate) drag_coefficient: f64,
     /// C_rY [-]: factor on the yaw-induced lateral velocity x·r in the sway-force integral.
-    pub sway_lever_factor: f64,
+    pub(crate) sway_lever_factor: f64,
     /// C_rN [-]: factor on the yaw-induced lateral velocity x·r in the yaw-moment integral.
-    pub yaw_lever_factor: f64,
+    pub(crate) yaw_lever_factor: f64,
 }
 
 impl CrossFlowConstants {
@@ -124,7 +124,7 @@ impl CrossFlowConstants {
     /// The regressions were derived for ordinary merchant hulls; they are applied as given.
     /// C_D becomes non-physical (≤ 0) for L/d > 31.3 and C_rY ≤ 0 for L/B < 2.04, far
     /// outside that range; the caller should reject such ships.
-    pub fn yoshimura_regression(lpp_m: f64, beam_m: f64, draught_m: f64) -> Self {
+    pub(crate) fn yoshimura_regression(lpp_m: f64, beam_m: f64, draught_m: f64) -> Self {
         let l_over_d = lpp_m / draught_m;
         let l_over_b = lpp_m / beam_m;
         CrossFlowConstants {
@@ -137,7 +137,7 @@ impl CrossFlowConstants {
     /// Plain strip theory as in Fossen's MSS `crossFlowDrag.m` (handbook `lowspeed.md` §1.1):
     /// C_D from [`hoerner_drag_coefficient`] at B/(2T) and no correction of the yaw-induced
     /// velocity (C_rY = C_rN = 1). `beam_m` B and `draught_m` T in metres.
-    pub fn hoerner_strip_theory(beam_m: f64, draught_m: f64) -> Self {
+    pub(crate) fn hoerner_strip_theory(beam_m: f64, draught_m: f64) -> Self {
         CrossFlowConstants {
             drag_coefficient: hoerner_drag_coefficient(beam_m / (2.0 * draught_m)),
             sway_lever_factor: 1.0,
@@ -152,7 +152,7 @@ impl CrossFlowConstants {
 /// 21/20 = +5 % (handbook `lowspeed.md` §1.1). With 40 strips the midpoint rule is exact for
 /// pure sway, 0.13 % low for turning on the spot (|x|³ integrand) and within 0.1 % of a
 /// 400-strip result for combined sway and yaw (see the tests).
-pub const DEFAULT_STRIPS: usize = 40;
+pub(crate) const DEFAULT_STRIPS: usize = 40;
 
 /// Crossover speed v_c [m/s] of the default linear damping: the linear sway damping equals the
 /// quadratic pure-sway cross-flow drag at |v| = v_c, and the linear yaw damping equals the
@@ -167,7 +167,7 @@ pub const DEFAULT_STRIPS: usize = 40;
 /// term Y'_v·v·|u| of KVLCC2 it is 3 % at u = 0.2 m/s. For KVLCC2 it gives 6.4 kN·s/m in sway
 /// and 29 MN·m·s in yaw (time constants of order a day with the added masses), weaker than the
 /// −100 MN·m·s used by the public C++ blend code of `lowspeed.md` §1.5.
-pub const LINEAR_DAMPING_CROSSOVER_SPEED_MPS: f64 = 0.002;
+pub(crate) const LINEAR_DAMPING_CROSSOVER_SPEED_MPS: f64 = 0.002;
 
 /// Yoshimura-type "unified" hull model for ocean and harbour manoeuvring (handbook
 /// `lowspeed.md` §1.4; Yoshimura, Nakao & Ishibashi 2009 as implemented by Osaka University,
@@ -197,32 +197,32 @@ pub const LINEAR_DAMPING_CROSSOVER_SPEED_MPS: f64 = 0.002;
 /// Not included: resistance, added-mass Coriolis and inertia terms (see the module docs), and
 /// roll (`roll_nm` is 0; a caller with roll coupling applies its own lever to Y).
 #[derive(Debug, Clone, PartialEq)]
-pub struct UnifiedLowSpeedHull {
+pub(crate) struct UnifiedLowSpeedHull {
     /// Length between perpendiculars L [m].
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Draught d [m].
-    pub draught_m: f64,
+    pub(crate) draught_m: f64,
     /// Water density ρ [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
     /// Y'_v [-], MMG L·d basis (KVLCC2 −0.315).
-    pub y_v: f64,
+    pub(crate) y_v: f64,
     /// Y'_r [-], MMG L·d basis (KVLCC2 0.083).
-    pub y_r: f64,
+    pub(crate) y_r: f64,
     /// N'_v [-], MMG L²·d basis (KVLCC2 −0.137).
-    pub n_v: f64,
+    pub(crate) n_v: f64,
     /// N'_r [-], MMG L²·d basis (KVLCC2 −0.049).
-    pub n_r: f64,
+    pub(crate) n_r: f64,
     /// X'_vr [-], MMG L·d basis, *without* m'_y (KVLCC2 0.002): the m_y·v·r term is added by
     /// the caller.
-    pub x_vr: f64,
+    pub(crate) x_vr: f64,
     /// Cross-flow drag constants C_D, C_rY, C_rN.
-    pub cross_flow: CrossFlowConstants,
+    pub(crate) cross_flow: CrossFlowConstants,
     /// Number of midpoint-rule strips of the cross-flow integrals (0 is treated as 1).
-    pub strips: usize,
+    pub(crate) strips: usize,
     /// Linear sway damping c_Y ≥ 0 [N·s/m]: Y gets −c_Y·v.
-    pub sway_linear_damping_n_s_m: f64,
+    pub(crate) sway_linear_damping_n_s_m: f64,
     /// Linear yaw damping c_N ≥ 0 [N·m·s/rad]: N gets −c_N·r.
-    pub yaw_linear_damping_nm_s: f64,
+    pub(crate) yaw_linear_damping_nm_s: f64,
 }
 
 impl UnifiedLowSpeedHull {
@@ -231,7 +231,7 @@ impl UnifiedLowSpeedHull {
     /// [`DEFAULT_STRIPS`] strips and the default linear damping of
     /// [`LINEAR_DAMPING_CROSSOVER_SPEED_MPS`]. Lengths in m, `density` in kg/m³.
     #[allow(clippy::too_many_arguments)] // the MMG derivatives are the natural argument list
-    pub fn from_mmg_linear(
+    pub(crate) fn from_mmg_linear(
         lpp_m: f64,
         beam_m: f64,
         draught_m: f64,
@@ -269,7 +269,7 @@ impl UnifiedLowSpeedHull {
     /// The same hull with other cross-flow constants, and the default linear damping worked
     /// out again from them (it is defined by the cross-flow drag, see
     /// [`LINEAR_DAMPING_CROSSOVER_SPEED_MPS`]).
-    pub fn with_cross_flow(self, cross_flow: CrossFlowConstants) -> Self {
+    pub(crate) fn with_cross_flow(self, cross_flow: CrossFlowConstants) -> Self {
         let (sway, yaw) = default_linear_damping(
             self.lpp_m,
             self.draught_m,
@@ -307,7 +307,7 @@ impl UnifiedLowSpeedHull {
 
     /// Hull loads about O [N, N·m] for the body kinematics `k` (uses u, v, r only; never
     /// divides by U, so it is finite at rest). `roll_nm` is 0.
-    pub fn loads(&self, k: &Kinematics) -> Loads {
+    pub(crate) fn loads(&self, k: &Kinematics) -> Loads {
         let (u, v, r) = (k.u, k.v, k.r);
         let l = self.lpp_m;
         let q = 0.5 * self.density_kg_m3 * l * self.draught_m; // ½ρLd [kg/m]
@@ -364,15 +364,15 @@ fn smoothstep(t: f64) -> f64 {
 /// factors are C¹ and even in v (port/starboard symmetric). They are deliberately *not* even in
 /// u: astern |β| is near π, so w = 0, because the MMG polynomial was fitted for u > 0 only.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LowSpeedBlend {
+pub(crate) struct LowSpeedBlend {
     /// Speed U [m/s] at and below which the weight is 0.
-    pub speed_low_mps: f64,
+    pub(crate) speed_low_mps: f64,
     /// Speed U [m/s] at and above which the speed factor is 1.
-    pub speed_high_mps: f64,
+    pub(crate) speed_high_mps: f64,
     /// Drift |β| [rad] at and below which the drift factor is 1.
-    pub drift_low_rad: f64,
+    pub(crate) drift_low_rad: f64,
     /// Drift |β| [rad] at and above which the weight is 0 (at most π).
-    pub drift_high_rad: f64,
+    pub(crate) drift_high_rad: f64,
 }
 
 impl Default for LowSpeedBlend {
@@ -398,7 +398,7 @@ impl Default for LowSpeedBlend {
 
 impl LowSpeedBlend {
     /// Checks 0 ≤ speed_low < speed_high, 0 ≤ drift_low < drift_high ≤ π, all finite.
-    pub fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), String> {
         let (s0, s1) = (self.speed_low_mps, self.speed_high_mps);
         if !(s0.is_finite() && s1.is_finite() && 0.0 <= s0 && s0 < s1) {
             return Err(format!(
@@ -418,7 +418,7 @@ impl LowSpeedBlend {
     /// `k.drift`). Exactly 1 for U ≥ speed_high and |β| ≤ drift_low, exactly 0 for
     /// U ≤ speed_low (so at rest, where `Kinematics::drift` is 0) or |β| ≥ drift_high (so
     /// astern). Never NaN: a NaN speed gives 0.
-    pub fn polynomial_weight(&self, k: &Kinematics) -> f64 {
+    pub(crate) fn polynomial_weight(&self, k: &Kinematics) -> f64 {
         let speed_factor =
             smoothstep((k.speed - self.speed_low_mps) / (self.speed_high_mps - self.speed_low_mps));
         if speed_factor == 0.0 {

@@ -11,48 +11,48 @@
 
 use std::ops::{Add, AddAssign};
 
-pub mod engine;
-pub mod equations;
-pub mod friction;
-pub mod holtrop;
+pub(crate) mod engine;
+pub(crate) mod equations;
+pub(crate) mod friction;
+pub(crate) mod holtrop;
 pub mod hull;
-pub mod hydrostatics;
-pub mod integrator;
-pub mod lowspeed;
+pub(crate) mod hydrostatics;
+pub(crate) mod integrator;
+pub(crate) mod lowspeed;
 pub mod propeller;
 pub mod resistance;
 pub mod rudder;
 pub mod ship;
 pub mod state;
-pub mod steering;
-pub mod wageningen;
+pub(crate) mod steering;
+pub(crate) mod wageningen;
 pub mod wave_drift;
-pub mod wave_drift_empirical;
+pub(crate) mod wave_drift_empirical;
 pub mod waves;
 pub mod weather;
-pub mod wind;
+pub(crate) mod wind;
 
 /// Below this speed [m/s] the non-dimensional rates v' = v/U and r' = rL/U are formed with this
 /// value instead of U, so that nothing divides by zero at rest. The polynomial hull models are
 /// not valid at such speeds anyway; the low-speed hull model is separate work.
-pub const SPEED_FLOOR_MPS: f64 = 1e-6;
+pub(crate) const SPEED_FLOOR_MPS: f64 = 1e-6;
 
 /// Forces and moments about the body origin O, in the horizontal body axes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Loads {
     /// Surge force X [N], positive forward.
-    pub surge_n: f64,
+    pub(crate) surge_n: f64,
     /// Sway force Y [N], positive to starboard.
-    pub sway_n: f64,
+    pub(crate) sway_n: f64,
     /// Roll moment K [N·m], positive heeling starboard side down.
-    pub roll_nm: f64,
+    pub(crate) roll_nm: f64,
     /// Yaw moment N [N·m], positive turning the bow to starboard.
-    pub yaw_nm: f64,
+    pub(crate) yaw_nm: f64,
 }
 
 impl Loads {
     /// Zero loads.
-    pub const ZERO: Loads = Loads {
+    pub(crate) const ZERO: Loads = Loads {
         surge_n: 0.0,
         sway_n: 0.0,
         roll_nm: 0.0,
@@ -61,7 +61,7 @@ impl Loads {
 
     /// Loads given about a reference point at depth `depth_m` below O (on the centre plane
     /// above or below O), moved to O: K_O = K_ref − z_ref·Y (the x-component of r × F).
-    pub fn moved_from_depth(self, depth_m: f64) -> Loads {
+    pub(crate) fn moved_from_depth(self, depth_m: f64) -> Loads {
         Loads {
             roll_nm: self.roll_nm - depth_m * self.sway_n,
             ..self
@@ -91,19 +91,19 @@ impl AddAssign for Loads {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kinematics {
     /// Surge velocity u of O [m/s].
-    pub u: f64,
+    pub(crate) u: f64,
     /// Sway velocity v of O (midship) [m/s].
-    pub v: f64,
+    pub(crate) v: f64,
     /// Yaw rate r [rad/s].
-    pub r: f64,
+    pub(crate) r: f64,
     /// Roll rate p [rad/s].
-    pub p: f64,
+    pub(crate) p: f64,
     /// Heel φ [rad].
-    pub phi: f64,
+    pub(crate) phi: f64,
     /// Speed U = √(u² + v²) [m/s].
-    pub speed: f64,
+    pub(crate) speed: f64,
     /// Drift angle β = atan2(−v, u) [rad]; 0 at rest.
-    pub drift: f64,
+    pub(crate) drift: f64,
 }
 
 impl Kinematics {
@@ -123,23 +123,23 @@ impl Kinematics {
     }
 
     /// The speed used to form non-dimensional rates: max(U, [`SPEED_FLOOR_MPS`]) [m/s].
-    pub fn speed_for_scaling(&self) -> f64 {
+    pub(crate) fn speed_for_scaling(&self) -> f64 {
         self.speed.max(SPEED_FLOOR_MPS)
     }
 
     /// Non-dimensional yaw rate r' = r·L/U for a length `lpp_m`.
-    pub fn yaw_rate_prime(&self, lpp_m: f64) -> f64 {
+    pub(crate) fn yaw_rate_prime(&self, lpp_m: f64) -> f64 {
         self.r * lpp_m / self.speed_for_scaling()
     }
 
     /// Non-dimensional sway velocity v' = v/U.
-    pub fn sway_prime(&self) -> f64 {
+    pub(crate) fn sway_prime(&self) -> f64 {
         self.v / self.speed_for_scaling()
     }
 
     /// The kinematics seen at a point at depth `depth_m` below O on the centre plane:
     /// v_ref = v − p·z_ref (the y-component of ω × r); the other components are unchanged.
-    pub fn at_depth(&self, depth_m: f64) -> Kinematics {
+    pub(crate) fn at_depth(&self, depth_m: f64) -> Kinematics {
         Kinematics::new(self.u, self.v - self.p * depth_m, self.r, self.p, self.phi)
     }
 }
@@ -149,28 +149,28 @@ impl Kinematics {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PropellerOperatingPoint {
     /// Propeller rate n [rev/s].
-    pub rate_rps: f64,
+    pub(crate) rate_rps: f64,
     /// Effective wake fraction w_P [-].
-    pub wake_fraction: f64,
+    pub(crate) wake_fraction: f64,
     /// Axial inflow speed u_P = u (1 − w_P) [m/s].
-    pub inflow_mps: f64,
+    pub(crate) inflow_mps: f64,
     /// Advance ratio J = u_P/(nD) [-], clamped to J ≥ 0 (0 when n ≤ 0).
-    pub advance_ratio: f64,
+    pub(crate) advance_ratio: f64,
     /// Thrust coefficient K_T(J) [-].
-    pub thrust_coefficient: f64,
+    pub(crate) thrust_coefficient: f64,
     /// Open-water thrust T = ρ n² D⁴ K_T [N] (0 when n ≤ 0).
-    pub thrust_n: f64,
+    pub(crate) thrust_n: f64,
 }
 
 /// Position and heading of the body origin O in the earth frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose {
     /// North position x₀ [m].
-    pub north_m: f64,
+    pub(crate) north_m: f64,
     /// East position y₀ [m].
-    pub east_m: f64,
+    pub(crate) east_m: f64,
     /// Heading ψ [rad], clockwise from north.
-    pub heading_rad: f64,
+    pub(crate) heading_rad: f64,
 }
 
 /// Everything a force model may look at.

@@ -11,7 +11,7 @@ use super::{ForceInput, ForceModel, Kinematics, Loads, PropellerOperatingPoint};
 
 /// Where the open-water K_T(J) came from.
 #[derive(Debug, Clone, PartialEq)]
-pub enum OpenWaterSource {
+pub(crate) enum OpenWaterSource {
     /// The ship file's polynomial K_T = k₀ + k₁J + k₂J² (+ k₃J³).
     Polynomial,
     /// Wageningen B-series for the given geometry.
@@ -22,11 +22,11 @@ pub enum OpenWaterSource {
 #[derive(Debug, Clone, PartialEq)]
 pub struct OpenWater {
     /// K_T = c₀ + c₁J + c₂J² + c₃J³.
-    pub kt_coefficients: [f64; 4],
+    pub(crate) kt_coefficients: [f64; 4],
     /// K_Q = q₀ + q₁J + q₂J² + q₃J³, when known (B-series, or given in the ship file).
-    pub kq_coefficients: Option<[f64; 4]>,
+    pub(crate) kq_coefficients: Option<[f64; 4]>,
     /// Provenance.
-    pub source: OpenWaterSource,
+    pub(crate) source: OpenWaterSource,
 }
 
 impl OpenWater {
@@ -45,7 +45,7 @@ impl OpenWater {
 
 /// Effective wake fraction as a function of the inflow angle at the propeller.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WakeModel {
+pub(crate) enum WakeModel {
     /// w_P = w_P0.
     Constant,
     /// w_P = w_P0·exp(−C·β_P²), β_P = β − x'_P r' (Inoue/Kijima; shipmmg uses C = 4).
@@ -77,22 +77,22 @@ pub struct Propeller {
     /// Thrust deduction t_P [-]: X_P = (1 − t_P) T.
     pub thrust_deduction: f64,
     /// Straight-ahead wake fraction w_P0 [-].
-    pub wake_fraction: f64,
+    pub(crate) wake_fraction: f64,
     /// Longitudinal position over Lpp, x'_P [-] (negative aft of midship).
-    pub position_lpp: f64,
+    pub(crate) position_lpp: f64,
     /// Wake model.
-    pub wake: WakeModel,
+    pub(crate) wake: WakeModel,
     /// Open-water K_T(J).
     pub open_water: OpenWater,
     /// Lpp [m] for r'.
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Water density [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
 }
 
 impl Propeller {
     /// The effective wake fraction w_P at the given kinematics.
-    pub fn effective_wake(&self, k: &Kinematics) -> f64 {
+    pub(crate) fn effective_wake(&self, k: &Kinematics) -> f64 {
         let w0 = self.wake_fraction;
         let rp = k.yaw_rate_prime(self.lpp_m);
         match self.wake {

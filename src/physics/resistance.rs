@@ -14,7 +14,7 @@ use super::{ForceInput, ForceModel, Loads};
 use crate::math::{bracket, lerp};
 
 /// Half-width [m/s] of the linear ramp that replaces sign(u) near u = 0.
-pub const SIGN_RAMP_MPS: f64 = 0.01;
+pub(crate) const SIGN_RAMP_MPS: f64 = 0.01;
 
 /// ITTC-1978 scaling of a model-scale MMG R'_0 to full scale:
 /// C_T,S = C_T,M − (1 + k)(C_F,M − C_F,S) + ΔC_F, with R' = C_T·S/(L d) on both scales and
@@ -22,17 +22,17 @@ pub const SIGN_RAMP_MPS: f64 = 0.01;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ittc1978Scaling {
     /// Model length [m].
-    pub model_lpp_m: f64,
+    pub(crate) model_lpp_m: f64,
     /// Kinematic viscosity of the model basin water [m²/s].
-    pub model_viscosity_m2_s: f64,
+    pub(crate) model_viscosity_m2_s: f64,
     /// Kinematic viscosity of sea water at full scale [m²/s].
-    pub ship_viscosity_m2_s: f64,
+    pub(crate) ship_viscosity_m2_s: f64,
     /// Form factor 1 + k [-].
-    pub form_factor: f64,
+    pub(crate) form_factor: f64,
     /// Roughness allowance ΔC_F [-].
-    pub roughness_allowance: f64,
+    pub(crate) roughness_allowance: f64,
     /// Wetted surface over L·d [-] (the same on both scales).
-    pub wetted_surface_over_ld: f64,
+    pub(crate) wetted_surface_over_ld: f64,
 }
 
 /// How R'_0 depends on speed.
@@ -87,7 +87,7 @@ fn smooth_sign(u: f64) -> f64 {
 
 impl Resistance {
     /// Full-scale R'_0 at speed `speed_mps` (for the MMG form), or the equivalent coefficient.
-    pub fn r0_prime_at(&self, speed_mps: f64) -> Option<f64> {
+    pub(crate) fn r0_prime_at(&self, speed_mps: f64) -> Option<f64> {
         match self {
             Resistance::MmgR0 {
                 r0_prime,
@@ -113,7 +113,7 @@ impl Resistance {
     }
 
     /// Straight-ahead resistance R [N] (positive) at forward speed `speed_mps` ≥ 0.
-    pub fn straight_ahead_n(&self, speed_mps: f64) -> f64 {
+    pub(crate) fn straight_ahead_n(&self, speed_mps: f64) -> f64 {
         -self.surge_force(speed_mps, speed_mps)
     }
 

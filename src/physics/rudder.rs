@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 
 /// Longitudinal inflow speed u_R at the rudder from the propeller slipstream.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Slipstream {
+pub(crate) enum Slipstream {
     /// MMG: u_R = ε√(η[u_P + κ(√(u_P² + 8K_T n²D²/π) − u_P)]² + (1 − η)u_P²), the multiplied-out
     /// form that is regular at J = 0 (handbook `model.md` §3.4).
     Mmg {
@@ -63,47 +63,47 @@ pub enum FlowStraightening {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rudder {
     /// Movable rudder area A_R [m²].
-    pub area_m2: f64,
+    pub(crate) area_m2: f64,
     /// Lift-slope factor f_α (Fujii: 6.13Λ/(Λ + 2.25)) [1/rad].
-    pub lift_slope: f64,
+    pub(crate) lift_slope: f64,
     /// Longitudinal position x_R [m], negative aft of midship.
-    pub position_m: f64,
+    pub(crate) position_m: f64,
     /// Depth of the centre of effort below O [m] (used for K_R only).
-    pub depth_m: f64,
+    pub(crate) depth_m: f64,
     /// Rudder drag factor t_R [-]: X_R = −(1 − t_R) F_N sin δ.
-    pub drag_factor: f64,
+    pub(crate) drag_factor: f64,
     /// Hull–rudder interaction a_H [-].
-    pub interaction_factor: f64,
+    pub(crate) interaction_factor: f64,
     /// Position of the interaction force x_H [m].
-    pub interaction_position_m: f64,
+    pub(crate) interaction_position_m: f64,
     /// Slipstream model.
-    pub slipstream: Slipstream,
+    pub(crate) slipstream: Slipstream,
     /// Flow-straightening model.
     pub straightening: FlowStraightening,
     /// Propeller diameter [m] (slipstream).
-    pub propeller_diameter_m: f64,
+    pub(crate) propeller_diameter_m: f64,
     /// Lpp [m] (non-dimensional rates).
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Water density [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
 }
 
 /// The rudder's inflow and normal force, for output and tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RudderFlow {
+pub(crate) struct RudderFlow {
     /// u_R [m/s].
-    pub axial_mps: f64,
+    pub(crate) axial_mps: f64,
     /// v_R (MMG sign) [m/s].
-    pub lateral_mps: f64,
+    pub(crate) lateral_mps: f64,
     /// Effective angle of attack α_R [rad].
-    pub angle_of_attack_rad: f64,
+    pub(crate) angle_of_attack_rad: f64,
     /// Normal force F_N [N].
-    pub normal_force_n: f64,
+    pub(crate) normal_force_n: f64,
 }
 
 impl Rudder {
     /// Inflow and normal force for the given input.
-    pub fn flow(&self, input: &ForceInput) -> RudderFlow {
+    pub(crate) fn flow(&self, input: &ForceInput) -> RudderFlow {
         let k = &input.kinematics;
         let op = &input.propeller;
         let u_p = op.inflow_mps.max(0.0);
@@ -188,7 +188,7 @@ impl ForceModel for Rudder {
 }
 
 /// Fujii's lift-slope factor f_α = 6.13Λ/(Λ + 2.25) for aspect ratio Λ (seed eq. 17).
-pub fn fujii_lift_slope(aspect_ratio: f64) -> f64 {
+pub(crate) fn fujii_lift_slope(aspect_ratio: f64) -> f64 {
     6.13 * aspect_ratio / (aspect_ratio + 2.25)
 }
 

@@ -27,26 +27,26 @@ pub struct Controls {
 
 /// Loads of each force model about O, for output and checks.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct LoadBreakdown {
+pub(crate) struct LoadBreakdown {
     /// Hull (without resistance).
-    pub hull: Loads,
+    pub(crate) hull: Loads,
     /// Calm-water resistance.
-    pub resistance: Loads,
+    pub(crate) resistance: Loads,
     /// Propeller (X_P = (1 − t_P) T).
-    pub propeller: Loads,
+    pub(crate) propeller: Loads,
     /// Rudder.
-    pub rudder: Loads,
+    pub(crate) rudder: Loads,
     /// Hydrostatic restoring.
-    pub hydrostatics: Loads,
+    pub(crate) hydrostatics: Loads,
     /// Second-order wave drift (zero in calm water).
-    pub waves: Loads,
+    pub(crate) waves: Loads,
     /// Wind in excess of still air (zero in calm air).
-    pub wind: Loads,
+    pub(crate) wind: Loads,
 }
 
 impl LoadBreakdown {
     /// Sum of all loads.
-    pub fn total(&self) -> Loads {
+    pub(crate) fn total(&self) -> Loads {
         self.hull
             + self.resistance
             + self.propeller
@@ -63,9 +63,9 @@ pub struct Evaluation {
     /// dy/dt in the [`StateVector`] layout.
     pub derivative: StateVector,
     /// Loads per model.
-    pub loads: LoadBreakdown,
+    pub(crate) loads: LoadBreakdown,
     /// Propeller operating point.
-    pub propeller: PropellerOperatingPoint,
+    pub(crate) propeller: PropellerOperatingPoint,
     /// Engine working point, if the engine and shaft are simulated.
     pub engine: Option<EngineOperatingPoint>,
 }
@@ -139,7 +139,7 @@ impl ShipModel {
     }
 
     /// Loads of every model in `weather` at time `t_s` and state `y` with controls `c`.
-    pub fn loads(
+    pub(crate) fn loads(
         &self,
         weather: &Weather,
         t_s: f64,
@@ -256,7 +256,7 @@ impl ShipModel {
     }
 
     /// dy/dt in `weather` at time `t_s`.
-    pub fn derivative_in(
+    pub(crate) fn derivative_in(
         &self,
         weather: &Weather,
         t_s: f64,

@@ -31,23 +31,23 @@ pub const IX_SHAFT_RATE: usize = 8;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MotionState {
     /// North position x₀ of O [m].
-    pub north_m: f64,
+    pub(crate) north_m: f64,
     /// East position y₀ of O [m].
-    pub east_m: f64,
+    pub(crate) east_m: f64,
     /// Heading ψ [rad], clockwise from north, continuous (not wrapped).
-    pub heading_rad: f64,
+    pub(crate) heading_rad: f64,
     /// Surge velocity u [m/s].
-    pub surge_mps: f64,
+    pub(crate) surge_mps: f64,
     /// Sway velocity v of O [m/s].
-    pub sway_mps: f64,
+    pub(crate) sway_mps: f64,
     /// Yaw rate r [rad/s].
-    pub yaw_rate_rad_s: f64,
+    pub(crate) yaw_rate_rad_s: f64,
     /// Heel φ [rad], starboard down positive.
-    pub heel_rad: f64,
+    pub(crate) heel_rad: f64,
     /// Roll rate p [rad/s].
-    pub roll_rate_rad_s: f64,
+    pub(crate) roll_rate_rad_s: f64,
     /// Propeller rate n [rev/s].
-    pub propeller_rate_rps: f64,
+    pub(crate) propeller_rate_rps: f64,
 }
 
 impl MotionState {
@@ -84,7 +84,7 @@ impl MotionState {
     }
 
     /// Back from the integrator layout.
-    pub fn from_vector(y: &StateVector) -> Self {
+    pub(crate) fn from_vector(y: &StateVector) -> Self {
         MotionState {
             north_m: y[IX_NORTH],
             east_m: y[IX_EAST],
@@ -99,7 +99,7 @@ impl MotionState {
     }
 
     /// Speed U [m/s].
-    pub fn speed_mps(&self) -> f64 {
+    pub(crate) fn speed_mps(&self) -> f64 {
         self.surge_mps.hypot(self.sway_mps)
     }
 }

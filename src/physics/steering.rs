@@ -9,10 +9,10 @@
 
 /// Default maximum rudder rate: SOLAS II-1/29, 35° to 30° on the other side in 28 s, i.e.
 /// 65°/28 s = 2.32°/s (handbook `propulsion.md` §6.5).
-pub const DEFAULT_MAX_RATE_DEG_S: f64 = 65.0 / 28.0;
+pub(crate) const DEFAULT_MAX_RATE_DEG_S: f64 = 65.0 / 28.0;
 
 /// Default rudder angle limit [deg] (SOLAS II-1/29 manoeuvring range ±35°).
-pub const DEFAULT_MAX_ANGLE_DEG: f64 = 35.0;
+pub(crate) const DEFAULT_MAX_ANGLE_DEG: f64 = 35.0;
 
 /// Rate- and angle-limited steering gear.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,7 +28,7 @@ pub struct SteeringGear {
 
 impl SteeringGear {
     /// A gear at rest at `angle_rad` (clamped to the limit).
-    pub fn new(max_angle_rad: f64, max_rate_rad_s: f64, angle_rad: f64) -> Self {
+    pub(crate) fn new(max_angle_rad: f64, max_rate_rad_s: f64, angle_rad: f64) -> Self {
         let a = angle_rad.clamp(-max_angle_rad, max_angle_rad);
         SteeringGear {
             max_angle_rad,
@@ -61,19 +61,19 @@ impl SteeringGear {
     }
 
     /// Commands a new angle at time `t` (clamped to the limit).
-    pub fn command(&mut self, t: f64, angle_rad: f64) {
+    pub(crate) fn command(&mut self, t: f64, angle_rad: f64) {
         self.start_angle_rad = self.angle_at(t);
         self.start_time_s = t;
         self.target_rad = angle_rad.clamp(-self.max_angle_rad, self.max_angle_rad);
     }
 
     /// The commanded (target) angle [rad].
-    pub fn target(&self) -> f64 {
+    pub(crate) fn target(&self) -> f64 {
         self.target_rad
     }
 
     /// The time at which the rudder reaches its target, if that is after `t`.
-    pub fn next_kink(&self, t: f64) -> Option<f64> {
+    pub(crate) fn next_kink(&self, t: f64) -> Option<f64> {
         if self.max_rate_rad_s <= 0.0 {
             return None;
         }

@@ -65,37 +65,37 @@ use std::f64::consts::PI;
 use std::ops::RangeInclusive;
 
 /// Regression range of the blade number Z (inclusive), 2 ≤ Z ≤ 7.
-pub const BLADES_RANGE: RangeInclusive<u32> = 2..=7;
+pub(crate) const BLADES_RANGE: RangeInclusive<u32> = 2..=7;
 
 /// Regression range of the expanded blade area ratio A_E/A_0 (inclusive), 0.30 ≤ A_E/A_0 ≤ 1.05.
-pub const AREA_RATIO_RANGE: RangeInclusive<f64> = 0.30..=1.05;
+pub(crate) const AREA_RATIO_RANGE: RangeInclusive<f64> = 0.30..=1.05;
 
 /// Regression range of the pitch ratio P/D at 0.7R (inclusive), 0.50 ≤ P/D ≤ 1.40.
-pub const PITCH_RATIO_RANGE: RangeInclusive<f64> = 0.50..=1.40;
+pub(crate) const PITCH_RATIO_RANGE: RangeInclusive<f64> = 0.50..=1.40;
 
 /// Advance-ratio range J over which the regression is normally used, 0 ≤ J ≤ 1.5.
 ///
 /// J < 0 is outside the regression. xdyn warns outside [0, 1.5]; physically the curve ends at
 /// K_T = 0 ([`BSeriesPropeller::zero_thrust_advance_ratio`]), which may come earlier.
-pub const ADVANCE_RATIO_RANGE: RangeInclusive<f64> = 0.0..=1.5;
+pub(crate) const ADVANCE_RATIO_RANGE: RangeInclusive<f64> = 0.0..=1.5;
 
 /// Reynolds number of the open-water tests of the series, R_n = 2·10⁶, at which the polynomials hold.
-pub const REFERENCE_REYNOLDS: f64 = 2.0e6;
+pub(crate) const REFERENCE_REYNOLDS: f64 = 2.0e6;
 
 /// Upper Reynolds number up to which the Reynolds correction is stated valid, R_n = 2·10⁹.
 ///
 /// [`BSeriesPropeller::with_reynolds`] does not clamp; above this value the correction extrapolates.
-pub const MAX_CORRECTION_REYNOLDS: f64 = 2.0e9;
+pub(crate) const MAX_CORRECTION_REYNOLDS: f64 = 2.0e9;
 
 /// Chord factor of a B-series blade at 0.75R: c₀.₇₅ = `CHORD_075R_FACTOR` · (A_E/A_0) · D / Z.
 ///
 /// Handbook `propulsion.md` §2.5, marked \[M\] (unverified, from memory of the literature); used
 /// only for the Reynolds number of [`BSeriesPropeller::chord_reynolds_number`].
-pub const CHORD_075R_FACTOR: f64 = 2.073;
+pub(crate) const CHORD_075R_FACTOR: f64 = 2.073;
 
 /// Upper end of the interval (0, 2] searched by [`BSeriesPropeller::zero_thrust_advance_ratio`],
 /// and the value it returns when K_T has no zero there.
-pub const ZERO_THRUST_SEARCH_MAX: f64 = 2.0;
+pub(crate) const ZERO_THRUST_SEARCH_MAX: f64 = 2.0;
 
 /// One regression term: coefficient C and the exponents (s, t, u, v) of J, P/D, A_E/A_0 and Z.
 type Term = (f64, i32, i32, i32, i32);
@@ -260,7 +260,7 @@ fn reynolds_correction(
 /// regression. Non-finite values are reported as out of range. The caller decides whether to
 /// reject (xdyn rejects Z and A_E/A_0 outside their ranges and only warns for P/D).
 #[must_use]
-pub fn validity_issues(blades: u32, pitch_ratio: f64, area_ratio: f64) -> Vec<String> {
+pub(crate) fn validity_issues(blades: u32, pitch_ratio: f64, area_ratio: f64) -> Vec<String> {
     let mut issues = Vec::new();
     if !BLADES_RANGE.contains(&blades) {
         issues.push(format!(
@@ -291,7 +291,7 @@ pub fn validity_issues(blades: u32, pitch_ratio: f64, area_ratio: f64) -> Vec<St
 ///
 /// Handbook `propulsion.md` §2.5, marked \[M\] (unverified, from memory of the literature). Inside
 /// [`AREA_RATIO_RANGE`] but outside this pair the polynomial extrapolates; a caller may warn.
-pub fn tested_area_ratio_range(blades: u32) -> Option<(f64, f64)> {
+pub(crate) fn tested_area_ratio_range(blades: u32) -> Option<(f64, f64)> {
     match blades {
         2 => Some((0.30, 0.30)),
         3 => Some((0.35, 0.80)),
@@ -310,7 +310,7 @@ pub fn tested_area_ratio_range(blades: u32) -> Option<(f64, f64)> {
 /// Reynolds-corrected copy is obtained with [`BSeriesPropeller::with_reynolds`]. Evaluation is a
 /// four-coefficient Horner scheme, cheap enough for the inner loop of a time-domain simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BSeriesPropeller {
+pub(crate) struct BSeriesPropeller {
     /// Blade number Z.
     blades: u32,
     /// Pitch ratio P/D at 0.7R.
@@ -332,7 +332,7 @@ impl BSeriesPropeller {
     /// No validation is done (nothing here can fail); check the geometry with
     /// [`validity_issues`] first. Outside the regression range the polynomials extrapolate.
     #[must_use]
-    pub fn new(blades: u32, pitch_ratio: f64, area_ratio: f64) -> Self {
+    pub(crate) fn new(blades: u32, pitch_ratio: f64, area_ratio: f64) -> Self {
         let z = f64::from(blades);
         Self {
             blades,
@@ -353,7 +353,7 @@ impl BSeriesPropeller {
     /// returned. The correction is stated valid up to [`MAX_CORRECTION_REYNOLDS`]; above that it is
     /// extrapolated, not clamped. The result is still a cubic in J.
     #[must_use]
-    pub fn with_reynolds(&self, reynolds: f64) -> BSeriesPropeller {
+    pub(crate) fn with_reynolds(&self, reynolds: f64) -> BSeriesPropeller {
         let mut out = Self::new(self.blades, self.pitch_ratio, self.area_ratio);
         if reynolds > REFERENCE_REYNOLDS {
             let (dkt, dkq) = reynolds_correction(
@@ -372,23 +372,23 @@ impl BSeriesPropeller {
     }
 
     /// Blade number Z.
-    pub fn blades(&self) -> u32 {
+    pub(crate) fn blades(&self) -> u32 {
         self.blades
     }
 
     /// Pitch ratio P/D at 0.7R.
-    pub fn pitch_ratio(&self) -> f64 {
+    pub(crate) fn pitch_ratio(&self) -> f64 {
         self.pitch_ratio
     }
 
     /// Expanded blade area ratio A_E/A_0.
-    pub fn area_ratio(&self) -> f64 {
+    pub(crate) fn area_ratio(&self) -> f64 {
         self.area_ratio
     }
 
     /// Reynolds number the coefficients hold at: 2·10⁶ unless built by [`Self::with_reynolds`]
     /// with a larger value.
-    pub fn reynolds_number(&self) -> f64 {
+    pub(crate) fn reynolds_number(&self) -> f64 {
         self.reynolds
     }
 
@@ -399,7 +399,7 @@ impl BSeriesPropeller {
     /// regression; guarding it is the caller's responsibility, and the polynomial is evaluated
     /// anyway.
     #[inline]
-    pub fn thrust_coefficient(&self, j: f64) -> f64 {
+    pub(crate) fn thrust_coefficient(&self, j: f64) -> f64 {
         horner(&self.kt, j)
     }
 
@@ -409,24 +409,24 @@ impl BSeriesPropeller {
     /// [`Self::with_reynolds`]. J < 0 is outside the regression; guarding it is the caller's
     /// responsibility, and the polynomial is evaluated anyway.
     #[inline]
-    pub fn torque_coefficient(&self, j: f64) -> f64 {
+    pub(crate) fn torque_coefficient(&self, j: f64) -> f64 {
         horner(&self.kq, j)
     }
 
     /// Open-water efficiency η₀ = J K_T / (2π K_Q) at advance ratio `j`.
     ///
     /// Not guarded: it is negative beyond the zero-thrust point and non-finite where K_Q = 0.
-    pub fn open_water_efficiency(&self, j: f64) -> f64 {
+    pub(crate) fn open_water_efficiency(&self, j: f64) -> f64 {
         j * self.thrust_coefficient(j) / (2.0 * PI * self.torque_coefficient(j))
     }
 
     /// Coefficients `[c0, c1, c2, c3]` with K_T = c0 + c1 J + c2 J² + c3 J³.
-    pub fn kt_polynomial(&self) -> [f64; 4] {
+    pub(crate) fn kt_polynomial(&self) -> [f64; 4] {
         self.kt
     }
 
     /// Coefficients `[c0, c1, c2, c3]` with K_Q = c0 + c1 J + c2 J² + c3 J³.
-    pub fn kq_polynomial(&self) -> [f64; 4] {
+    pub(crate) fn kq_polynomial(&self) -> [f64; 4] {
         self.kq
     }
 
@@ -437,7 +437,7 @@ impl BSeriesPropeller {
     /// and the first piece with a sign change is bisected to full `f64` resolution, so the root
     /// found is the smallest one. If K_T has no zero in (0, 2] (or the coefficients are not
     /// finite), [`ZERO_THRUST_SEARCH_MAX`] = 2.0 is returned.
-    pub fn zero_thrust_advance_ratio(&self) -> f64 {
+    pub(crate) fn zero_thrust_advance_ratio(&self) -> f64 {
         let [_, c1, c2, c3] = self.kt;
         let hi_end = ZERO_THRUST_SEARCH_MAX;
         // Stationary points: 3 c3 J² + 2 c2 J + c1 = 0.
@@ -507,7 +507,7 @@ impl BSeriesPropeller {
     /// Chord length at 0.75R of a B-series blade, c₀.₇₅ = 2.073 (A_E/A_0) D / Z, in m, for
     /// diameter `diameter_m` in m. Handbook `propulsion.md` §2.5, marked \[M\]
     /// (unverified); the factor is [`CHORD_075R_FACTOR`].
-    pub fn chord_at_075r(&self, diameter_m: f64) -> f64 {
+    pub(crate) fn chord_at_075r(&self, diameter_m: f64) -> f64 {
         CHORD_075R_FACTOR * self.area_ratio * diameter_m / f64::from(self.blades)
     }
 
@@ -518,7 +518,7 @@ impl BSeriesPropeller {
     /// `kinematic_viscosity_m2_s` ν in m²/s. The formula is from handbook `propulsion.md` §2.5,
     /// marked \[M\] (unverified, from memory of the literature). Not guarded: ν = 0 gives an
     /// infinite value and Z = 0 a non-finite one.
-    pub fn chord_reynolds_number(
+    pub(crate) fn chord_reynolds_number(
         &self,
         diameter_m: f64,
         advance_speed_mps: f64,

@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 use crate::math::{bracket, segment_index};
 
 /// Number of load components in a drift table (surge, sway, roll, yaw).
-pub const WAVE_DRIFT_DOF: usize = 4;
+pub(crate) const WAVE_DRIFT_DOF: usize = 4;
 
 /// Mean drift coefficients on a (speed, heading, frequency) grid, interpolated linearly in
 /// each, periodically in heading and held constant beyond the speed and frequency ranges,
@@ -35,7 +35,7 @@ pub struct WaveDriftTable {
 
 /// Heading bracket on an increasing grid covering the full circle, with wrap-around from the
 /// last heading to the first: (lower, upper, weight of upper).
-pub fn heading_bracket(h: &[f64], beta: f64) -> (usize, usize, f64) {
+pub(crate) fn heading_bracket(h: &[f64], beta: f64) -> (usize, usize, f64) {
     let n = h.len();
     if n < 2 {
         return (0, 0, 0.0);
@@ -104,7 +104,7 @@ impl WaveDriftTable {
     }
 
     /// Checks the grid: sizes, ordering, finiteness. Returns a message on the first problem.
-    pub fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), String> {
         let increasing = |name: &str, g: &[f64]| -> Result<(), String> {
             if g.is_empty() {
                 return Err(format!("{name}: no values"));
@@ -177,11 +177,11 @@ pub struct WaveDriftData {
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadraticTransferFunction {
     /// Frequencies [rad/s], increasing.
-    pub omegas_rad_s: Vec<f64>,
+    pub(crate) omegas_rad_s: Vec<f64>,
     /// Headings β_w [rad], increasing, full circle.
-    pub headings_rad: Vec<f64>,
+    pub(crate) headings_rad: Vec<f64>,
     /// `[heading][i][j][dof]` flattened: (re, im) per dof (X, Y, K, N).
-    pub values: Vec<[[f64; 2]; WAVE_DRIFT_DOF]>,
+    pub(crate) values: Vec<[[f64; 2]; WAVE_DRIFT_DOF]>,
 }
 
 impl QuadraticTransferFunction {
@@ -192,7 +192,12 @@ impl QuadraticTransferFunction {
 
     /// Bilinear interpolation in (ω_i, ω_j) on heading slice `h`, zero below the first
     /// frequency (tapered to ω = 0) and held beyond the last.
-    pub fn on_slice(&self, h: usize, omega_i: f64, omega_j: f64) -> [[f64; 2]; WAVE_DRIFT_DOF] {
+    pub(crate) fn on_slice(
+        &self,
+        h: usize,
+        omega_i: f64,
+        omega_j: f64,
+    ) -> [[f64; 2]; WAVE_DRIFT_DOF] {
         let first = self.omegas_rad_s[0];
         let taper = (omega_i / first).clamp(0.0, 1.0) * (omega_j / first).clamp(0.0, 1.0);
         let (i0, wi) = bracket(&self.omegas_rad_s, omega_i);
@@ -216,14 +221,17 @@ impl QuadraticTransferFunction {
     }
 
     /// The two heading slices around β_w and the weight of the second.
-    pub fn heading_bracket(&self, beta_w_rad: f64) -> (usize, usize, f64) {
+    pub(crate) fn heading_bracket(&self, beta_w_rad: f64) -> (usize, usize, f64) {
         heading_bracket(&self.headings_rad, beta_w_rad)
     }
 
     /// The QTF built from a diagonal (mean drift) by the rule that makes the full double sum
     /// identical to Newman's approximation in Standing's single-sum form:
     /// T_ij = √(T⁺_i T⁺_j) − √(T⁻_i T⁻_j), T⁺ = max(T, 0), T⁻ = max(−T, 0) (real).
-    pub fn from_diagonal(table: &WaveDriftTable, speed_mps: f64) -> QuadraticTransferFunction {
+    pub(crate) fn from_diagonal(
+        table: &WaveDriftTable,
+        speed_mps: f64,
+    ) -> QuadraticTransferFunction {
         let n = table.omegas_rad_s.len();
         let mut values = Vec::with_capacity(table.headings_rad.len() * n * n);
         for &beta in &table.headings_rad {

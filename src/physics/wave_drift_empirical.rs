@@ -34,37 +34,37 @@ use std::ops::{Add, AddAssign};
 
 /// Main dimensions of the hull that the empirical formulas need.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HullForm {
+pub(crate) struct HullForm {
     /// Length between perpendiculars L_pp [m].
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Moulded beam B [m].
-    pub beam_m: f64,
+    pub(crate) beam_m: f64,
     /// Draught at the forward perpendicular T_F [m].
-    pub draught_fore_m: f64,
+    pub(crate) draught_fore_m: f64,
     /// Draught at the aft perpendicular T_A [m].
-    pub draught_aft_m: f64,
+    pub(crate) draught_aft_m: f64,
     /// Block coefficient C_B [-].
-    pub block_coefficient: f64,
+    pub(crate) block_coefficient: f64,
     /// Pitch radius of gyration over L_pp, k_yy/L_pp [-] (typically ≈ 0.25).
-    pub pitch_gyration_lpp: f64,
+    pub(crate) pitch_gyration_lpp: f64,
     /// Length of entrance L_E [m]: the bow waterline length from the forward end of the
     /// waterline to where the half-breadth reaches 99 % of B/2 (`waves.md` §6.4).
-    pub entrance_length_m: f64,
+    pub(crate) entrance_length_m: f64,
     /// Length of run L_R [m]: the stern waterline length from the aft end of the waterline to
     /// where the half-breadth reaches 99 % of B/2 (`waves.md` §6.4).
-    pub run_length_m: f64,
+    pub(crate) run_length_m: f64,
 }
 
 impl HullForm {
     /// Mean draught (T_F + T_A)/2 [m].
-    pub fn mean_draught_m(&self) -> f64 {
+    pub(crate) fn mean_draught_m(&self) -> f64 {
         0.5 * (self.draught_fore_m + self.draught_aft_m)
     }
 
     /// The draught SNNM calls T_deep: max(T_F, T_A) [m], as in the ITTC-convention codes
     /// (`waves.md` §6.4 notes; the NTNU code passes the mean draught instead, which is the
     /// same on an even keel).
-    pub fn deep_draught_m(&self) -> f64 {
+    pub(crate) fn deep_draught_m(&self) -> f64 {
         self.draught_fore_m.max(self.draught_aft_m)
     }
 }
@@ -79,13 +79,13 @@ impl HullForm {
 /// negative in following and quartering seas (the R3, R4 stern terms push the ship ahead) and
 /// the motion part can be negative in following seas at low speed (SNNM's a2 < 0 below V_g/2).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct SnnmResult {
+pub(crate) struct SnnmResult {
     /// Motion (radiation) part R_AWM/ζ_a² [N/m²], `waves.md` §6.4 (paper eqs. 14–16).
-    pub motion_n_m2: f64,
+    pub(crate) motion_n_m2: f64,
     /// Reflection (diffraction) part R_AWR/ζ_a² = (R1 + R2 + R3 + R4)/ζ_a² [N/m²] (paper eq. 17).
-    pub reflection_n_m2: f64,
+    pub(crate) reflection_n_m2: f64,
     /// Total R_AW/ζ_a² = motion + reflection [N/m²].
-    pub total_n_m2: f64,
+    pub(crate) total_n_m2: f64,
 }
 
 /// Lower guard for B/T_deep inside SNNM's ln(B/T): the formula divides by ln(B/T), which
@@ -332,7 +332,7 @@ fn snnm_speed_and_froude(speed_mps: f64, lpp: f64) -> (f64, f64) {
 /// Uses T_deep = max(T_F, T_A). For α < π/2 the following-sea a1, a2 (with V_g = g/(2ω) and
 /// Fr_rel) are interpolated linearly in α against their α = π/2 values. Returns zeros when
 /// ω ≤ 0, L_pp ≤ 0 or B ≤ 0, and is finite for every finite input.
-pub fn snnm_added_resistance(
+pub(crate) fn snnm_added_resistance(
     hull: &HullForm,
     omega_rad_s: f64,
     speed_mps: f64,
@@ -360,7 +360,7 @@ pub fn snnm_added_resistance(
 /// as [`snnm_added_resistance`]; ω̄ ≈ 1 is the peak of the motion part. Exposed for checks
 /// against `waves.md` §6.9 and for diagnostics. Returns 0 where the resistance is zero by
 /// definition (ω ≤ 0, L_pp ≤ 0, B ≤ 0).
-pub fn snnm_omega_bar(
+pub(crate) fn snnm_omega_bar(
     hull: &HullForm,
     omega_rad_s: f64,
     speed_mps: f64,
@@ -380,7 +380,7 @@ pub fn snnm_omega_bar(
 /// paper angle α = |β_w| for the weatherly relative propagation angle `beta_w_rad`
 /// (`model.md` §1.1, `waves.md` §1). Port/starboard symmetric by construction. SNNM gives no
 /// sway force or yaw moment; use [`Waterline`] for those.
-pub fn snnm_surge_drift(
+pub(crate) fn snnm_surge_drift(
     hull: &HullForm,
     omega_rad_s: f64,
     speed_mps: f64,
@@ -403,25 +403,25 @@ pub fn snnm_surge_drift(
 
 /// Mean wave drift loads per ζ_a², in weatherly body axes about midship.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct WaveDriftLoads {
+pub(crate) struct WaveDriftLoads {
     /// Surge force X/ζ_a² [N/m²], positive forward (an added resistance is negative).
-    pub surge_n_m2: f64,
+    pub(crate) surge_n_m2: f64,
     /// Sway force Y/ζ_a² [N/m²], positive to starboard.
-    pub sway_n_m2: f64,
+    pub(crate) sway_n_m2: f64,
     /// Yaw moment N/ζ_a² about midship [N·m/m²], positive turning the bow to starboard.
-    pub yaw_nm_m2: f64,
+    pub(crate) yaw_nm_m2: f64,
 }
 
 impl WaveDriftLoads {
     /// All components zero.
-    pub const ZERO: WaveDriftLoads = WaveDriftLoads {
+    pub(crate) const ZERO: WaveDriftLoads = WaveDriftLoads {
         surge_n_m2: 0.0,
         sway_n_m2: 0.0,
         yaw_nm_m2: 0.0,
     };
 
     /// Every component multiplied by `factor` (e.g. ζ_a² or 2 S(ω) Δω).
-    pub fn scaled(self, factor: f64) -> WaveDriftLoads {
+    pub(crate) fn scaled(self, factor: f64) -> WaveDriftLoads {
         WaveDriftLoads {
             surge_n_m2: self.surge_n_m2 * factor,
             sway_n_m2: self.sway_n_m2 * factor,
@@ -468,7 +468,7 @@ impl AddAssign for WaveDriftLoads {
 /// ship at Fr = 0.182, λ/L = 0.3, β_w = 0 it gives X ≈ +2.6 (½ρg B) against +0.29 at rest and
 /// −0.48 with `HeadingCosine`. Prefer `HeadingCosine` or `None` away from head seas.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum SpeedTerm {
+pub(crate) enum SpeedTerm {
     /// Zero-speed asymptote only.
     None,
     /// The Faltinsen et al. (1980) term as given in `waves.md` §6.6.
@@ -481,18 +481,18 @@ pub enum SpeedTerm {
 
 /// The short-wave drift loads split by term, all already multiplied by α_T and per ζ_a².
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ShortWaveDriftParts {
+pub(crate) struct ShortWaveDriftParts {
     /// Zero-speed asymptote (total reflection on the exposed waterline).
-    pub zero_speed: WaveDriftLoads,
+    pub(crate) zero_speed: WaveDriftLoads,
     /// The [`SpeedTerm::Faltinsen1980`] forward-speed contribution (zero at U = 0).
-    pub speed_faltinsen1980: WaveDriftLoads,
+    pub(crate) speed_faltinsen1980: WaveDriftLoads,
     /// The [`SpeedTerm::HeadingCosine`] forward-speed contribution (zero at U = 0).
-    pub speed_heading_cosine: WaveDriftLoads,
+    pub(crate) speed_heading_cosine: WaveDriftLoads,
 }
 
 impl ShortWaveDriftParts {
     /// Zero-speed part plus the chosen forward-speed contribution.
-    pub fn total(&self, term: SpeedTerm) -> WaveDriftLoads {
+    pub(crate) fn total(&self, term: SpeedTerm) -> WaveDriftLoads {
         match term {
             SpeedTerm::None => self.zero_speed,
             SpeedTerm::Faltinsen1980 => self.zero_speed + self.speed_faltinsen1980,
@@ -502,7 +502,7 @@ impl ShortWaveDriftParts {
 }
 
 /// Default number of straight segments per parabolic end (entrance or run) on each side.
-pub const DEFAULT_SEGMENTS_PER_END: usize = 100;
+pub(crate) const DEFAULT_SEGMENTS_PER_END: usize = 100;
 
 /// One straight waterline segment (midpoint rule).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -533,7 +533,7 @@ struct Segment {
 /// L_E and L_R are clamped to [0, L_pp] and, if L_E + L_R > L_pp, scaled down together to fill
 /// L_pp (no parallel middle body); negative dimensions count as zero.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Waterline {
+pub(crate) struct Waterline {
     segments: Vec<Segment>,
     /// Mean draught for α_T [m].
     draught_m: f64,
@@ -541,13 +541,13 @@ pub struct Waterline {
 
 impl Waterline {
     /// The waterline of `hull` with [`DEFAULT_SEGMENTS_PER_END`] chords per end and side.
-    pub fn from_hull(hull: &HullForm) -> Waterline {
+    pub(crate) fn from_hull(hull: &HullForm) -> Waterline {
         Waterline::with_segments_per_end(hull, DEFAULT_SEGMENTS_PER_END)
     }
 
     /// The waterline of `hull` with `segments_per_end` chords (at least 1) per parabolic end
     /// and side. The chord polygon under-estimates the parabola's curvature by O(1/n²).
-    pub fn with_segments_per_end(hull: &HullForm, segments_per_end: usize) -> Waterline {
+    pub(crate) fn with_segments_per_end(hull: &HullForm, segments_per_end: usize) -> Waterline {
         let n = segments_per_end.max(1);
         let lpp = finite_nonneg(hull.lpp_m);
         let half_b = 0.5 * finite_nonneg(hull.beam_m);
@@ -615,12 +615,12 @@ impl Waterline {
     }
 
     /// Number of non-degenerate straight segments.
-    pub fn segment_count(&self) -> usize {
+    pub(crate) fn segment_count(&self) -> usize {
         self.segments.len()
     }
 
     /// Perimeter of the waterline polygon [m].
-    pub fn perimeter_m(&self) -> f64 {
+    pub(crate) fn perimeter_m(&self) -> f64 {
         self.segments.iter().map(|s| s.length).sum()
     }
 
@@ -645,7 +645,7 @@ impl Waterline {
     ///
     /// `speed_mps` is the forward speed U (used as given, sign included); `omega_rad_s` is the
     /// absolute wave frequency ω₀. Returns zeros for ω₀ ≤ 0.
-    pub fn drift_parts(
+    pub(crate) fn drift_parts(
         &self,
         omega_rad_s: f64,
         speed_mps: f64,
@@ -685,7 +685,7 @@ impl Waterline {
 
     /// Short-wave drift loads per ζ_a² with the chosen forward-speed term; see
     /// [`Waterline::drift_parts`] for the formula and its conventions.
-    pub fn drift(
+    pub(crate) fn drift(
         &self,
         omega_rad_s: f64,
         speed_mps: f64,
@@ -701,7 +701,7 @@ impl Waterline {
 /// Faltinsen short-wave drift loads per ζ_a² for `hull`, with the default
 /// ([`SpeedTerm::HeadingCosine`]) forward-speed term. Builds the [`Waterline`] on every call; when evaluating a table, build
 /// it once and call [`Waterline::drift`] instead.
-pub fn short_wave_drift(
+pub(crate) fn short_wave_drift(
     hull: &HullForm,
     omega_rad_s: f64,
     speed_mps: f64,
@@ -720,7 +720,7 @@ pub fn short_wave_drift(
 /// Finite-draught factor α_T = 1 − exp(−2 k T), k = ω²/g (deep water): seed paper eq. (30)
 /// (`waves.md` §6.8, tag `[R]`), the fraction of the incident wave energy flux above depth T.
 /// 0 for ω = 0 or T ≤ 0, → 1 in short waves.
-pub fn finite_draught_factor(omega_rad_s: f64, draught_m: f64) -> f64 {
+pub(crate) fn finite_draught_factor(omega_rad_s: f64, draught_m: f64) -> f64 {
     let k = omega_rad_s * omega_rad_s / GRAVITY_MPS2;
     let t = finite_nonneg(draught_m);
     // −expm1 keeps full precision for small kT.

@@ -32,7 +32,7 @@ use crate::environment::sea::WaveComponent as Component;
 use crate::math::{bracket, fast_sin_cos};
 
 /// Spacing of the precomputed ship-heading grid [deg].
-pub const HEADING_STEP_DEG: f64 = 2.0;
+pub(crate) const HEADING_STEP_DEG: f64 = 2.0;
 
 /// Which second-order wave loads are synthesised; in files `newman` (the default, which needs
 /// only the mean drift coefficients), `mean` or `qtf`.
@@ -89,7 +89,7 @@ struct QtfSums {
 impl WaveDrift {
     /// Builds the model. `qtf` is used only with [`WaveDriftMode::FullQtf`]; the caller ensures
     /// that the sea is long-crested in that case (the first component's direction is used).
-    pub fn new(
+    pub(crate) fn new(
         table: &WaveDriftTable,
         qtf: Option<&QuadraticTransferFunction>,
         components: &[Component],

@@ -11,9 +11,9 @@ use crate::environment::wind_field::WindField;
 #[derive(Debug, Clone)]
 pub struct WindForcing {
     /// The ship's wind-load model.
-    pub model: WindLoadModel,
+    pub(crate) model: WindLoadModel,
     /// The wind field (mean plus gusts).
-    pub field: WindField,
+    pub(crate) field: WindField,
 }
 
 impl ForceModel for WindForcing {
@@ -44,7 +44,7 @@ impl Weather {
     }
 
     /// (wave loads, wind loads) for the input; zero where absent.
-    pub fn loads(&self, input: &ForceInput) -> (Loads, Loads) {
+    pub(crate) fn loads(&self, input: &ForceInput) -> (Loads, Loads) {
         (
             self.waves.as_ref().map_or(Loads::ZERO, |w| w.loads(input)),
             self.wind.as_ref().map_or(Loads::ZERO, |w| w.loads(input)),

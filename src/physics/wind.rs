@@ -50,7 +50,7 @@ use crate::physics::Loads;
 
 /// Air density used by default [kg/m³]: 1.225, as ShipMMG.jl `mmg_wind.jl` and the AVEVA
 /// wind-coefficient file (1.225·10⁻³ t/m³) use (wind.md §1.2; MSS uses 1.224).
-pub const DEFAULT_AIR_DENSITY_KG_M3: f64 = 1.225;
+pub(crate) const DEFAULT_AIR_DENSITY_KG_M3: f64 = 1.225;
 
 /// Factor on C/L in the Fujiwara yaw moment, C_N = C_Y [f·C/L − 0.149 (ψ − π/2)].
 ///
@@ -59,16 +59,16 @@ pub const DEFAULT_AIR_DENSITY_KG_M3: f64 = 1.225;
 /// of pressure close to the lateral-area centroid would favour 0.927 (Blendermann's equivalent
 /// factor is 1, wind.md §3), but neither could be checked against the paper, so the handbook
 /// value is kept and isolated here.
-pub const FUJIWARA_CN_CENTROID_FACTOR: f64 = 0.297;
+pub(crate) const FUJIWARA_CN_CENTROID_FACTOR: f64 = 0.297;
 
 /// Tolerance [rad] on the first (0) and last (π) angle of a [`WindTable`]; the end angles are
 /// then snapped to exactly 0 and π, so that 180° converted to radians is accepted.
-pub const TABLE_END_ANGLE_TOLERANCE_RAD: f64 = 1e-9;
+pub(crate) const TABLE_END_ANGLE_TOLERANCE_RAD: f64 = 1e-9;
 
 /// The apparent wind angle γ_A = atan2(−v_A,y, −v_A,x) [rad] in (−π, π] for an apparent wind
 /// `[u_A, v_A]` = V_air − V_ship in body axes: 0 = wind from dead ahead, +π/2 = from starboard
 /// (model.md §1.1). 0 for a zero vector.
-pub fn apparent_wind_angle(apparent_wind_body_mps: [f64; 2]) -> f64 {
+pub(crate) fn apparent_wind_angle(apparent_wind_body_mps: [f64; 2]) -> f64 {
     let [u, v] = apparent_wind_body_mps;
     // The minus signs turn the direction the air moves to into the direction it comes from.
     (-v).atan2(-u)
@@ -76,24 +76,24 @@ pub fn apparent_wind_angle(apparent_wind_body_mps: [f64; 2]) -> f64 {
 
 /// Inputs of the Fujiwara et al. (2005) regression (wind.md §2; symbols of its input table).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FujiwaraInputs {
+pub(crate) struct FujiwaraInputs {
     /// L [m]: the length in the regression's ratios. ShipMMG.jl uses L_pp (and so does the
     /// moment arm of eq. 23 in [`WindLoadModel::fujiwara`]); the ISO 15016 script uses L_OA.
-    pub length_m: f64,
+    pub(crate) length_m: f64,
     /// B [m]: breadth.
-    pub breadth_m: f64,
+    pub(crate) breadth_m: f64,
     /// A_XV = A_F [m²]: frontal projected area.
-    pub frontal_area_m2: f64,
+    pub(crate) frontal_area_m2: f64,
     /// A_YV = A_L [m²]: lateral projected area.
-    pub lateral_area_m2: f64,
+    pub(crate) lateral_area_m2: f64,
     /// A_OD [m²]: lateral projected area of the superstructure on deck.
-    pub superstructure_lateral_area_m2: f64,
+    pub(crate) superstructure_lateral_area_m2: f64,
     /// H_BR [m]: height of the top of the superstructure above the waterline.
-    pub superstructure_height_m: f64,
+    pub(crate) superstructure_height_m: f64,
     /// H_C [m]: height of the centroid of A_YV above the waterline.
-    pub lateral_centroid_height_m: f64,
+    pub(crate) lateral_centroid_height_m: f64,
     /// C = C_MC [m]: longitudinal distance of the A_YV centroid from midship, positive forward.
-    pub lateral_centroid_x_m: f64,
+    pub(crate) lateral_centroid_x_m: f64,
 }
 
 impl FujiwaraInputs {
@@ -157,23 +157,23 @@ impl FujiwaraInputs {
 
 /// Blendermann's per-ship-type parameters (wind.md §3 table; MSS `blendermann94.m` `BDATA`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlendermannCoefficients {
+pub(crate) struct BlendermannCoefficients {
     /// CD_t [-]: transverse (beam-wind) drag coefficient on A_L.
-    pub transverse_drag: f64,
+    pub(crate) transverse_drag: f64,
     /// CD_l,AF(0) [-]: longitudinal drag coefficient on A_F in a head wind (used for |γ| ≤ 90°).
-    pub longitudinal_drag_head: f64,
+    pub(crate) longitudinal_drag_head: f64,
     /// CD_l,AF(π) [-]: longitudinal drag coefficient on A_F in a following wind (|γ| > 90°).
-    pub longitudinal_drag_tail: f64,
+    pub(crate) longitudinal_drag_tail: f64,
     /// δ [-]: cross-force parameter.
-    pub cross_force_parameter: f64,
+    pub(crate) cross_force_parameter: f64,
     /// κ [-]: rolling-moment factor (heel lever over the A_L centroid height).
-    pub rolling_moment_factor: f64,
+    pub(crate) rolling_moment_factor: f64,
 }
 
 /// The 17 ship types of Blendermann (1994) as tabulated in Fossen (2021) §10.1.2 and MSS
 /// `blendermann94.m` (wind.md §3), in the table's order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum BlendermannShipType {
+pub(crate) enum BlendermannShipType {
     /// 1. Car carrier.
     CarCarrier,
     /// 2. Cargo vessel, loaded.
@@ -212,7 +212,7 @@ pub enum BlendermannShipType {
 
 impl BlendermannShipType {
     /// All ship types, in the table's order (row 1 first).
-    pub const ALL: [BlendermannShipType; 17] = [
+    pub(crate) const ALL: [BlendermannShipType; 17] = [
         Self::CarCarrier,
         Self::CargoVesselLoaded,
         Self::CargoVesselContainerOnDeck,
@@ -233,7 +233,7 @@ impl BlendermannShipType {
     ];
 
     /// This type's row of the wind.md §3 table (CD_t, CD_l,AF(0), CD_l,AF(π), δ, κ).
-    pub fn coefficients(self) -> BlendermannCoefficients {
+    pub(crate) fn coefficients(self) -> BlendermannCoefficients {
         let (cd_t, cd_l0, cd_lpi, delta, kappa) = match self {
             Self::CarCarrier => (0.95, 0.55, 0.60, 0.80, 1.2),
             Self::CargoVesselLoaded => (0.85, 0.65, 0.55, 0.40, 1.7),
@@ -266,20 +266,20 @@ impl BlendermannShipType {
 
 /// Inputs of the Blendermann (1994) model as coded in MSS `blendermann94.m` (wind.md §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlendermannInputs {
+pub(crate) struct BlendermannInputs {
     /// The ship type's parameters, usually [`BlendermannShipType::coefficients`].
-    pub coefficients: BlendermannCoefficients,
+    pub(crate) coefficients: BlendermannCoefficients,
     /// A_F [m²]: frontal projected area.
-    pub frontal_area_m2: f64,
+    pub(crate) frontal_area_m2: f64,
     /// A_L [m²]: lateral projected area.
-    pub lateral_area_m2: f64,
+    pub(crate) lateral_area_m2: f64,
     /// L_oa [m]: length overall (MSS normalises C_N and H_m with L_oa).
-    pub length_overall_m: f64,
+    pub(crate) length_overall_m: f64,
     /// s_H [m]: height of the A_L centroid above the waterline. (MSS's input comments swap the
     /// descriptions of s_H and s_L; its formulas use them as here, wind.md §3.)
-    pub centroid_height_m: f64,
+    pub(crate) centroid_height_m: f64,
     /// s_L [m]: longitudinal distance of the A_L centroid from midship, positive forward.
-    pub centroid_x_m: f64,
+    pub(crate) centroid_x_m: f64,
 }
 
 impl BlendermannInputs {
@@ -321,7 +321,7 @@ impl BlendermannInputs {
 /// or ShipMMG.jl style (C_Y > 0 towards the lee side) must be negated in C_Y, C_K and C_N
 /// first; ITTC/ISO tables give C_X as a resistance and must be negated in C_X (wind.md §1.2).
 #[derive(Debug, Clone, PartialEq)]
-pub struct WindTable {
+pub(crate) struct WindTable {
     angles_rad: Vec<f64>,
     rows: Vec<[f64; 4]>,
 }
@@ -332,7 +332,7 @@ impl WindTable {
     /// Errors unless there are at least two rows, as many rows as angles, all values finite,
     /// angles strictly increasing, the first within [`TABLE_END_ANGLE_TOLERANCE_RAD`] of 0 and
     /// the last within it of π (those two are then set to exactly 0 and π).
-    pub fn new(angles_rad: Vec<f64>, rows: Vec<[f64; 4]>) -> Result<Self, String> {
+    pub(crate) fn new(angles_rad: Vec<f64>, rows: Vec<[f64; 4]>) -> Result<Self, String> {
         if angles_rad.len() != rows.len() {
             return Err(format!(
                 "wind table: {} angles but {} coefficient rows",
@@ -377,12 +377,12 @@ impl WindTable {
     }
 
     /// The angles [rad], from 0 to π.
-    pub fn angles_rad(&self) -> &[f64] {
+    pub(crate) fn angles_rad(&self) -> &[f64] {
         &self.angles_rad
     }
 
     /// The rows `[C_X, C_Y, C_K, C_N]`, one per angle.
-    pub fn rows(&self) -> &[[f64; 4]] {
+    pub(crate) fn rows(&self) -> &[[f64; 4]] {
         &self.rows
     }
 
@@ -397,7 +397,7 @@ impl WindTable {
 
 /// Where a [`WindLoadModel`]'s coefficients come from.
 #[derive(Debug, Clone, PartialEq)]
-pub enum WindCoefficients {
+pub(crate) enum WindCoefficients {
     /// Fujiwara et al. (2005): C_X from the ISO 15016 script's coefficients (wind.md §2.1,
     /// converted from the resistance sign), C_Y and C_N from ShipMMG.jl (wind.md §2.3).
     /// The regression has no heel coefficient (wind.md §2.3: "not found"), so C_K = 0.
@@ -415,27 +415,27 @@ pub enum WindCoefficients {
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindLoadModel {
     /// The coefficient source.
-    pub coefficients: WindCoefficients,
+    pub(crate) coefficients: WindCoefficients,
     /// A_T = A_F [m²]: frontal (transverse) projected area, for X (eq. 20).
-    pub frontal_area_m2: f64,
+    pub(crate) frontal_area_m2: f64,
     /// A_L [m²]: lateral projected area, for Y, K and N (eqs. 21–23).
-    pub lateral_area_m2: f64,
+    pub(crate) lateral_area_m2: f64,
     /// L [m] of eqs. (22)–(23): the length the coefficients are normalised with. L_pp for
     /// Fujiwara (ShipMMG.jl `mmg_wind.jl`), L_oa for Blendermann (MSS `blendermann94.m`),
     /// whatever the table's source used for a [`WindTable`] (wind.md §1.1).
-    pub length_m: f64,
+    pub(crate) length_m: f64,
     /// ρ_a [kg/m³]: air density, [`DEFAULT_AIR_DENSITY_KG_M3`] by default.
-    pub air_density_kg_m3: f64,
+    pub(crate) air_density_kg_m3: f64,
     /// x [m] of the point the coefficients' yaw moment refers to, relative to midship and
     /// positive forward. The moment is moved to O as N_O = N_ref + x_ref·Y (model.md §1.3).
     /// 0 for Fujiwara and Blendermann, whose moments are already about midship (model.md §1.4).
-    pub reference_x_m: f64,
+    pub(crate) reference_x_m: f64,
 }
 
 impl WindLoadModel {
     /// Fujiwara model with the areas and length of `inputs` (L = L_pp), default air density and
     /// the moment about midship.
-    pub fn fujiwara(inputs: FujiwaraInputs) -> Self {
+    pub(crate) fn fujiwara(inputs: FujiwaraInputs) -> Self {
         WindLoadModel {
             frontal_area_m2: inputs.frontal_area_m2,
             lateral_area_m2: inputs.lateral_area_m2,
@@ -448,7 +448,7 @@ impl WindLoadModel {
 
     /// Blendermann model with the areas and length of `inputs` (L = L_oa), default air density
     /// and the moment about midship.
-    pub fn blendermann(inputs: BlendermannInputs) -> Self {
+    pub(crate) fn blendermann(inputs: BlendermannInputs) -> Self {
         WindLoadModel {
             frontal_area_m2: inputs.frontal_area_m2,
             lateral_area_m2: inputs.lateral_area_m2,
@@ -461,7 +461,7 @@ impl WindLoadModel {
 
     /// Table model with the given areas and length, default air density and the moment about
     /// midship.
-    pub fn table(
+    pub(crate) fn table(
         table: WindTable,
         frontal_area_m2: f64,
         lateral_area_m2: f64,
@@ -482,7 +482,7 @@ impl WindLoadModel {
     /// C_Y > 0 to starboard, C_K > 0 heels starboard side down, C_N > 0 turns the bow to
     /// starboard. Exactly mirror-symmetric: the value at −γ is that at γ with C_Y, C_K, C_N
     /// negated.
-    pub fn coefficients_at(&self, gamma_a_rad: f64) -> [f64; 4] {
+    pub(crate) fn coefficients_at(&self, gamma_a_rad: f64) -> [f64; 4] {
         // Fold onto |γ| ∈ [0, π] plus a side. Taking |γ| before the remainder makes ±γ fold to
         // bit-identical angles, so the mirror symmetry holds exactly, not just to round-off.
         let m = gamma_a_rad.abs() % TAU;
@@ -516,7 +516,7 @@ impl WindLoadModel {
 
     /// Loads about O for the apparent wind `[u_A, v_A]` = V_air − V_ship in body axes [m/s]
     /// (seed eqs. 20–23 with U_A = |v_A|). Zero for a zero apparent wind.
-    pub fn loads(&self, apparent_wind_body_mps: [f64; 2]) -> Loads {
+    pub(crate) fn loads(&self, apparent_wind_body_mps: [f64; 2]) -> Loads {
         // Adding +0.0 turns −0.0 into +0.0 (and changes nothing else), so the angle, whose
         // side can depend on the sign of a zero component, cannot tell signed zeros apart.
         // That keeps `excess_over_still_air` exactly zero in still air.
@@ -549,7 +549,7 @@ impl WindLoadModel {
     /// of its superstructure moving through still air; the ITTC/ISO 15016 trial correction
     /// subtracts it for the same reason (wind.md §4). Both terms are computed by the same
     /// expressions, so zero wind gives exactly [`Loads::ZERO`].
-    pub fn excess_over_still_air(
+    pub(crate) fn excess_over_still_air(
         &self,
         air_velocity_body_mps: [f64; 2],
         ship_velocity_body_mps: [f64; 2],

@@ -26,14 +26,14 @@ use crate::units::MPS_PER_KNOT;
 #[error("report of `{dir}`: {message}")]
 pub struct ReportError {
     /// The study folder.
-    pub dir: PathBuf,
+    pub(crate) dir: PathBuf,
     /// What went wrong.
-    pub message: String,
+    pub(crate) message: String,
 }
 
 /// A piece of the report.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Block {
+pub(crate) enum Block {
     /// A heading of level 1–3.
     Heading(u8, String),
     /// A paragraph of plain text.
@@ -58,11 +58,11 @@ pub enum Block {
 
 /// The report, before rendering.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Document {
+pub(crate) struct Document {
     /// Title.
-    pub title: String,
+    pub(crate) title: String,
     /// Content.
-    pub blocks: Vec<Block>,
+    pub(crate) blocks: Vec<Block>,
 }
 
 /// One time series of a worst (or chosen) run.
@@ -452,7 +452,7 @@ fn phase_cell(p: Option<&PhaseEntry>) -> String {
 }
 
 /// Builds the report of the study in `dir`.
-pub fn build(dir: &Path) -> Result<Document, ReportError> {
+pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
     let err = |message: String| ReportError {
         dir: dir.to_path_buf(),
         message,
@@ -660,7 +660,7 @@ pub fn build(dir: &Path) -> Result<Document, ReportError> {
 }
 
 /// The report as Markdown, and its figures as (file name, SVG) to write into `report-files/`.
-pub fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
+pub(crate) fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
     let mut md = format!("# {}\n\n", doc.title);
     let mut files = Vec::new();
     let cell = |s: &str| s.replace('|', "\\|");
@@ -707,7 +707,7 @@ table{border-collapse:collapse;margin:1rem 0;font-size:0.9rem}th,td{border:1px s
 th{background:#f2f2f2}figure{margin:1.5rem 0}figcaption{font-size:0.85rem;color:#555}svg{max-width:100%;height:auto}";
 
 /// The report as one self-contained HTML page.
-pub fn to_html(doc: &Document) -> String {
+pub(crate) fn to_html(doc: &Document) -> String {
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
         escape(&doc.title),

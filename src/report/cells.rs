@@ -11,7 +11,7 @@ use crate::study::verdict::{
 
 /// A verdict number with `digits` decimals, or "–" when it is missing or not finite (JSON
 /// holds a NaN or infinite number as null).
-pub fn number_cell(x: impl Into<Option<f64>>, digits: usize) -> String {
+pub(crate) fn number_cell(x: impl Into<Option<f64>>, digits: usize) -> String {
     match x.into() {
         Some(x) if x.is_finite() => format!("{x:.digits$}"),
         _ => "–".to_string(),
@@ -19,7 +19,7 @@ pub fn number_cell(x: impl Into<Option<f64>>, digits: usize) -> String {
 }
 
 /// A `{name: count}` map as "name count, …".
-pub fn counts_cell(counts: &BTreeMap<String, u64>) -> String {
+pub(crate) fn counts_cell(counts: &BTreeMap<String, u64>) -> String {
     counts
         .iter()
         .map(|(k, n)| format!("{k} {n}"))
@@ -36,7 +36,7 @@ pub fn word(x: &impl Serialize) -> String {
 }
 
 /// An IMO check of required against available power (Level 1, Level 2).
-pub trait PowerCheck {
+pub(crate) trait PowerCheck {
     /// Available ≥ required.
     fn pass(&self) -> bool;
     /// Required power [kW].
@@ -71,7 +71,7 @@ impl PowerCheck for Level2Entry {
 
 /// An IMO Level 1 or Level 2 entry of a variant: "pass (required of available kW)", or why
 /// it does not apply.
-pub fn imo_cell<T: PowerCheck>(entry: &ImoEntry<T>) -> String {
+pub(crate) fn imo_cell<T: PowerCheck>(entry: &ImoEntry<T>) -> String {
     match entry {
         ImoEntry::NotAssessed { error } => format!("n/a ({error})"),
         ImoEntry::Assessed(x) => format!(
@@ -84,7 +84,7 @@ pub fn imo_cell<T: PowerCheck>(entry: &ImoEntry<T>) -> String {
 }
 
 /// A variant's minimum power with its status ("≤ x" at the bottom of the range).
-pub fn minimum_power_cell(var: &VariantVerdict) -> String {
+pub(crate) fn minimum_power_cell(var: &VariantVerdict) -> String {
     match var.minimum_power_status {
         MinimumPowerStatus::NoSearch => "no search".to_string(),
         MinimumPowerStatus::NotReachedInRange => "not reached in range".to_string(),
@@ -96,7 +96,7 @@ pub fn minimum_power_cell(var: &VariantVerdict) -> String {
 }
 
 /// "yes", "NO", or "–" without a target.
-pub fn meets_target_cell(meets: Option<bool>) -> String {
+pub(crate) fn meets_target_cell(meets: Option<bool>) -> String {
     match meets {
         Some(true) => "yes".to_string(),
         Some(false) => "NO".to_string(),

@@ -11,10 +11,10 @@ use crate::output::write_text_atomic;
 use crate::study::verdict::Verdict;
 
 /// The file name of the Markdown verdict inside a study's output folder.
-pub const VERDICT_MD_FILE: &str = "verdict.md";
+pub(crate) const VERDICT_MD_FILE: &str = "verdict.md";
 
 /// The verdict as Markdown.
-pub fn markdown(v: &Verdict) -> String {
+pub(crate) fn markdown(v: &Verdict) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Verdict: {}\n", v.study);
     if !v.description.is_empty() {

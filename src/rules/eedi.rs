@@ -29,7 +29,7 @@ use crate::physics::ship::ShipModel;
 /// Why an EEDI/EEXI quantity cannot be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum EediError {
+pub(crate) enum EediError {
     /// The ship file has no `[eedi]` design data.
     #[error("the ship file has no [eedi] section")]
     NoInputs,
@@ -115,23 +115,23 @@ fn reference_line_types() -> String {
 
 /// P_ME as a fraction of MCR: P_ME = 0.75 × (MCR − P_PTO) (MEPC.364(79) §2.2.5.1;
 /// regulation.md §3.1, [M]). P_PTO is not modelled (no shaft generator).
-pub const P_ME_FRACTION_OF_MCR: f64 = 0.75;
+pub(crate) const P_ME_FRACTION_OF_MCR: f64 = 0.75;
 
 /// EEXI with an overridable power limitation (EPL/ShaPoLi, MEPC.335(76)): P_ME = 0.83 × MCR_lim
 /// (MEPC.350(78); regulation.md §4.2, [M]).
-pub const P_ME_FRACTION_OF_LIMITED_MCR: f64 = 0.83;
+pub(crate) const P_ME_FRACTION_OF_LIMITED_MCR: f64 = 0.83;
 
 /// Capacity of a container ship as a fraction of its deadweight (MEPC.364(79) §2.2.3.3;
 /// regulation.md §3.1, [M]).
-pub const CONTAINER_CAPACITY_FRACTION: f64 = 0.70;
+pub(crate) const CONTAINER_CAPACITY_FRACTION: f64 = 0.70;
 
 /// ΣMCR_ME [kW] from which the auxiliary power rule changes (regulation.md §3.1, [M]).
-pub const AUX_POWER_MCR_THRESHOLD_KW: f64 = 10_000.0;
+pub(crate) const AUX_POWER_MCR_THRESHOLD_KW: f64 = 10_000.0;
 
 /// Fuels with a conversion factor C_F (MEPC.364(79) §2.2.1; regulation.md §3.1, [M]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Fuel {
+pub(crate) enum Fuel {
     /// Diesel / gas oil (ISO 8217 DMX–DMB; "mdo", "mgo").
     DieselGasOil,
     /// Light fuel oil.
@@ -154,7 +154,7 @@ pub enum Fuel {
 
 impl Fuel {
     /// The ship-file names (`eedi.fuel`), each with its fuel.
-    pub const NAMES: [(&'static str, Fuel); 10] = [
+    pub(crate) const NAMES: [(&'static str, Fuel); 10] = [
         ("mdo", Fuel::DieselGasOil),
         ("mgo", Fuel::DieselGasOil),
         ("lfo", Fuel::LightFuelOil),
@@ -168,7 +168,7 @@ impl Fuel {
     ];
 
     /// C_F [t CO₂ / t fuel] (MEPC.364(79) §2.2.1 table; regulation.md §3.1, [M]).
-    pub fn carbon_factor(self) -> f64 {
+    pub(crate) fn carbon_factor(self) -> f64 {
         match self {
             Fuel::DieselGasOil => 3.206,
             Fuel::LightFuelOil => 3.151,
@@ -191,7 +191,7 @@ impl Fuel {
     }
 
     /// The known ship-file names, comma-separated, for error messages.
-    pub fn names() -> String {
+    pub(crate) fn names() -> String {
         Self::NAMES.map(|(n, _)| n).join(", ")
     }
 }
@@ -199,41 +199,41 @@ impl Fuel {
 /// The design data of the attained index that the physics does not give. Built by ship-file
 /// resolution (`[eedi]`) or [`EediInputs::new`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EediInputs {
+pub(crate) struct EediInputs {
     /// Capacity [t]: deadweight for cargo ships, 70 % of deadweight for container ships
     /// ([`capacity_t`]); the ship file may override it.
-    pub capacity_t: f64,
+    pub(crate) capacity_t: f64,
     /// C_F of the main-engine fuel [t CO₂/t fuel] (default HFO, 3.114 [M]).
-    pub cf_main: f64,
+    pub(crate) cf_main: f64,
     /// C_F of the auxiliary-engine fuel [t CO₂/t fuel] (default diesel/gas oil, 3.206 [M]).
-    pub cf_aux: f64,
+    pub(crate) cf_aux: f64,
     /// SFC of the main engine at 75 % MCR [g/kWh] (NOx Technical File value in practice).
-    pub sfc_main_g_per_kwh: f64,
+    pub(crate) sfc_main_g_per_kwh: f64,
     /// SFC of the auxiliary engines at 50 % of their MCR [g/kWh].
-    pub sfc_aux_g_per_kwh: f64,
+    pub(crate) sfc_aux_g_per_kwh: f64,
     /// P_AE [kW], if given; otherwise the rule [`p_ae_kw`] from ΣMCR_ME.
-    pub aux_power_kw: Option<f64>,
+    pub(crate) aux_power_kw: Option<f64>,
     /// f_j, ship-specific design elements (ice class, shuttle tankers, …) [-], default 1.
-    pub f_j: f64,
+    pub(crate) f_j: f64,
     /// f_w, weather factor [-], default 1 (no weather factor claimed).
-    pub f_w: f64,
+    pub(crate) f_w: f64,
     /// f_i, capacity factor (ice class, voluntary structural enhancement, CSR) [-], default 1.
-    pub f_i: f64,
+    pub(crate) f_i: f64,
     /// f_c, cubic capacity correction (chemical tankers, gas carriers, …) [-], default 1.
-    pub f_c: f64,
+    pub(crate) f_c: f64,
     /// f_l, general cargo ships with cranes [-], default 1.
-    pub f_l: f64,
+    pub(crate) f_l: f64,
     /// f_m, IA Super / IA ice class (1.05, MEPC.314(74) [M]) [-], default 1.
-    pub f_m: f64,
+    pub(crate) f_m: f64,
     /// V_ref [kn] as given by the designer (e.g. from the speed trial or model test); `None`:
     /// computed from the ship model (see [`assess`]).
-    pub reference_speed_kn: Option<f64>,
+    pub(crate) reference_speed_kn: Option<f64>,
 }
 
 impl EediInputs {
     /// Inputs with the default fuels (main HFO, auxiliaries diesel/gas oil), the rule P_AE,
     /// all correction factors 1 and a computed V_ref.
-    pub fn new(capacity_t: f64, sfc_main_g_per_kwh: f64, sfc_aux_g_per_kwh: f64) -> Self {
+    pub(crate) fn new(capacity_t: f64, sfc_main_g_per_kwh: f64, sfc_aux_g_per_kwh: f64) -> Self {
         EediInputs {
             capacity_t,
             cf_main: Fuel::HeavyFuelOil.carbon_factor(),
@@ -255,7 +255,7 @@ impl EediInputs {
 /// Capacity [t] by the rule: 70 % of deadweight for container ships, deadweight for the other
 /// cargo ships here (MEPC.364(79) §2.2.3; regulation.md §3.1, [M]). `None` (type unknown or
 /// [`ShipType::Other`]) is treated as a cargo ship: deadweight.
-pub fn capacity_t(ship_type: Option<ShipType>, deadweight_t: f64) -> f64 {
+pub(crate) fn capacity_t(ship_type: Option<ShipType>, deadweight_t: f64) -> f64 {
     match ship_type {
         Some(ShipType::ContainerShip) => CONTAINER_CAPACITY_FRACTION * deadweight_t,
         _ => deadweight_t,
@@ -265,7 +265,7 @@ pub fn capacity_t(ship_type: Option<ShipType>, deadweight_t: f64) -> f64 {
 /// P_ME for the EEDI [kW]: 0.75 × MCR (regulation.md §3.1, [M]). A permanent derating is a
 /// lower MCR; an overridable EPL/ShaPoLi does not change the EEDI (it is an EEXI measure,
 /// MEPC.335(76)), so it is not an argument here.
-pub fn p_me_eedi_kw(mcr_kw: f64) -> f64 {
+pub(crate) fn p_me_eedi_kw(mcr_kw: f64) -> f64 {
     P_ME_FRACTION_OF_MCR * mcr_kw
 }
 
@@ -274,7 +274,7 @@ pub fn p_me_eedi_kw(mcr_kw: f64) -> f64 {
 /// regulation.md §4.2, [M]). The result is capped at 0.75 × MCR: a limit at or above
 /// 0.75/0.83 = 90.4 % of MCR brings nothing, and a limit must never raise P_ME above the
 /// unlimited value ([R]: the cap is an engineering guard, the handbook does not state it).
-pub fn p_me_eexi_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
+pub(crate) fn p_me_eexi_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
     let unlimited = P_ME_FRACTION_OF_MCR * mcr_kw;
     match power_limit_kw {
         Some(lim) => (P_ME_FRACTION_OF_LIMITED_MCR * lim.min(mcr_kw)).min(unlimited),
@@ -284,7 +284,7 @@ pub fn p_me_eexi_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
 
 /// P_ME [kW] as in the brief's interface: the EEXI rule ([`p_me_eexi_kw`]), which without a
 /// limitation is also the EEDI rule ([`p_me_eedi_kw`]).
-pub fn p_me_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
+pub(crate) fn p_me_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
     p_me_eexi_kw(mcr_kw, power_limit_kw)
 }
 
@@ -292,7 +292,7 @@ pub fn p_me_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
 /// share is also in the 2020 Industry Guidelines §5.2, scribd 563975749 [S]):
 /// 0.025 × ΣMCR_ME + 250 kW for ΣMCR_ME ≥ 10,000 kW, else 0.05 × ΣMCR_ME. Both branches give
 /// 500 kW at 10,000 kW, so the rule is continuous.
-pub fn p_ae_kw(total_mcr_kw: f64) -> f64 {
+pub(crate) fn p_ae_kw(total_mcr_kw: f64) -> f64 {
     if total_mcr_kw >= AUX_POWER_MCR_THRESHOLD_KW {
         0.025 * total_mcr_kw + 250.0
     } else {
@@ -302,25 +302,25 @@ pub fn p_ae_kw(total_mcr_kw: f64) -> f64 {
 
 /// The attained index and its parts.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct AttainedEedi {
+pub(crate) struct AttainedEedi {
     /// Attained EEDI (or EEXI) [g CO₂/(t·nm)].
-    pub index_g_per_t_nm: f64,
+    pub(crate) index_g_per_t_nm: f64,
     /// Main-engine term f_j·P_ME·CF_ME·SFC_ME / denominator [g CO₂/(t·nm)].
-    pub main_term_g_per_t_nm: f64,
+    pub(crate) main_term_g_per_t_nm: f64,
     /// Auxiliary term P_AE·CF_AE·SFC_AE / denominator [g CO₂/(t·nm)].
-    pub aux_term_g_per_t_nm: f64,
+    pub(crate) aux_term_g_per_t_nm: f64,
     /// Main-engine CO₂ f_j·P_ME·CF_ME·SFC_ME [g/h].
-    pub main_co2_g_per_h: f64,
+    pub(crate) main_co2_g_per_h: f64,
     /// Auxiliary CO₂ P_AE·CF_AE·SFC_AE [g/h].
-    pub aux_co2_g_per_h: f64,
+    pub(crate) aux_co2_g_per_h: f64,
     /// Denominator f_i·f_c·f_l·Capacity·f_w·V_ref·f_m [t·nm/h].
-    pub transport_work_t_nm_per_h: f64,
+    pub(crate) transport_work_t_nm_per_h: f64,
     /// P_ME used [kW].
-    pub p_me_kw: f64,
+    pub(crate) p_me_kw: f64,
     /// P_AE used [kW].
-    pub p_ae_kw: f64,
+    pub(crate) p_ae_kw: f64,
     /// V_ref used [kn].
-    pub v_ref_kn: f64,
+    pub(crate) v_ref_kn: f64,
 }
 
 /// Attained EEDI [g CO₂/(t·nm)] from `p_me_kw` [kW], `p_ae_kw` [kW] and `v_ref_kn` [kn]
@@ -328,7 +328,7 @@ pub struct AttainedEedi {
 /// EEXI with the EEXI P_ME and V_ref (regulation.md §4.2). Pure arithmetic: a zero speed or
 /// capacity gives an infinite index, never a panic; ship-file resolution and [`assess`]
 /// reject such inputs first.
-pub fn attained_eedi(
+pub(crate) fn attained_eedi(
     inputs: &EediInputs,
     p_me_kw: f64,
     p_ae_kw: f64,
@@ -358,24 +358,24 @@ pub fn attained_eedi(
 
 /// Reference line parameters: value = a × b^(−c), b = deadweight, capped for bulk carriers.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceLineParameters {
+pub(crate) struct ReferenceLineParameters {
     /// Ship type.
-    pub ship_type: ShipType,
+    pub(crate) ship_type: ShipType,
     /// a [g CO₂/(t·nm)·t^c].
-    pub a: f64,
+    pub(crate) a: f64,
     /// c [-].
-    pub c: f64,
+    pub(crate) c: f64,
     /// Upper cap of b [t], if any.
-    pub b_cap_t: Option<f64>,
+    pub(crate) b_cap_t: Option<f64>,
     /// Smallest deadweight with a reduction band [t]: below it reg. 24 sets no required EEDI
     /// (regulation.md §3.3; the EEXI cut-offs of §4.1 are the same).
-    pub min_deadweight_t: f64,
+    pub(crate) min_deadweight_t: f64,
 }
 
 /// MARPOL Annex VI reg. 24 Table 2 as in RomanPrybluda/RPrybluda.EEXI
 /// `Domain/RequiredEEXI/RefLineValueEEDI.cs` (regulation.md §3.2, [S]; "agree with reg. 24
 /// Table 2 as remembered" [M]).
-pub const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
+pub(crate) const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
     ReferenceLineParameters {
         ship_type: ShipType::BulkCarrier,
         a: 961.79,
@@ -436,19 +436,19 @@ pub const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
 
 /// A reference line value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ReferenceLine {
+pub(crate) struct ReferenceLine {
     /// Ship type.
-    pub ship_type: ShipType,
+    pub(crate) ship_type: ShipType,
     /// a.
-    pub a: f64,
+    pub(crate) a: f64,
     /// b used [t] (deadweight, capped).
-    pub b_t: f64,
+    pub(crate) b_t: f64,
     /// c.
-    pub c: f64,
+    pub(crate) c: f64,
     /// a × b^(−c) [g CO₂/(t·nm)].
-    pub value_g_per_t_nm: f64,
+    pub(crate) value_g_per_t_nm: f64,
     /// Confirmation tag of the line.
-    pub tag: &'static str,
+    pub(crate) tag: &'static str,
 }
 
 /// Reference line value a × b^(−c) [g CO₂/(t·nm)] for `ship_type` at `deadweight_t` [t].
@@ -458,7 +458,10 @@ pub struct ReferenceLine {
 /// the full deadweight. Whether the two combine that way is an open point of the handbook
 /// (§3.2, last bullet); it is what the Table 2 transcription says. Errors: a deadweight that
 /// is not finite, or below the smallest size band of reg. 24 Table 1 (no required EEDI there).
-pub fn reference_line(ship_type: ShipType, deadweight_t: f64) -> Result<ReferenceLine, EediError> {
+pub(crate) fn reference_line(
+    ship_type: ShipType,
+    deadweight_t: f64,
+) -> Result<ReferenceLine, EediError> {
     let p = REFERENCE_LINES
         .iter()
         .find(|p| p.ship_type == ship_type)
@@ -484,7 +487,7 @@ pub fn reference_line(ship_type: ShipType, deadweight_t: f64) -> Result<Referenc
 /// A reduction factor in one size band and phase.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Reduction {
+pub(crate) enum Reduction {
     /// "n/a" in the table: no required index in this band and phase.
     NotApplicable,
     /// X [%].
@@ -502,22 +505,22 @@ pub enum Reduction {
 
 /// One size band of the EEDI reduction table: deadweight in [min, max).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReductionBand {
+pub(crate) struct ReductionBand {
     /// Ship type.
-    pub ship_type: ShipType,
+    pub(crate) ship_type: ShipType,
     /// Lower bound (inclusive) [t].
-    pub dwt_min_t: f64,
+    pub(crate) dwt_min_t: f64,
     /// Upper bound (exclusive) [t].
-    pub dwt_max_t: f64,
+    pub(crate) dwt_max_t: f64,
     /// X for phases 0, 1, 2, 3.
-    pub phases: [Reduction; 4],
+    pub(crate) phases: [Reduction; 4],
     /// Tags of phases 0–2 and of phase 3.
-    pub tags: (&'static str, &'static str),
+    pub(crate) tags: (&'static str, &'static str),
 }
 
 /// EEDI phases (reg. 24 Table 1; dates in regulation.md §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum EediPhase {
+pub(crate) enum EediPhase {
     /// Phase 0: 1 Jan 2013 – 31 Dec 2014.
     #[serde(rename = "phase_0")]
     Phase0,
@@ -535,7 +538,7 @@ pub enum EediPhase {
 
 impl EediPhase {
     /// All phases in order.
-    pub const ALL: [EediPhase; 4] = [
+    pub(crate) const ALL: [EediPhase; 4] = [
         EediPhase::Phase0,
         EediPhase::Phase1,
         EediPhase::Phase2,
@@ -543,7 +546,7 @@ impl EediPhase {
     ];
 
     /// 0–3.
-    pub fn number(self) -> usize {
+    pub(crate) fn number(self) -> usize {
         self as usize
     }
 }
@@ -563,7 +566,7 @@ const INF: f64 = f64::INFINITY;
 /// 10,000–15,000 DWT, gas carrier split at 15,000 DWT): [M] in the handbook ("verify against
 /// reg. 24 Table 1 of the consolidated Annex VI"). Bands with unchanged phases 0–2 are split
 /// where Phase 3 differs.
-pub const EEDI_REDUCTION_BANDS: [ReductionBand; 20] = {
+pub(crate) const EEDI_REDUCTION_BANDS: [ReductionBand; 20] = {
     use ShipType::*;
     const ORIG: (&str, &str) = ("[V]", "[V]");
     const AMENDED: (&str, &str) = ("[V]", "[M]");
@@ -716,15 +719,15 @@ pub const EEDI_REDUCTION_BANDS: [ReductionBand; 20] = {
 
 /// One size band of the EEXI reduction table (reg. 25 Table 3): deadweight in [min, max).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EexiBand {
+pub(crate) struct EexiBand {
     /// Ship type.
-    pub ship_type: ShipType,
+    pub(crate) ship_type: ShipType,
     /// Lower bound (inclusive) [t].
-    pub dwt_min_t: f64,
+    pub(crate) dwt_min_t: f64,
     /// Upper bound (exclusive) [t].
-    pub dwt_max_t: f64,
+    pub(crate) dwt_max_t: f64,
     /// y.
-    pub y: Reduction,
+    pub(crate) y: Reduction,
 }
 
 /// Reg. 25 Table 3 (MEPC.328(76)) as in RomanPrybluda/RPrybluda.EEXI
@@ -733,7 +736,7 @@ pub struct EexiBand {
 /// carrier 10,000–15,000 a constant 20; gas carrier 2,000–10,000 interpolated 0–20):
 /// regulation.md §4.1, [S]. Cut-offs below which no required EEXI exists: [S]
 /// (xindemarinenews.com, summarising reg. 25.1).
-pub const EEXI_REDUCTION_BANDS: [EexiBand; 22] = {
+pub(crate) const EEXI_REDUCTION_BANDS: [EexiBand; 22] = {
     use ShipType::*;
     const fn b(ship_type: ShipType, lo: f64, hi: f64, y: Reduction) -> EexiBand {
         EexiBand {
@@ -771,19 +774,19 @@ pub const EEXI_REDUCTION_BANDS: [EexiBand; 22] = {
 
 /// A required EEDI (or EEXI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RequiredEedi {
+pub(crate) struct RequiredEedi {
     /// The phase (`None` for the EEXI).
-    pub phase: Option<EediPhase>,
+    pub(crate) phase: Option<EediPhase>,
     /// The reference line.
-    pub reference_line: ReferenceLine,
+    pub(crate) reference_line: ReferenceLine,
     /// Reduction factor X (EEDI) or y (EEXI) [%].
-    pub reduction_percent: f64,
+    pub(crate) reduction_percent: f64,
     /// Required index (1 − X/100) × reference line value [g CO₂/(t·nm)].
-    pub required_g_per_t_nm: f64,
+    pub(crate) required_g_per_t_nm: f64,
     /// Size band [t]: lower (inclusive) and upper (exclusive, `None` = open).
-    pub band_t: (f64, Option<f64>),
+    pub(crate) band_t: (f64, Option<f64>),
     /// Confirmation tag of the reduction factor.
-    pub tag: &'static str,
+    pub(crate) tag: &'static str,
 }
 
 /// X of a band at `dwt` [%], `None` for "n/a".
@@ -801,7 +804,7 @@ fn reduction_at(r: Reduction, lo: f64, hi: f64, dwt: f64) -> Option<f64> {
 /// `ship_type` at `deadweight_t` [t] in `phase`. Errors: deadweight outside the reference
 /// line's range (naming it), or "n/a" in the table (Phase 0 of the smaller bands, Phase 0 of
 /// LNG carriers).
-pub fn required_eedi(
+pub(crate) fn required_eedi(
     ship_type: ShipType,
     deadweight_t: f64,
     phase: EediPhase,
@@ -841,7 +844,10 @@ pub fn required_eedi(
 /// Required EEXI = (1 − y/100) × EEDI reference line value (reg. 25 Table 3, MEPC.328(76);
 /// regulation.md §4.1, [S]) for `ship_type` at `deadweight_t` [t]. Below the cut-offs (the
 /// reference line's range) a ship still has an attained EEXI but no required one: an error.
-pub fn required_eexi(ship_type: ShipType, deadweight_t: f64) -> Result<RequiredEedi, EediError> {
+pub(crate) fn required_eexi(
+    ship_type: ShipType,
+    deadweight_t: f64,
+) -> Result<RequiredEedi, EediError> {
     let line = reference_line(ship_type, deadweight_t)?;
     let band = EEXI_REDUCTION_BANDS
         .iter()
@@ -868,15 +874,15 @@ pub fn required_eexi(ship_type: ShipType, deadweight_t: f64) -> Result<RequiredE
 
 /// Lowest and highest speed of the V_ref search [kn]: V_ref is the calm-water speed at which
 /// the ship absorbs P_ME (MEPC.364(79) §2.2.2); the caller solves for it in this range.
-pub const REFERENCE_SPEED_RANGE_KN: (f64, f64) = (1.0, 30.0);
+pub(crate) const REFERENCE_SPEED_RANGE_KN: (f64, f64) = (1.0, 30.0);
 
 /// Shaft efficiency used when the ship file simulates no shaft: the ship-file default of
 /// `engine.shaft_efficiency` (0.99, ASSUMED; README "Ship file format").
-pub const DEFAULT_SHAFT_EFFICIENCY: f64 = 0.99;
+pub(crate) const DEFAULT_SHAFT_EFFICIENCY: f64 = 0.99;
 
 /// The shaft efficiency η_S [-] between brake and delivered power of `ship`: the simulated
 /// shaft's, else [`DEFAULT_SHAFT_EFFICIENCY`].
-pub fn shaft_efficiency(ship: &ShipModel) -> f64 {
+pub(crate) fn shaft_efficiency(ship: &ShipModel) -> f64 {
     ship.machinery
         .as_ref()
         .map_or(DEFAULT_SHAFT_EFFICIENCY, |m| m.shaft_efficiency)
@@ -884,15 +890,15 @@ pub fn shaft_efficiency(ship: &ShipModel) -> f64 {
 
 /// Required index of one phase against the attained one.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PhaseCheck {
+pub(crate) struct PhaseCheck {
     /// The phase (`None` for the EEXI).
-    pub phase: Option<EediPhase>,
+    pub(crate) phase: Option<EediPhase>,
     /// The required index, when the phase applies.
-    pub required: Option<RequiredEedi>,
+    pub(crate) required: Option<RequiredEedi>,
     /// Why there is no required index (type unknown, size out of range, "n/a").
-    pub error: Option<String>,
+    pub(crate) error: Option<String>,
     /// Attained ≤ required, when there is a required index.
-    pub pass: Option<bool>,
+    pub(crate) pass: Option<bool>,
 }
 
 impl PhaseCheck {
@@ -917,7 +923,7 @@ impl PhaseCheck {
 /// Where V_ref came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum SpeedSource {
+pub(crate) enum SpeedSource {
     /// Computed from the ship model (the caller's calm-water speed at the delivered power).
     Computed,
     /// `eedi.reference_speed_kn` of the ship file.
@@ -928,41 +934,41 @@ pub enum SpeedSource {
 
 /// EEDI and EEXI of one design at one MCR.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EediAssessment {
+pub(crate) struct EediAssessment {
     /// Ship type, if given.
-    pub ship_type: Option<ShipType>,
+    pub(crate) ship_type: Option<ShipType>,
     /// Deadweight [t].
-    pub deadweight_t: Option<f64>,
+    pub(crate) deadweight_t: Option<f64>,
     /// Capacity [t].
-    pub capacity_t: f64,
+    pub(crate) capacity_t: f64,
     /// MCR [kW].
-    pub mcr_kw: f64,
+    pub(crate) mcr_kw: f64,
     /// Overridable power limitation MCR_lim [kW], if any.
-    pub power_limit_kw: Option<f64>,
+    pub(crate) power_limit_kw: Option<f64>,
     /// Shaft efficiency used for V_ref [-].
-    pub shaft_efficiency: f64,
+    pub(crate) shaft_efficiency: f64,
     /// P_AE [kW] (given or by the rule).
-    pub p_ae_kw: f64,
+    pub(crate) p_ae_kw: f64,
     /// P_ME for the EEDI [kW].
-    pub p_me_kw: f64,
+    pub(crate) p_me_kw: f64,
     /// V_ref for the EEDI [kn].
-    pub v_ref_kn: f64,
+    pub(crate) v_ref_kn: f64,
     /// Where V_ref came from.
-    pub v_ref_source: SpeedSource,
+    pub(crate) v_ref_source: SpeedSource,
     /// Attained EEDI with its breakdown.
-    pub attained_eedi: AttainedEedi,
+    pub(crate) attained_eedi: AttainedEedi,
     /// Required EEDI and verdict for phases 0, 1, 2, 3 (in order).
-    pub phases: Vec<PhaseCheck>,
+    pub(crate) phases: Vec<PhaseCheck>,
     /// P_ME for the EEXI [kW] (0.83 × MCR_lim with a limitation).
-    pub eexi_p_me_kw: f64,
+    pub(crate) eexi_p_me_kw: f64,
     /// V_ref for the EEXI [kn].
-    pub eexi_v_ref_kn: f64,
+    pub(crate) eexi_v_ref_kn: f64,
     /// Where the EEXI V_ref came from.
-    pub eexi_v_ref_source: SpeedSource,
+    pub(crate) eexi_v_ref_source: SpeedSource,
     /// Attained EEXI with its breakdown.
-    pub attained_eexi: AttainedEedi,
+    pub(crate) attained_eexi: AttainedEedi,
     /// Required EEXI and verdict.
-    pub eexi: PhaseCheck,
+    pub(crate) eexi: PhaseCheck,
 }
 
 /// EEDI and EEXI of a ship with `particulars` at MCR `mcr_w` [W] with an optional overridable
@@ -973,7 +979,7 @@ pub struct EediAssessment {
 /// `maneuver::calm_water::speed_at_delivered_power_kn`); it is called only when the ship file
 /// gives no `eedi.reference_speed_kn`. Needs the `[eedi]` inputs. The required indices need
 /// the ship type and deadweight; where they do not apply the phase carries the reason instead.
-pub fn assess(
+pub(crate) fn assess(
     particulars: &Particulars,
     mcr_w: f64,
     power_limit_fraction: Option<f64>,

@@ -15,11 +15,11 @@ use crate::physics::engine::Engine;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PowerLine {
     /// Ship type.
-    pub ship_type: ShipType,
+    pub(crate) ship_type: ShipType,
     /// Lower DWT bound (inclusive) [t].
-    pub dwt_min_t: f64,
+    pub(crate) dwt_min_t: f64,
     /// Upper DWT bound (exclusive) [t].
-    pub dwt_max_t: f64,
+    pub(crate) dwt_max_t: f64,
     /// a [kW/t].
     pub a_kw_per_t: f64,
     /// b [kW].
@@ -28,7 +28,7 @@ pub struct PowerLine {
 
 /// The lines of MEPC.232(65) as amended, "2 Minimum power lines" (imorules.com
 /// GUID-F814C8E5-44E5-4DA1-A6FA-CDD9EC62336C, via the handbook).
-pub const POWER_LINES: [PowerLine; 4] = [
+pub(crate) const POWER_LINES: [PowerLine; 4] = [
     PowerLine {
         ship_type: ShipType::BulkCarrier,
         dwt_min_t: 0.0,
@@ -74,7 +74,7 @@ pub struct Level1Result {
 }
 
 /// The minimum power line of `ship_type` at `deadweight_t` [t], if the type has one.
-pub fn power_line(ship_type: ShipType, deadweight_t: f64) -> Option<PowerLine> {
+pub(crate) fn power_line(ship_type: ShipType, deadweight_t: f64) -> Option<PowerLine> {
     let mut lines = POWER_LINES.iter().filter(|l| l.ship_type == ship_type);
     let first = *lines.clone().next()?;
     // A deadweight outside every segment of its type (negative or NaN: resolution rejects
@@ -89,7 +89,11 @@ pub fn power_line(ship_type: ShipType, deadweight_t: f64) -> Option<PowerLine> {
 
 /// The minimum power line value for `ship_type` at `deadweight_t` [t], against the available
 /// power `available_kw` [kW]; `None` for a type without a line.
-pub fn assess(ship_type: ShipType, deadweight_t: f64, available_kw: f64) -> Option<Level1Result> {
+pub(crate) fn assess(
+    ship_type: ShipType,
+    deadweight_t: f64,
+    available_kw: f64,
+) -> Option<Level1Result> {
     let line = power_line(ship_type, deadweight_t)?;
     let required = line.a_kw_per_t * deadweight_t + line.b_kw;
     Some(Level1Result {

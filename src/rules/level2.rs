@@ -61,68 +61,68 @@ use crate::units::{MPS_PER_KNOT, rps_to_rpm};
 // ---------------------------------------------------------------------------------------------
 
 /// The rule set this module implements.
-pub const RULE_SET: &str = "MEPC.1/Circ.850/Rev.3 (2021 Guidelines for determining minimum \
+pub(crate) const RULE_SET: &str = "MEPC.1/Circ.850/Rev.3 (2021 Guidelines for determining minimum \
      propulsion power to maintain the manoeuvrability of ships in adverse conditions), Minimum \
      Power Assessment";
 
 /// Required speed through the water [kn]: "move with the speed of 2.0 knots through water"
 /// (imorules GUID-1A4B5674; JMSE21; `regulation.md` §1.5, [V]).
-pub const REQUIRED_SPEED_KN: f64 = 2.0;
+pub(crate) const REQUIRED_SPEED_KN: f64 = 2.0;
 
 /// Widest off-bow angle of wind and waves [deg]: "from head to 30 degrees off-bow"
 /// (imorules GUID-1A4B5674; JMSE21; `regulation.md` §1.4, [V]).
-pub const MAX_OFF_BOW_DEG: f64 = 30.0;
+pub(crate) const MAX_OFF_BOW_DEG: f64 = 30.0;
 
 /// Step of the default heading sweep [deg]. The guidelines give none; a choice [R].
-pub const HEADING_STEP_DEG: f64 = 5.0;
+pub(crate) const HEADING_STEP_DEG: f64 = 5.0;
 
 /// Peak-period range [s] (para 1.1/1.2, imorules GUID-C729728E / GUID-298F10C2;
 /// `regulation.md` §1.4, [S]). Assessed over the whole range, worst case governs [M].
-pub const TP_RANGE_S: (f64, f64) = (7.0, 15.0);
+pub(crate) const TP_RANGE_S: (f64, f64) = (7.0, 15.0);
 
 /// Step of the default T_p sweep [s]. No step is specified; the handbook recommends 0.5 s [R].
-pub const TP_STEP_S: f64 = 0.5;
+pub(crate) const TP_STEP_S: f64 = 0.5;
 
 /// JONSWAP peak-enhancement factor (para 1.1; JMSE21; `regulation.md` §1.4, [V]).
-pub const JONSWAP_GAMMA: f64 = 3.3;
+pub(crate) const JONSWAP_GAMMA: f64 = 3.3;
 
 /// Exponent n of the cosⁿ spreading over ±90°: cos², D = (2/π) cos²Δθ (JMSE21;
 /// `regulation.md` §1.4, [S]).
-pub const SPREADING_EXPONENT: f64 = 2.0;
+pub(crate) const SPREADING_EXPONENT: f64 = 2.0;
 
 /// Adverse conditions for short ships, L_pp < 200 m: h_s 4.0 m, V_w 15.7 m/s (para 1.2,
 /// imorules GUID-C729728E / GUID-298F10C2; `regulation.md` §1.4, [S]).
-pub const ADVERSE_SHORT: AdverseConditions = AdverseConditions {
+pub(crate) const ADVERSE_SHORT: AdverseConditions = AdverseConditions {
     hs_m: 4.0,
     wind_speed_mps: 15.7,
 };
 
 /// Adverse conditions for long ships, L_pp > 250 m (para 1.1 base definition): h_s 5.5 m,
 /// V_w 19.0 m/s (`regulation.md` §1.4, [S]).
-pub const ADVERSE_LONG: AdverseConditions = AdverseConditions {
+pub(crate) const ADVERSE_LONG: AdverseConditions = AdverseConditions {
     hs_m: 5.5,
     wind_speed_mps: 19.0,
 };
 
 /// L_pp range [m] over which the adverse conditions are "linearly interpolated depending on
 /// ship's length" (para 1.2 [S]; the interpolation formula is the handbook's reading [R]).
-pub const INTERPOLATION_LPP_M: (f64, f64) = (200.0, 250.0);
+pub(crate) const INTERPOLATION_LPP_M: (f64, f64) = (200.0, 250.0);
 
 /// Default shaft efficiency η_S: an assumption [M] (typical direct-drive two-stroke shafting);
 /// the guidelines name η_S but give no value.
-pub const DEFAULT_SHAFT_EFFICIENCY: f64 = 0.99;
+pub(crate) const DEFAULT_SHAFT_EFFICIENCY: f64 = 0.99;
 
 /// Default relative rotative efficiency η_R: an assumption [M]. It is consistent with the
 /// crate's propeller model, which uses open-water K_T and K_Q behind the ship
 /// ([`crate::physics::propeller::Propeller::torque_and_power`] takes η_R = 1).
-pub const DEFAULT_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.0;
+pub(crate) const DEFAULT_RELATIVE_ROTATIVE_EFFICIENCY: f64 = 1.0;
 
 /// Default number of Simpson intervals of the frequency integral (in x = ω_p/ω, see
 /// [`Level2Config::frequency_intervals`]).
-pub const DEFAULT_FREQUENCY_INTERVALS: usize = 800;
+pub(crate) const DEFAULT_FREQUENCY_INTERVALS: usize = 800;
 
 /// Default number of Simpson intervals of the direction integral over ±90° (5° each).
-pub const DEFAULT_DIRECTION_INTERVALS: usize = 36;
+pub(crate) const DEFAULT_DIRECTION_INTERVALS: usize = 36;
 
 /// Upper end of the integration variable x = ω_p/ω: the frequency integral starts at ω_p/4,
 /// below which JONSWAP is negligible (it carries exp(−1.25·4⁴) = e⁻³²⁰), and runs to ω → ∞.
@@ -139,16 +139,16 @@ const SCAN_POINTS: usize = 512;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AdverseConditions {
     /// Significant wave height h_s [m].
-    pub hs_m: f64,
+    pub(crate) hs_m: f64,
     /// Mean wind speed V_w [m/s] (reference height not stated in the material seen, [M]).
-    pub wind_speed_mps: f64,
+    pub(crate) wind_speed_mps: f64,
 }
 
 /// The adverse conditions (h_s [m], V_w [m/s]) for a ship of length `lpp_m`: 4.0 m and
 /// 15.7 m/s below 200 m, 5.5 m and 19.0 m/s above 250 m, linear in L_pp in between
 /// (`regulation.md` §1.4: f = (L_pp − 200)/50, h_s = 4.0 + 1.5 f, V_w = 15.7 + 3.3 f).
 /// NaN for a NaN length.
-pub fn adverse_conditions(lpp_m: f64) -> (f64, f64) {
+pub(crate) fn adverse_conditions(lpp_m: f64) -> (f64, f64) {
     let (l0, l1) = INTERPOLATION_LPP_M;
     let f = ((lpp_m - l0) / (l1 - l0)).clamp(0.0, 1.0);
     let lerp = |a: f64, b: f64| a + f * (b - a);
@@ -375,40 +375,40 @@ pub enum SelfPropulsionFailure {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ResistanceBreakdown {
     /// Calm-water resistance at the required speed.
-    pub calm_kn: f64,
+    pub(crate) calm_kn: f64,
     /// Mean added resistance in waves.
-    pub waves_kn: f64,
+    pub(crate) waves_kn: f64,
     /// Wind resistance (per [`Level2Config::wind_accounting`]).
-    pub wind_kn: f64,
+    pub(crate) wind_kn: f64,
     /// Sum.
     pub total_kn: f64,
 }
 
 /// One (T_p, heading) case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Level2Case {
+pub(crate) struct Level2Case {
     /// Peak period [s].
-    pub tp_s: f64,
+    pub(crate) tp_s: f64,
     /// Off-bow angle χ of wind and waves [deg] (coming-from, positive from starboard).
-    pub heading_off_bow_deg: f64,
+    pub(crate) heading_off_bow_deg: f64,
     /// Resistance components.
-    pub resistance: ResistanceBreakdown,
+    pub(crate) resistance: ResistanceBreakdown,
     /// Required thrust T = R/(1 − t) [kN].
-    pub thrust_kn: f64,
+    pub(crate) thrust_kn: f64,
     /// Propeller (= engine) speed [rpm].
-    pub propeller_rpm: f64,
+    pub(crate) propeller_rpm: f64,
     /// Advance ratio J at the operating point.
-    pub advance_ratio: f64,
+    pub(crate) advance_ratio: f64,
     /// Open-water torque Q = ρ n² D⁵ K_Q(J) [kN·m].
-    pub torque_knm: f64,
+    pub(crate) torque_knm: f64,
     /// Required brake power P_B = 2π n Q/(η_S η_R) [kW].
-    pub required_power_kw: f64,
+    pub(crate) required_power_kw: f64,
     /// Maximum available brake power at that speed [kW] (0 beyond the engine speed limit).
-    pub available_power_kw: f64,
+    pub(crate) available_power_kw: f64,
     /// required/available (+∞, written as JSON null, when nothing is available).
-    pub power_ratio: f64,
+    pub(crate) power_ratio: f64,
     /// required ≤ available.
-    pub pass: bool,
+    pub(crate) pass: bool,
 }
 
 /// The Level 2 verdict: the governing case's numbers at the top level, and every case.
@@ -427,34 +427,34 @@ pub struct Level2Assessment {
     /// Propeller speed at the governing case [rpm].
     pub propeller_rpm: f64,
     /// Required thrust at the governing case [kN].
-    pub thrust_kn: f64,
+    pub(crate) thrust_kn: f64,
     /// Advance ratio at the governing case.
-    pub advance_ratio: f64,
+    pub(crate) advance_ratio: f64,
     /// Resistance at the governing case.
     pub resistance: ResistanceBreakdown,
     /// Significant wave height used [m].
-    pub hs_m: f64,
+    pub(crate) hs_m: f64,
     /// Mean wind speed used [m/s].
-    pub wind_speed_mps: f64,
+    pub(crate) wind_speed_mps: f64,
     /// Required speed [m/s].
-    pub speed_mps: f64,
+    pub(crate) speed_mps: f64,
     /// Required speed [kn].
-    pub speed_kn: f64,
+    pub(crate) speed_kn: f64,
     /// Straight-ahead wake fraction w used.
-    pub wake_fraction: f64,
+    pub(crate) wake_fraction: f64,
     /// Thrust deduction t used.
-    pub thrust_deduction: f64,
+    pub(crate) thrust_deduction: f64,
     /// Still-air drag of the ship's own motion, ½ρ_a C_X(0) A_F U² [kN]: subtracted from the
     /// wind resistance under [`WindAccounting::ExcessOverStillAir`], included otherwise.
-    pub still_air_drag_kn: f64,
+    pub(crate) still_air_drag_kn: f64,
     /// The settings used.
-    pub config: Level2Config,
+    pub(crate) config: Level2Config,
     /// The rule set.
-    pub rule: &'static str,
+    pub(crate) rule: &'static str,
     /// Assumptions worth printing with the verdict.
-    pub notes: Vec<String>,
+    pub(crate) notes: Vec<String>,
     /// Every case, in the order T_p (outer) × heading (inner).
-    pub cases: Vec<Level2Case>,
+    pub(crate) cases: Vec<Level2Case>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -464,14 +464,14 @@ pub struct Level2Assessment {
 /// The relative propagation angle β_w of waves coming from `off_bow_rad` (χ, from the bow,
 /// positive from starboard): β_w = wrap(χ + π) ∈ (−π, π]. Head sea χ = 0 → π; 30° on the
 /// starboard bow → −150° (travelling towards the port quarter), `model.md` §1.1.
-pub fn mean_wave_direction_relative(off_bow_rad: f64) -> f64 {
+pub(crate) fn mean_wave_direction_relative(off_bow_rad: f64) -> f64 {
     wrap_angle(off_bow_rad + PI)
 }
 
 /// Air velocity [u, v] in body axes (x forward, y starboard) of a wind of `speed_mps` coming
 /// from `off_bow_rad` (χ, positive from starboard): the air moves towards χ + π, so
 /// V_air = −V (cos χ, sin χ).
-pub fn wind_air_velocity_body(speed_mps: f64, off_bow_rad: f64) -> [f64; 2] {
+pub(crate) fn wind_air_velocity_body(speed_mps: f64, off_bow_rad: f64) -> [f64; 2] {
     let (s, c) = off_bow_rad.sin_cos();
     [-speed_mps * c, -speed_mps * s]
 }
@@ -561,7 +561,7 @@ fn surge_drift_integral(
 /// `tp_s`, γ and spreading from `config`) coming from `off_bow_rad`, at ship speed
 /// `speed_mps`: R_AW = −2 ∬ S(ω) D(Δθ) T_X(ω, β₀ + Δθ, U) dω dΔθ with the drift table's surge
 /// coefficient T_X = X/ζ_a² (`waves.md` §7).
-pub fn added_resistance_in_waves_n(
+pub(crate) fn added_resistance_in_waves_n(
     table: &WaveDriftTable,
     hs_m: f64,
     tp_s: f64,
@@ -583,7 +583,7 @@ pub fn added_resistance_in_waves_n(
 
 /// Wind resistance [N] (positive = resistance) of a wind of `wind_speed_mps` from `off_bow_rad`
 /// on a ship moving straight ahead at `speed_mps`, per `accounting`.
-pub fn wind_resistance_n(
+pub(crate) fn wind_resistance_n(
     model: &WindLoadModel,
     wind_speed_mps: f64,
     off_bow_rad: f64,

@@ -8,6 +8,6 @@
 pub mod eedi;
 pub mod level1;
 pub mod level2;
-pub mod particulars;
+pub(crate) mod particulars;
 
-pub use particulars::{Particulars, ShipType};
+pub(crate) use particulars::{Particulars, ShipType};

@@ -35,7 +35,7 @@ pub enum ShipType {
 
 impl ShipType {
     /// Every type, in the order the README lists them.
-    pub const ALL: [ShipType; 9] = [
+    pub(crate) const ALL: [ShipType; 9] = [
         ShipType::Tanker,
         ShipType::BulkCarrier,
         ShipType::CombinationCarrier,
@@ -48,7 +48,7 @@ impl ShipType {
     ];
 
     /// The ship-file spelling (the serde name).
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             ShipType::Tanker => "tanker",
             ShipType::BulkCarrier => "bulk_carrier",
@@ -68,7 +68,7 @@ impl ShipType {
     }
 
     /// The allowed spellings, comma-separated, for error messages.
-    pub fn names() -> String {
+    pub(crate) fn names() -> String {
         Self::ALL.map(ShipType::name).join(", ")
     }
 }
@@ -83,12 +83,12 @@ impl std::fmt::Display for ShipType {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Particulars {
     /// Ship type (`ship.ship_type`), if given.
-    pub ship_type: Option<ShipType>,
+    pub(crate) ship_type: Option<ShipType>,
     /// Deadweight [t] (`ship.deadweight_t`), if given.
-    pub deadweight_t: Option<f64>,
+    pub(crate) deadweight_t: Option<f64>,
     /// EEDI/EEXI design data (capacity, fuels, SFC, correction factors) from the ship file's
     /// `[eedi]` section, if given; see [`super::eedi::assess`].
-    pub eedi: Option<EediInputs>,
+    pub(crate) eedi: Option<EediInputs>,
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@ use crate::physics::wave_drift::wrap_angle;
 /// Which speed the speed criterion measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum SpeedMeasure {
+pub(crate) enum SpeedMeasure {
     /// Mean surge velocity through the water (the ship's headway), for advancing into the
     /// weather (MEPC.1/Circ.850/Rev.3: "speed … through water").
     Headway,
@@ -32,7 +32,7 @@ pub struct Criteria {
     /// Required speed [m/s].
     pub min_speed_mps: f64,
     /// How the speed is measured.
-    pub speed_measure: SpeedMeasure,
+    pub(crate) speed_measure: SpeedMeasure,
     /// Length of the evaluation window at the end of the run [s].
     pub window_s: f64,
     /// Largest |heading error| inside the window [rad].
@@ -40,12 +40,12 @@ pub struct Criteria {
     /// Largest mean |rudder angle| inside the window [rad]: a reserve must stay for gusts.
     pub max_mean_rudder_rad: f64,
     /// Largest |rudder angle| inside the window [rad].
-    pub max_peak_rudder_rad: f64,
+    pub(crate) max_peak_rudder_rad: f64,
     /// For a heading change: the latest time [s] by which |heading error| must first fall
     /// below `turn_tolerance_rad`.
     pub max_turn_time_s: Option<f64>,
     /// Heading error [rad] at which a turn counts as completed.
-    pub turn_tolerance_rad: f64,
+    pub(crate) turn_tolerance_rad: f64,
 }
 
 /// Measures of one run and their margins against the criteria.
@@ -101,7 +101,7 @@ pub struct Margins {
 const MEASURE_STEP_S: f64 = 0.5;
 
 /// Evaluates `traj` (run with target heading `target_heading_rad`) against `criteria`.
-pub fn evaluate(
+pub(crate) fn evaluate(
     ship: &ShipModel,
     traj: &Trajectory,
     target_heading_rad: f64,

@@ -11,7 +11,7 @@
 //! ([`crate::maneuver::autopilot`]) steers to the target heading with the rudder's angle and
 //! rate limits.
 
-pub mod criteria;
+pub(crate) mod criteria;
 
 use serde::{Deserialize, Serialize};
 
@@ -55,7 +55,7 @@ pub struct Scenario {
     /// Weather-on-bow angle at the start [rad].
     pub initial_weather_on_bow_rad: f64,
     /// Weather-on-bow angle of the heading to hold or turn to [rad].
-    pub target_weather_on_bow_rad: f64,
+    pub(crate) target_weather_on_bow_rad: f64,
     /// Initial speed, straight ahead, with the propeller at its calm-water self-propulsion
     /// rate for that speed [m/s].
     pub initial_speed_mps: f64,
@@ -74,7 +74,7 @@ pub struct Scenario {
 /// Autopilot gains tuned for KVLCC2 at full scale: a PD with a slow integral, well damped for
 /// a 30° course change at 15.5 kn (tests/autopilot.rs; the handbook gives no benchmark gains,
 /// propulsion.md §6.6). Other ships should give their own.
-pub fn default_autopilot(max_rudder_rad: f64) -> AutopilotGains {
+pub(crate) fn default_autopilot(max_rudder_rad: f64) -> AutopilotGains {
     AutopilotGains {
         proportional: 3.0,
         integral: 0.006,
@@ -171,7 +171,7 @@ pub struct ScenarioRun {
     /// Target heading [rad].
     pub target_heading_rad: f64,
     /// Governor set point [rev/s].
-    pub commanded_rate_rps: f64,
+    pub(crate) commanded_rate_rps: f64,
     /// Initial propeller rate [rev/s].
     pub initial_rate_rps: f64,
     /// Criteria and margins.

@@ -10,15 +10,15 @@ use std::path::Path;
 use crate::physics::ship::ShipModel;
 use crate::rules::Particulars;
 
-pub mod raw;
-pub mod resolve;
-pub mod wamit;
+pub(crate) mod raw;
+pub(crate) mod resolve;
+pub(crate) mod wamit;
 pub mod wave_drift;
 pub mod wave_drift_csv;
-pub mod wind;
+pub(crate) mod wind;
 
 /// Everything that can go wrong with a ship file: the one input-file error.
-pub use crate::config::FileError;
+pub(crate) use crate::config::FileError;
 use crate::config::{Check, FileKind};
 
 /// A resolved ship file: the physics' ship model and, beside it, the particulars the rules
@@ -44,7 +44,7 @@ pub fn load(path: &Path) -> Result<ShipModel, FileError> {
 
 /// Parses and resolves ship-file text into its ship model and particulars; `path` is only
 /// used in messages.
-pub fn parse_and_resolve_ship(text: &str, path: &Path) -> Result<ResolvedShip, FileError> {
+pub(crate) fn parse_and_resolve_ship(text: &str, path: &Path) -> Result<ResolvedShip, FileError> {
     let raw: raw::RawShipFile = Check::new(FileKind::Ship, path).parse(text)?;
     resolve::resolve(&raw, path)
 }
@@ -57,7 +57,7 @@ pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, FileError
 /// Parses ship-file text, merges `overrides` into it (tables merge key by key, any other value
 /// replaces), and resolves the result; `path` is used in messages and for files named relative
 /// to the ship file. With empty overrides this is [`parse_and_resolve_ship`].
-pub fn parse_and_resolve_with_overrides(
+pub(crate) fn parse_and_resolve_with_overrides(
     text: &str,
     path: &Path,
     overrides: &toml::Table,
@@ -76,7 +76,7 @@ pub fn parse_and_resolve_with_overrides(
 
 /// Deep merge: a table in `overrides` merges into the table of the same key in `base`;
 /// anything else replaces the value.
-pub fn merge_tables(base: &mut toml::Table, overrides: &toml::Table) {
+pub(crate) fn merge_tables(base: &mut toml::Table, overrides: &toml::Table) {
     for (key, value) in overrides {
         match (base.get_mut(key), value) {
             (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),

@@ -7,103 +7,103 @@ use serde::Deserialize;
 /// A whole ship file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RawShipFile {
+pub(crate) struct RawShipFile {
     /// Principal particulars and mass properties.
-    pub ship: RawParticulars,
+    pub(crate) ship: RawParticulars,
     /// Hull force model.
-    pub hull: RawHull,
+    pub(crate) hull: RawHull,
     /// Calm-water resistance.
-    pub resistance: RawResistance,
+    pub(crate) resistance: RawResistance,
     /// Propeller.
-    pub propeller: RawPropeller,
+    pub(crate) propeller: RawPropeller,
     /// Rudder.
-    pub rudder: RawRudder,
+    pub(crate) rudder: RawRudder,
     /// Steering gear (defaults: 35°, 2.32°/s).
     #[serde(default)]
-    pub steering: RawSteering,
+    pub(crate) steering: RawSteering,
     /// Second-order wave drift data (needed only in waves).
-    pub drift: Option<super::wave_drift::RawWaveDrift>,
+    pub(crate) drift: Option<super::wave_drift::RawWaveDrift>,
     /// Wind-load coefficients (needed only in wind).
-    pub wind: Option<super::wind::RawWind>,
+    pub(crate) wind: Option<super::wind::RawWind>,
     /// Main engine rating.
-    pub engine: Option<RawEngine>,
+    pub(crate) engine: Option<RawEngine>,
     /// EEDI/EEXI design data.
-    pub eedi: Option<RawEedi>,
+    pub(crate) eedi: Option<RawEedi>,
 }
 
 /// `[ship]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // each key is documented in README.md, "Ship file format"
-pub struct RawParticulars {
-    pub name: String,
-    pub lpp_m: f64,
-    pub beam_m: f64,
-    pub draught_m: f64,
-    pub displacement_m3: f64,
+pub(crate) struct RawParticulars {
+    pub(crate) name: String,
+    pub(crate) lpp_m: f64,
+    pub(crate) beam_m: f64,
+    pub(crate) draught_m: f64,
+    pub(crate) displacement_m3: f64,
     #[serde(default = "default_density")]
-    pub water_density_kg_m3: f64,
+    pub(crate) water_density_kg_m3: f64,
     #[serde(default)]
-    pub lcg_m: f64,
-    pub yaw_gyration_radius_m: f64,
-    pub pitch_gyration_radius_m: Option<f64>,
-    pub roll_gyration_radius_m: Option<f64>,
-    pub kg_m: Option<f64>,
-    pub gm_m: Option<f64>,
+    pub(crate) lcg_m: f64,
+    pub(crate) yaw_gyration_radius_m: f64,
+    pub(crate) pitch_gyration_radius_m: Option<f64>,
+    pub(crate) roll_gyration_radius_m: Option<f64>,
+    pub(crate) kg_m: Option<f64>,
+    pub(crate) gm_m: Option<f64>,
     /// `tanker`, `bulk_carrier`, `combination_carrier`, `container_ship`, `gas_carrier`,
     /// `lng_carrier`, `general_cargo`, `refrigerated_cargo` or `other`.
-    pub ship_type: Option<String>,
-    pub deadweight_t: Option<f64>,
+    pub(crate) ship_type: Option<String>,
+    pub(crate) deadweight_t: Option<f64>,
 }
 
 /// `[engine]`: the main engine rating, its envelope and the shaft.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // keys documented in README.md, "Ship file format"
-pub struct RawEngine {
-    pub mcr_kw: f64,
-    pub rated_rpm: f64,
+pub(crate) struct RawEngine {
+    pub(crate) mcr_kw: f64,
+    pub(crate) rated_rpm: f64,
     /// `continuous` (default) or `transient`.
-    pub envelope: Option<String>,
+    pub(crate) envelope: Option<String>,
     /// Engine/shaft power limitation (EPL/ShaPoLi) [kW].
-    pub power_limit_kw: Option<f64>,
+    pub(crate) power_limit_kw: Option<f64>,
     /// Present: the engine, governor and shaft are simulated (needs K_Q).
-    pub shaft_inertia_kg_m2: Option<f64>,
+    pub(crate) shaft_inertia_kg_m2: Option<f64>,
     #[serde(default = "default_governor_time_constant")]
-    pub governor_time_constant_s: f64,
+    pub(crate) governor_time_constant_s: f64,
     #[serde(default = "default_shaft_efficiency")]
-    pub shaft_efficiency: f64,
+    pub(crate) shaft_efficiency: f64,
 }
 
 /// `[eedi]`: design data of the attained EEDI/EEXI (MEPC.364(79); handbook regulation.md §3).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // keys documented in README.md, "Ship file format"
-pub struct RawEedi {
+pub(crate) struct RawEedi {
     /// Default: 70 % of `ship.deadweight_t` for container ships, else the deadweight.
-    pub capacity_t: Option<f64>,
-    pub sfc_main_g_per_kwh: f64,
-    pub sfc_aux_g_per_kwh: f64,
+    pub(crate) capacity_t: Option<f64>,
+    pub(crate) sfc_main_g_per_kwh: f64,
+    pub(crate) sfc_aux_g_per_kwh: f64,
     /// Shortcut for both C_F (`hfo`, `mdo`, `lng`, …); `cf_main`/`cf_aux` override it.
-    pub fuel: Option<String>,
-    pub cf_main: Option<f64>,
-    pub cf_aux: Option<f64>,
+    pub(crate) fuel: Option<String>,
+    pub(crate) cf_main: Option<f64>,
+    pub(crate) cf_aux: Option<f64>,
     /// Default: the P_AE rule from the MCR.
-    pub aux_power_kw: Option<f64>,
+    pub(crate) aux_power_kw: Option<f64>,
     #[serde(default = "one")]
-    pub f_j: f64,
+    pub(crate) f_j: f64,
     #[serde(default = "one")]
-    pub f_w: f64,
+    pub(crate) f_w: f64,
     #[serde(default = "one")]
-    pub f_i: f64,
+    pub(crate) f_i: f64,
     #[serde(default = "one")]
-    pub f_c: f64,
+    pub(crate) f_c: f64,
     #[serde(default = "one")]
-    pub f_l: f64,
+    pub(crate) f_l: f64,
     #[serde(default = "one")]
-    pub f_m: f64,
+    pub(crate) f_m: f64,
     /// Default: computed from the ship model at P_ME.
-    pub reference_speed_kn: Option<f64>,
+    pub(crate) reference_speed_kn: Option<f64>,
 }
 
 fn one() -> f64 {
@@ -125,7 +125,7 @@ fn default_density() -> f64 {
 /// `[hull]`, selected by `model`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawHull {
+pub(crate) enum RawHull {
     /// MMG standard method.
     Mmg(Box<RawMmgHull>),
     /// Son & Nomoto 4-DOF polynomial.
@@ -136,100 +136,100 @@ pub enum RawHull {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawMmgHull {
-    pub m_x: f64,
-    pub m_y: f64,
-    pub j_z: f64,
-    pub x_vv: f64,
-    pub x_vr: f64,
-    pub x_rr: f64,
-    pub x_vvvv: f64,
-    pub y_v: f64,
-    pub y_r: f64,
-    pub y_vvv: f64,
-    pub y_vvr: f64,
-    pub y_vrr: f64,
-    pub y_rrr: f64,
-    pub n_v: f64,
-    pub n_r: f64,
-    pub n_vvv: f64,
-    pub n_vvr: f64,
-    pub n_vrr: f64,
-    pub n_rrr: f64,
-    pub roll: Option<RawMmgRoll>,
-    pub low_speed: Option<RawLowSpeed>,
+pub(crate) struct RawMmgHull {
+    pub(crate) m_x: f64,
+    pub(crate) m_y: f64,
+    pub(crate) j_z: f64,
+    pub(crate) x_vv: f64,
+    pub(crate) x_vr: f64,
+    pub(crate) x_rr: f64,
+    pub(crate) x_vvvv: f64,
+    pub(crate) y_v: f64,
+    pub(crate) y_r: f64,
+    pub(crate) y_vvv: f64,
+    pub(crate) y_vvr: f64,
+    pub(crate) y_vrr: f64,
+    pub(crate) y_rrr: f64,
+    pub(crate) n_v: f64,
+    pub(crate) n_r: f64,
+    pub(crate) n_vvv: f64,
+    pub(crate) n_vvr: f64,
+    pub(crate) n_vrr: f64,
+    pub(crate) n_rrr: f64,
+    pub(crate) roll: Option<RawMmgRoll>,
+    pub(crate) low_speed: Option<RawLowSpeed>,
 }
 
 /// `[hull.low_speed]`: the unified low-speed model blended in at low speed and large drift.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // keys documented in README.md, "Ship file format"
-pub struct RawLowSpeed {
+pub(crate) struct RawLowSpeed {
     /// `yoshimura` (regression constants) or `hoerner` (Hoerner C_D, C_r = 1).
-    pub cross_flow: String,
-    pub drag_coefficient: Option<f64>,
-    pub blend_speed_low_mps: Option<f64>,
-    pub blend_speed_high_mps: Option<f64>,
-    pub blend_drift_low_deg: Option<f64>,
-    pub blend_drift_high_deg: Option<f64>,
+    pub(crate) cross_flow: String,
+    pub(crate) drag_coefficient: Option<f64>,
+    pub(crate) blend_speed_low_mps: Option<f64>,
+    pub(crate) blend_speed_high_mps: Option<f64>,
+    pub(crate) blend_drift_low_deg: Option<f64>,
+    pub(crate) blend_drift_high_deg: Option<f64>,
 }
 
 /// `[hull.roll]` for an MMG hull.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawMmgRoll {
-    pub lateral_force_depth_m: f64,
-    pub roll_damping_knms: f64,
-    pub added_roll_inertia_fraction: f64,
+pub(crate) struct RawMmgRoll {
+    pub(crate) lateral_force_depth_m: f64,
+    pub(crate) roll_damping_knms: f64,
+    pub(crate) added_roll_inertia_fraction: f64,
 }
 
 /// `[hull]` with `model = "son_nomoto"`: prime-L² basis.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawSonNomotoHull {
+pub(crate) struct RawSonNomotoHull {
     #[serde(default)]
-    pub reference_depth_m: f64,
-    pub m_x: f64,
-    pub m_y: f64,
-    pub j_x: f64,
-    pub j_z: f64,
-    pub alpha_y: f64,
-    pub l_x: f64,
-    pub l_y: f64,
-    pub x_vr: f64,
-    pub x_vv: f64,
-    pub x_rr: f64,
-    pub x_phiphi: f64,
-    pub y: RawSonNomotoTerms,
-    pub k: RawSonNomotoTerms,
-    pub n: RawSonNomotoTerms,
+    pub(crate) reference_depth_m: f64,
+    pub(crate) m_x: f64,
+    pub(crate) m_y: f64,
+    pub(crate) j_x: f64,
+    pub(crate) j_z: f64,
+    pub(crate) alpha_y: f64,
+    pub(crate) l_x: f64,
+    pub(crate) l_y: f64,
+    pub(crate) x_vr: f64,
+    pub(crate) x_vv: f64,
+    pub(crate) x_rr: f64,
+    pub(crate) x_phiphi: f64,
+    pub(crate) y: RawSonNomotoTerms,
+    pub(crate) k: RawSonNomotoTerms,
+    pub(crate) n: RawSonNomotoTerms,
 }
 
 /// One of `[hull.y]`, `[hull.k]`, `[hull.n]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawSonNomotoTerms {
-    pub v: f64,
-    pub r: f64,
-    pub p: f64,
-    pub phi: f64,
-    pub vvv: f64,
-    pub rrr: f64,
-    pub vvr: f64,
-    pub vrr: f64,
-    pub vvphi: f64,
-    pub vphiphi: f64,
-    pub rrphi: f64,
-    pub rphiphi: f64,
+pub(crate) struct RawSonNomotoTerms {
+    pub(crate) v: f64,
+    pub(crate) r: f64,
+    pub(crate) p: f64,
+    pub(crate) phi: f64,
+    pub(crate) vvv: f64,
+    pub(crate) rrr: f64,
+    pub(crate) vvr: f64,
+    pub(crate) vrr: f64,
+    pub(crate) vvphi: f64,
+    pub(crate) vphiphi: f64,
+    pub(crate) rrphi: f64,
+    pub(crate) rphiphi: f64,
 }
 
 /// `[resistance]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawResistance {
+pub(crate) enum RawResistance {
     /// MMG R'_0.
     MmgR0 {
         /// R'_0 on the L·d basis.
@@ -257,29 +257,29 @@ pub enum RawResistance {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // keys documented in README.md, "Ship file format"
-pub struct RawHoltrop {
-    pub length_wl_m: f64,
-    pub draught_fore_m: Option<f64>,
-    pub draught_aft_m: Option<f64>,
-    pub lcb_percent_l: f64,
-    pub midship_coefficient: f64,
-    pub waterplane_coefficient: f64,
+pub(crate) struct RawHoltrop {
+    pub(crate) length_wl_m: f64,
+    pub(crate) draught_fore_m: Option<f64>,
+    pub(crate) draught_aft_m: Option<f64>,
+    pub(crate) lcb_percent_l: f64,
+    pub(crate) midship_coefficient: f64,
+    pub(crate) waterplane_coefficient: f64,
     #[serde(default)]
-    pub bulb_area_m2: f64,
+    pub(crate) bulb_area_m2: f64,
     #[serde(default)]
-    pub bulb_centre_height_m: f64,
+    pub(crate) bulb_centre_height_m: f64,
     #[serde(default)]
-    pub transom_area_m2: f64,
-    pub wetted_surface_m2: Option<f64>,
+    pub(crate) transom_area_m2: f64,
+    pub(crate) wetted_surface_m2: Option<f64>,
     #[serde(default)]
-    pub stern_coefficient: f64,
+    pub(crate) stern_coefficient: f64,
     #[serde(default)]
-    pub appendage_area_m2: f64,
+    pub(crate) appendage_area_m2: f64,
     #[serde(default = "default_appendage_form_factor")]
-    pub appendage_form_factor: f64,
-    pub half_entrance_angle_deg: Option<f64>,
+    pub(crate) appendage_form_factor: f64,
+    pub(crate) half_entrance_angle_deg: Option<f64>,
     #[serde(default = "default_ship_viscosity")]
-    pub kinematic_viscosity_m2_s: f64,
+    pub(crate) kinematic_viscosity_m2_s: f64,
 }
 
 /// 1 + k₂ of a rudder behind the skeg, the commonest single appendage (handbook
@@ -292,15 +292,15 @@ fn default_appendage_form_factor() -> f64 {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawIttc1978 {
-    pub model_lpp_m: f64,
-    pub wetted_surface_m2: f64,
-    pub form_factor: f64,
-    pub roughness_allowance: f64,
+pub(crate) struct RawIttc1978 {
+    pub(crate) model_lpp_m: f64,
+    pub(crate) wetted_surface_m2: f64,
+    pub(crate) form_factor: f64,
+    pub(crate) roughness_allowance: f64,
     #[serde(default = "default_model_viscosity")]
-    pub model_viscosity_m2_s: f64,
+    pub(crate) model_viscosity_m2_s: f64,
     #[serde(default = "default_ship_viscosity")]
-    pub ship_viscosity_m2_s: f64,
+    pub(crate) ship_viscosity_m2_s: f64,
 }
 
 /// Fresh water at 15 °C (ITTC 7.5-02-01-03).
@@ -317,19 +317,19 @@ fn default_ship_viscosity() -> f64 {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawPropeller {
-    pub diameter_m: f64,
-    pub thrust_deduction: f64,
-    pub wake_fraction: f64,
-    pub position_lpp: f64,
-    pub open_water: RawOpenWater,
-    pub wake: RawWake,
+pub(crate) struct RawPropeller {
+    pub(crate) diameter_m: f64,
+    pub(crate) thrust_deduction: f64,
+    pub(crate) wake_fraction: f64,
+    pub(crate) position_lpp: f64,
+    pub(crate) open_water: RawOpenWater,
+    pub(crate) wake: RawWake,
 }
 
 /// `[propeller.open_water]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawOpenWater {
+pub(crate) enum RawOpenWater {
     /// K_T = k0 + k1 J + k2 J² (+ k3 J³).
     Polynomial {
         /// Coefficients k0, k1, k2 (and optionally k3).
@@ -351,7 +351,7 @@ pub enum RawOpenWater {
 /// `[propeller.wake]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawWake {
+pub(crate) enum RawWake {
     /// Constant w_P0.
     Constant {},
     /// w_P0 exp(−C β_P²).
@@ -379,25 +379,25 @@ pub enum RawWake {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawRudder {
-    pub area_m2: f64,
-    pub span_m: Option<f64>,
-    pub lift_slope: Option<f64>,
-    pub aspect_ratio: Option<f64>,
-    pub position_lpp: f64,
+pub(crate) struct RawRudder {
+    pub(crate) area_m2: f64,
+    pub(crate) span_m: Option<f64>,
+    pub(crate) lift_slope: Option<f64>,
+    pub(crate) aspect_ratio: Option<f64>,
+    pub(crate) position_lpp: f64,
     #[serde(default)]
-    pub depth_m: f64,
-    pub drag_factor: f64,
-    pub interaction_factor: f64,
-    pub interaction_position_lpp: f64,
-    pub slipstream: RawSlipstream,
-    pub inflow: RawInflow,
+    pub(crate) depth_m: f64,
+    pub(crate) drag_factor: f64,
+    pub(crate) interaction_factor: f64,
+    pub(crate) interaction_position_lpp: f64,
+    pub(crate) slipstream: RawSlipstream,
+    pub(crate) inflow: RawInflow,
 }
 
 /// `[rudder.slipstream]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawSlipstream {
+pub(crate) enum RawSlipstream {
     /// MMG (needs `rudder.span_m` for η).
     Mmg {
         /// ε.
@@ -417,7 +417,7 @@ pub enum RawSlipstream {
 /// `[rudder.inflow]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawInflow {
+pub(crate) enum RawInflow {
     /// MMG flow straightening.
     Mmg {
         /// γ_R for β_R < 0.
@@ -444,11 +444,11 @@ pub enum RawInflow {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
-pub struct RawSteering {
+pub(crate) struct RawSteering {
     #[serde(default = "default_max_angle")]
-    pub max_angle_deg: f64,
+    pub(crate) max_angle_deg: f64,
     #[serde(default = "default_max_rate")]
-    pub max_rate_deg_s: f64,
+    pub(crate) max_rate_deg_s: f64,
 }
 
 impl Default for RawSteering {

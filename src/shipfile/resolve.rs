@@ -26,7 +26,7 @@ use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
 /// Resolves a parsed ship file into the physics' ship model and the rules' particulars.
 /// `path` is used in error messages.
-pub fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, FileError> {
+pub(crate) fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, FileError> {
     let c = Check::new(FileKind::Ship, path);
     let s = &raw.ship;
     if s.name.trim().is_empty() {

@@ -70,19 +70,19 @@ use std::path::{Path, PathBuf};
 
 /// WAMIT's non-dimensionalisation constants of the run that wrote the file.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WamitScaling {
+pub(crate) struct WamitScaling {
     /// Length scale ULEN of the WAMIT run \[m\] (WAMIT's default is 1 m).
-    pub length_m: f64,
+    pub(crate) length_m: f64,
     /// Water density ρ [kg/m³] used to dimensionalise.
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
     /// Gravitational acceleration g [m/s²].
-    pub gravity_mps2: f64,
+    pub(crate) gravity_mps2: f64,
 }
 
 /// The four load components weatherly keeps, in weatherly's body axes. The order (and
 /// [`WaveDriftDof::index`]) is surge, sway, roll, yaw, i.e. (X, Y, K, N).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum WaveDriftDof {
+pub(crate) enum WaveDriftDof {
     /// Surge force X, forward [N per m²] (WAMIT mode 1, unchanged).
     Surge,
     /// Sway force Y, to starboard [N per m²] (WAMIT mode 2, sign flipped).
@@ -95,7 +95,7 @@ pub enum WaveDriftDof {
 
 impl WaveDriftDof {
     /// All four, in the order surge, sway, roll, yaw.
-    pub const ALL: [WaveDriftDof; 4] = [
+    pub(crate) const ALL: [WaveDriftDof; 4] = [
         WaveDriftDof::Surge,
         WaveDriftDof::Sway,
         WaveDriftDof::Roll,
@@ -103,7 +103,7 @@ impl WaveDriftDof {
     ];
 
     /// Position in (X, Y, K, N) order: 0 surge, 1 sway, 2 roll, 3 yaw.
-    pub fn index(self) -> usize {
+    pub(crate) fn index(self) -> usize {
         match self {
             WaveDriftDof::Surge => 0,
             WaveDriftDof::Sway => 1,
@@ -113,7 +113,7 @@ impl WaveDriftDof {
     }
 
     /// The WAMIT mode index I of this component (1, 2, 4 or 6).
-    pub fn wamit_mode(self) -> u8 {
+    pub(crate) fn wamit_mode(self) -> u8 {
         match self {
             WaveDriftDof::Surge => 1,
             WaveDriftDof::Sway => 2,
@@ -123,7 +123,7 @@ impl WaveDriftDof {
     }
 
     /// Lower-case name used in messages ("surge", "sway", "roll", "yaw").
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             WaveDriftDof::Surge => "surge",
             WaveDriftDof::Sway => "sway",
@@ -174,27 +174,27 @@ impl std::fmt::Display for WaveDriftDof {
 /// load needs no cross-direction terms (`waves.md` §7). The mean drift is real; the Im column is
 /// ignored (a warning is collected when |Im| > 1e-6·|Re|).
 #[derive(Debug, Clone, PartialEq)]
-pub struct MeanWaveDriftData {
+pub(crate) struct MeanWaveDriftData {
     /// Wave frequencies ω = 2π/PER [rad/s], increasing, unique, > 0.
-    pub omegas_rad_s: Vec<f64>,
+    pub(crate) omegas_rad_s: Vec<f64>,
     /// Relative propagation angles β_w = wrap(−β_WAMIT) \[rad\], increasing, unique, in (−π, π].
-    pub headings_rad: Vec<f64>,
+    pub(crate) headings_rad: Vec<f64>,
     /// Surge force X/ζ_a² [N/m²], row-major `[heading][omega]`.
-    pub surge: Vec<f64>,
+    pub(crate) surge: Vec<f64>,
     /// Sway force Y/ζ_a² (to starboard) [N/m²], row-major `[heading][omega]`.
-    pub sway: Vec<f64>,
+    pub(crate) sway: Vec<f64>,
     /// Roll moment K/ζ_a² (starboard down) [N·m/m²], row-major `[heading][omega]`; zero (with a
     /// warning) when the file has no roll rows, as a momentum `.8` file.
-    pub roll: Vec<f64>,
+    pub(crate) roll: Vec<f64>,
     /// Yaw moment N/ζ_a² (bow to starboard) [N·m/m²], row-major `[heading][omega]`.
-    pub yaw: Vec<f64>,
+    pub(crate) yaw: Vec<f64>,
     /// Non-fatal findings (negative modes ignored, absent modes set to zero, non-zero Im).
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
 }
 
 impl MeanWaveDriftData {
     /// The values of one component, row-major `[heading][omega]`.
-    pub fn values(&self, dof: WaveDriftDof) -> &[f64] {
+    pub(crate) fn values(&self, dof: WaveDriftDof) -> &[f64] {
         match dof {
             WaveDriftDof::Surge => &self.surge,
             WaveDriftDof::Sway => &self.sway,
@@ -205,7 +205,7 @@ impl MeanWaveDriftData {
 
     /// The coefficient at heading index `heading` and frequency index `omega`, or `None` when
     /// an index is out of range.
-    pub fn get(&self, heading: usize, omega: usize, dof: WaveDriftDof) -> Option<f64> {
+    pub(crate) fn get(&self, heading: usize, omega: usize, dof: WaveDriftDof) -> Option<f64> {
         let n = self.omegas_rad_s.len();
         if heading >= self.headings_rad.len() || omega >= n {
             return None;
@@ -224,28 +224,28 @@ impl MeanWaveDriftData {
 /// from the file is completed with T(ω_j, ω_i) = conj T(ω_i, ω_j); when the file has both, they
 /// must agree (pitfall P2, `waves.md` §11). The diagonal T(ω, ω) is the mean drift coefficient.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DifferenceQtf {
+pub(crate) struct DifferenceQtf {
     /// Wave frequencies ω = 2π/PER [rad/s], increasing, unique, > 0 (both indices i and j).
-    pub omegas_rad_s: Vec<f64>,
+    pub(crate) omegas_rad_s: Vec<f64>,
     /// Relative propagation angles β_w = wrap(−β_WAMIT) \[rad\], increasing, unique, in (−π, π].
-    pub headings_rad: Vec<f64>,
+    pub(crate) headings_rad: Vec<f64>,
     /// Surge X/(A_i A_j) [N/m²] as `[re, im]`, row-major `[heading][i][j]`.
-    pub surge: Vec<[f64; 2]>,
+    pub(crate) surge: Vec<[f64; 2]>,
     /// Sway Y/(A_i A_j) (to starboard) [N/m²] as `[re, im]`, row-major `[heading][i][j]`.
-    pub sway: Vec<[f64; 2]>,
+    pub(crate) sway: Vec<[f64; 2]>,
     /// Roll K/(A_i A_j) (starboard down) [N·m/m²] as `[re, im]`, row-major `[heading][i][j]`;
     /// zero (with a warning) when the file has no roll rows.
-    pub roll: Vec<[f64; 2]>,
+    pub(crate) roll: Vec<[f64; 2]>,
     /// Yaw N/(A_i A_j) (bow to starboard) [N·m/m²] as `[re, im]`, row-major `[heading][i][j]`.
-    pub yaw: Vec<[f64; 2]>,
+    pub(crate) yaw: Vec<[f64; 2]>,
     /// Non-fatal findings (negative modes ignored, absent modes set to zero, non-zero Im on the
     /// diagonal).
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
 }
 
 impl DifferenceQtf {
     /// The values of one component as `[re, im]`, row-major `[heading][i][j]`.
-    pub fn values(&self, dof: WaveDriftDof) -> &[[f64; 2]] {
+    pub(crate) fn values(&self, dof: WaveDriftDof) -> &[[f64; 2]] {
         match dof {
             WaveDriftDof::Surge => &self.surge,
             WaveDriftDof::Sway => &self.sway,
@@ -256,7 +256,13 @@ impl DifferenceQtf {
 
     /// T(ω_i, ω_j) as `[re, im]` at heading index `heading` and frequency indices `i`, `j`, or
     /// `None` when an index is out of range.
-    pub fn get(&self, heading: usize, i: usize, j: usize, dof: WaveDriftDof) -> Option<[f64; 2]> {
+    pub(crate) fn get(
+        &self,
+        heading: usize,
+        i: usize,
+        j: usize,
+        dof: WaveDriftDof,
+    ) -> Option<[f64; 2]> {
         let n = self.omegas_rad_s.len();
         if heading >= self.headings_rad.len() || i >= n || j >= n {
             return None;
@@ -268,7 +274,7 @@ impl DifferenceQtf {
 /// Everything that can go wrong reading a WAMIT file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum WamitError {
+pub(crate) enum WamitError {
     /// The file could not be read.
     #[error("cannot read WAMIT file `{path}`: {source}")]
     Read {
@@ -387,7 +393,7 @@ pub enum WamitError {
 }
 
 /// Reads a WAMIT `.8`/`.9` mean drift file; see [`parse_mean_drift`].
-pub fn read_mean_drift(
+pub(crate) fn read_mean_drift(
     path: &Path,
     scaling: &WamitScaling,
 ) -> Result<MeanWaveDriftData, WamitError> {
@@ -397,7 +403,7 @@ pub fn read_mean_drift(
 
 /// Reads a WAMIT `.12d` (or `.10d`/`.11d`) difference-frequency QTF file; see
 /// [`parse_difference_qtf`].
-pub fn read_difference_qtf(
+pub(crate) fn read_difference_qtf(
     path: &Path,
     scaling: &WamitScaling,
 ) -> Result<DifferenceQtf, WamitError> {
@@ -415,7 +421,7 @@ fn read_text(path: &Path) -> Result<String, WamitError> {
 /// Parses the text of a WAMIT `.8`/`.9` mean drift file (`PER BETA1 BETA2 I |F| phase Re Im`).
 /// `source_name` is only used in messages. Rows with PER = −1 or 0, modes 3 and 5, negative
 /// modes and BETA1 ≠ BETA2 are skipped (see [`MeanWaveDriftData`] and the module documentation).
-pub fn parse_mean_drift(
+pub(crate) fn parse_mean_drift(
     text: &str,
     source_name: &str,
     scaling: &WamitScaling,
@@ -512,7 +518,7 @@ pub fn parse_mean_drift(
 /// (`PER_i PER_j BETA_i BETA_j I |F| phase Re Im`). `source_name` is only used in messages.
 /// Rows with PER_i or PER_j = −1 or 0, modes 3 and 5, negative modes and BETA_i ≠ BETA_j are
 /// skipped; the missing triangle is completed by conjugation (see [`DifferenceQtf`]).
-pub fn parse_difference_qtf(
+pub(crate) fn parse_difference_qtf(
     text: &str,
     source_name: &str,
     scaling: &WamitScaling,

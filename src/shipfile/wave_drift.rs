@@ -22,22 +22,22 @@ use crate::units::GRAVITY_MPS2;
 /// Frequencies of a generated table: 0.10 to 3.00 rad/s every 0.05 rad/s (wavelengths from
 /// 6.8 m to 6 km: covers every ship and sea state of interest; SNNM and the short-wave formula
 /// both fade to zero in long waves).
-pub fn empirical_frequencies() -> Vec<f64> {
+pub(crate) fn empirical_frequencies() -> Vec<f64> {
     (2..=60).map(|k| k as f64 * 0.05).collect()
 }
 
 /// Headings of a generated table: −170° to 180° every 10°.
-pub fn empirical_headings() -> Vec<f64> {
+pub(crate) fn empirical_headings() -> Vec<f64> {
     (-17..=18).map(|k| (k as f64 * 10.0).to_radians()).collect()
 }
 
 /// Speeds of a generated table [m/s]: 0 to 10 m/s (19.4 kn).
-pub const EMPIRICAL_SPEEDS_MPS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0];
+pub(crate) const EMPIRICAL_SPEEDS_MPS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0];
 
 /// `[drift]` as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RawWaveDrift {
+pub(crate) enum RawWaveDrift {
     /// SNNM + Faltinsen from the hull form.
     Empirical {
         /// Length of entrance L_E [m]: from the forward perpendicular to where the waterline
@@ -72,19 +72,19 @@ pub enum RawWaveDrift {
 }
 
 /// What the empirical model needs besides `[drift]`.
-pub struct HullParticulars {
+pub(crate) struct HullParticulars {
     /// Lpp [m].
-    pub lpp_m: f64,
+    pub(crate) lpp_m: f64,
     /// Beam [m].
-    pub beam_m: f64,
+    pub(crate) beam_m: f64,
     /// Mean draught [m].
-    pub draught_m: f64,
+    pub(crate) draught_m: f64,
     /// Block coefficient [-].
-    pub block_coefficient: f64,
+    pub(crate) block_coefficient: f64,
     /// Pitch radius of gyration over Lpp [-].
-    pub pitch_gyration_lpp: f64,
+    pub(crate) pitch_gyration_lpp: f64,
     /// Water density [kg/m³].
-    pub density_kg_m3: f64,
+    pub(crate) density_kg_m3: f64,
 }
 
 fn invalid(path: &Path, key: &str, value: impl std::fmt::Display, allowed: &str) -> FileError {
@@ -92,7 +92,7 @@ fn invalid(path: &Path, key: &str, value: impl std::fmt::Display, allowed: &str)
 }
 
 /// The hull form for the empirical drift formulas.
-pub fn hull_form(
+pub(crate) fn hull_form(
     path: &Path,
     hull: &HullParticulars,
     entrance_length_m: f64,
@@ -137,7 +137,7 @@ pub fn hull_form(
 }
 
 /// The empirical drift table of a hull form on the standard grid.
-pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
+pub(crate) fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
     let waterline = Waterline::from_hull(form);
     let omegas = empirical_frequencies();
     let headings = empirical_headings();
@@ -160,7 +160,7 @@ pub fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
 }
 
 /// Resolves `[drift]` for the ship file at `path`.
-pub fn resolve(
+pub(crate) fn resolve(
     raw: &RawWaveDrift,
     path: &Path,
     hull: &HullParticulars,

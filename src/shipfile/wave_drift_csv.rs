@@ -20,7 +20,7 @@ use std::path::Path;
 use crate::physics::wave_drift::{WAVE_DRIFT_DOF, WaveDriftTable, wrap_angle};
 
 /// The header line, exactly.
-pub const HEADER: &str =
+pub(crate) const HEADER: &str =
     "omega_rad_s,heading_deg,speed_mps,surge_n_m2,sway_n_m2,roll_nm_m2,yaw_nm_m2";
 
 /// Reads a drift table file; errors name the file and line.
@@ -146,7 +146,7 @@ pub fn parse(text: &str, source: &str) -> Result<WaveDriftTable, TableError> {
 }
 
 /// Formats a table in the file format, with a comment line describing its origin.
-pub fn format(table: &WaveDriftTable, comment: &str) -> String {
+pub(crate) fn format(table: &WaveDriftTable, comment: &str) -> String {
     let mut out = String::new();
     for line in comment.lines() {
         let _ = writeln!(out, "# {line}");

@@ -23,7 +23,7 @@ use crate::physics::wind::{
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)] // keys documented in README.md, "Ship file format"
-pub enum RawWind {
+pub(crate) enum RawWind {
     Fujiwara {
         length_m: f64,
         frontal_area_m2: f64,
@@ -57,7 +57,7 @@ pub enum RawWind {
 }
 
 /// Names of the Blendermann ship types in ship files, in his table's order.
-pub const BLENDERMANN_TYPE_NAMES: [&str; 17] = [
+pub(crate) const BLENDERMANN_TYPE_NAMES: [&str; 17] = [
     "car_carrier",
     "cargo_vessel_loaded",
     "cargo_vessel_container_on_deck",
@@ -78,7 +78,7 @@ pub const BLENDERMANN_TYPE_NAMES: [&str; 17] = [
 ];
 
 /// Resolves `[wind]`; `beam_m` and `lpp_m` bound the inputs.
-pub fn resolve(
+pub(crate) fn resolve(
     raw: &RawWind,
     path: &Path,
     beam_m: f64,

@@ -14,41 +14,41 @@ use super::verdict::Verdict;
 
 /// One variant (or scenario) present in both studies.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Shift {
+pub(crate) struct Shift {
     /// Variant name, or `variant/scenario`.
-    pub name: String,
+    pub(crate) name: String,
     /// Passes and runs before.
-    pub old: (u64, u64),
+    pub(crate) old: (u64, u64),
     /// Passes and runs after.
-    pub new: (u64, u64),
+    pub(crate) new: (u64, u64),
     /// Pass probability before and after.
-    pub old_probability: Option<f64>,
+    pub(crate) old_probability: Option<f64>,
     /// After.
-    pub new_probability: Option<f64>,
+    pub(crate) new_probability: Option<f64>,
     /// Two-sided p-value of the two-proportion z test (NaN when a side has no runs).
-    pub p_value: f64,
+    pub(crate) p_value: f64,
     /// p-value below the level.
-    pub significant: bool,
+    pub(crate) significant: bool,
 }
 
 /// A variant's verdict before and after.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct VerdictChange {
+pub(crate) struct VerdictChange {
     /// Variant.
-    pub variant: String,
+    pub(crate) variant: String,
     /// `meets_target` before.
-    pub old: Option<bool>,
+    pub(crate) old: Option<bool>,
     /// After.
-    pub new: Option<bool>,
+    pub(crate) new: Option<bool>,
     /// Minimum power before [kW].
-    pub old_minimum_power_kw: Option<f64>,
+    pub(crate) old_minimum_power_kw: Option<f64>,
     /// After [kW].
-    pub new_minimum_power_kw: Option<f64>,
+    pub(crate) new_minimum_power_kw: Option<f64>,
 }
 
 impl VerdictChange {
     /// Whether the verdict flipped (known on both sides and different).
-    pub fn flipped(&self) -> bool {
+    pub(crate) fn flipped(&self) -> bool {
         matches!((self.old, self.new), (Some(a), Some(b)) if a != b)
     }
 }
@@ -57,17 +57,17 @@ impl VerdictChange {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Diff {
     /// Significance level of the test.
-    pub level: f64,
+    pub(crate) level: f64,
     /// Variant pass-probability shifts.
-    pub variants: Vec<Shift>,
+    pub(crate) variants: Vec<Shift>,
     /// Scenario pass-probability shifts.
-    pub scenarios: Vec<Shift>,
+    pub(crate) scenarios: Vec<Shift>,
     /// Verdicts of the variants in both studies.
-    pub verdicts: Vec<VerdictChange>,
+    pub(crate) verdicts: Vec<VerdictChange>,
     /// Variants only in the old study.
-    pub removed: Vec<String>,
+    pub(crate) removed: Vec<String>,
     /// Variants only in the new study.
-    pub added: Vec<String>,
+    pub(crate) added: Vec<String>,
     /// Whether any verdict flipped.
     pub any_flip: bool,
 }

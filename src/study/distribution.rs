@@ -34,7 +34,7 @@ use super::stats::{ln_gamma, normal_cdf, normal_quantile};
 /// Deserializes from TOML as described in the module docs (and validates); it has no
 /// `Serialize`: the tagged form with a bare-number constant is not serde-derivable.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Distribution {
+pub(crate) enum Distribution {
     /// A fixed value.
     Constant(f64),
     /// Uniform on [min, max].
@@ -86,7 +86,7 @@ pub enum Distribution {
 /// Why the parameters of a [`Distribution`] do not make a proper distribution.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum DistributionError {
+pub(crate) enum DistributionError {
     /// A parameter that must be finite is not.
     #[error("{parameter} must be finite (got {value})")]
     NotFinite {
@@ -231,7 +231,7 @@ impl Distribution {
     /// * lognormal: median·exp(sigma_ln·Φ⁻¹(u));
     /// * Weibull: location + scale·(−ln(1 − u))^(1/shape);
     /// * choice: the first value whose cumulative weight exceeds u·Σw.
-    pub fn quantile(&self, u: f64) -> f64 {
+    pub(crate) fn quantile(&self, u: f64) -> f64 {
         let u = if u.is_nan() {
             0.5
         } else {
@@ -259,7 +259,7 @@ impl Distribution {
 
     /// Whether the parameters make a proper distribution; the error names the parameter,
     /// what is allowed and the value given.
-    pub fn validate(&self) -> Result<(), DistributionError> {
+    pub(crate) fn validate(&self) -> Result<(), DistributionError> {
         let finite = |parameter: &'static str, value: f64| {
             if value.is_finite() {
                 Ok(())
@@ -367,7 +367,7 @@ impl Distribution {
     /// The smallest and largest possible values (the closure of the support; may be ±∞), for
     /// callers to range-check an input (e.g. Hs > 0 needs `support().0 > 0`, which an
     /// untruncated normal fails). For a choice, values of zero weight are not possible.
-    pub fn support(&self) -> (f64, f64) {
+    pub(crate) fn support(&self) -> (f64, f64) {
         match self {
             Distribution::Constant(c) => (*c, *c),
             Distribution::Uniform { min, max } => (*min, *max),
@@ -396,7 +396,7 @@ impl Distribution {
     /// location + scale·Γ(1 + 1/shape); choice Σwᵢxᵢ/Σwᵢ. When Φ(β) − Φ(α) underflows (a
     /// truncation range beyond ~37 sd, which [`Distribution::validate`] rejects) the bound
     /// nearest the mean is returned.
-    pub fn mean(&self) -> f64 {
+    pub(crate) fn mean(&self) -> f64 {
         match self {
             Distribution::Constant(c) => *c,
             Distribution::Uniform { min, max } => 0.5 * (min + max),

@@ -23,36 +23,36 @@ use crate::config::vocabulary::SpreadingModel;
 
 /// The environment of one run for one ship, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeaDraw {
+pub(crate) struct SeaDraw {
     /// Significant wave height [m].
-    pub hs_m: f64,
+    pub(crate) hs_m: f64,
     /// Peak period [s].
-    pub tp_s: f64,
+    pub(crate) tp_s: f64,
     /// Zero-crossing period of the scatter cell [s] (NaN when not drawn from a scatter diagram).
-    pub tz_s: f64,
+    pub(crate) tz_s: f64,
     /// JONSWAP γ [-] (1 for Pierson–Moskowitz).
-    pub gamma: f64,
+    pub(crate) gamma: f64,
     /// Spreading exponent [-] (NaN when long-crested).
-    pub spreading_exponent: f64,
+    pub(crate) spreading_exponent: f64,
     /// True direction the waves come from [rad, in [0, 2π)].
-    pub wave_from_rad: f64,
+    pub(crate) wave_from_rad: f64,
     /// Mean wind speed at 10 m [m/s].
-    pub wind_speed_mps: f64,
+    pub(crate) wind_speed_mps: f64,
     /// True direction the wind comes from [rad, in [0, 2π)].
-    pub wind_from_rad: f64,
+    pub(crate) wind_from_rad: f64,
     /// Scatter cell index (−1 when not drawn from a scatter diagram).
-    pub scatter_cell: i64,
+    pub(crate) scatter_cell: i64,
 }
 
 /// The initial conditions of one scenario in one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ScenarioDraw {
+pub(crate) struct ScenarioDraw {
     /// Weather-on-bow angle at the start [rad].
-    pub initial_on_bow_rad: f64,
+    pub(crate) initial_on_bow_rad: f64,
     /// Weather-on-bow angle to hold or reach [rad].
-    pub target_on_bow_rad: f64,
+    pub(crate) target_on_bow_rad: f64,
     /// Initial speed [m/s].
-    pub initial_speed_mps: f64,
+    pub(crate) initial_speed_mps: f64,
 }
 
 /// Ratio U₁₉.₅/U₁₀ of the 1/7 power-law profile, (19.5/10)^(1/7) (a project choice [R]).
@@ -60,14 +60,14 @@ const U195_OVER_U10: f64 = 1.100_0;
 
 /// The 10-m wind speed of a fully developed Pierson–Moskowitz sea of height `hs_m`:
 /// H_s = 0.21 U₁₉.₅²/g (Pierson & Moskowitz 1964), referred to 10 m by the 1/7 power law.
-pub fn fully_developed_wind_mps(hs_m: f64) -> f64 {
+pub(crate) fn fully_developed_wind_mps(hs_m: f64) -> f64 {
     (GRAVITY_MPS2 * hs_m.max(0.0) / 0.21).sqrt() / U195_OVER_U10
 }
 
 impl EnvironmentModel {
     /// The environment for `ship` at hypercube point `u` (its first
     /// [`ENVIRONMENT_DIMENSIONS`] coordinates are used).
-    pub fn draw(&self, u: &[f64], ship: &ShipModel) -> SeaDraw {
+    pub(crate) fn draw(&self, u: &[f64], ship: &ShipModel) -> SeaDraw {
         let (adverse_hs, adverse_wind) = adverse_conditions(ship.lpp_m);
         let mut gamma = match self.spectrum {
             SpectrumShape::Jonswap => self.gamma.value(u[3]),
@@ -117,7 +117,7 @@ impl EnvironmentModel {
 
     /// The environment specification of a draw; its random streams come from (`seed`, run
     /// index) when it is realised ([`EnvironmentSpec::weather_for`]).
-    pub fn spec(&self, draw: &SeaDraw, seed: u64) -> EnvironmentSpec {
+    pub(crate) fn spec(&self, draw: &SeaDraw, seed: u64) -> EnvironmentSpec {
         let spectrum = match self.spectrum {
             SpectrumShape::Jonswap => Spectrum::jonswap(draw.hs_m, draw.tp_s, draw.gamma),
             SpectrumShape::PiersonMoskowitz => Spectrum::pierson_moskowitz(draw.hs_m, draw.tp_s),
@@ -152,7 +152,7 @@ impl EnvironmentModel {
 
 impl StudyScenario {
     /// The initial conditions of scenario number `index` at hypercube point `u`.
-    pub fn draw(&self, index: usize, u: &[f64]) -> ScenarioDraw {
+    pub(crate) fn draw(&self, index: usize, u: &[f64]) -> ScenarioDraw {
         let base = ENVIRONMENT_DIMENSIONS + SCENARIO_DIMENSIONS * index;
         let initial = self.initial_on_bow_rad.value(u[base]);
         // A target that is the initial angle by definition uses the same coordinate.

@@ -13,7 +13,7 @@ use super::resolve::{Study, Variant};
 
 /// Why a row was simulated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Evaluation {
+pub(crate) enum Evaluation {
     /// At the variant's own MCR.
     Nominal,
     /// At a power level visited by the minimum-power bisection.
@@ -22,7 +22,7 @@ pub enum Evaluation {
 
 impl Evaluation {
     /// The name in the `evaluation` column.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Evaluation::Nominal => "nominal",
             Evaluation::Search => "search",
@@ -32,7 +32,7 @@ impl Evaluation {
 
 /// Run status.
 #[derive(Debug, Clone, PartialEq)]
-pub enum RowStatus {
+pub(crate) enum RowStatus {
     /// Simulated to the end.
     Ok,
     /// The state blew up or the integrator gave up.
@@ -43,7 +43,7 @@ pub enum RowStatus {
 
 impl RowStatus {
     /// The name in the `status` column.
-    pub fn name(&self) -> &'static str {
+    pub(crate) fn name(&self) -> &'static str {
         match self {
             RowStatus::Ok => "ok",
             RowStatus::Diverged => "diverged",
@@ -54,7 +54,7 @@ impl RowStatus {
 
 /// The minimum-power bisection of one (run, variant, scenario).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SearchResult {
+pub(crate) enum SearchResult {
     /// No power search in this study.
     NotSearched,
     /// The lowest passing grid level [W] (the lower end of the range when it passes there).
@@ -67,34 +67,34 @@ pub enum SearchResult {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunRow {
     /// Global run index.
-    pub run_index: u64,
+    pub(crate) run_index: u64,
     /// Variant index.
-    pub variant: usize,
+    pub(crate) variant: usize,
     /// Scenario index.
-    pub scenario: usize,
+    pub(crate) scenario: usize,
     /// Why it was simulated.
-    pub evaluation: Evaluation,
+    pub(crate) evaluation: Evaluation,
     /// MCR of this row [W].
-    pub mcr_w: f64,
+    pub(crate) mcr_w: f64,
     /// The environment.
-    pub sea: SeaDraw,
+    pub(crate) sea: SeaDraw,
     /// Initial conditions.
-    pub start: ScenarioDraw,
+    pub(crate) start: ScenarioDraw,
     /// Status.
-    pub status: RowStatus,
+    pub(crate) status: RowStatus,
     /// Whether every criterion was met.
-    pub pass: bool,
+    pub(crate) pass: bool,
     /// Criteria and margins (None when the run could not be simulated).
-    pub outcome: Option<Outcome>,
+    pub(crate) outcome: Option<Outcome>,
     /// Integrator steps.
-    pub steps: u64,
+    pub(crate) steps: u64,
     /// The bisection result (on nominal rows; `NotSearched` on search rows).
-    pub search: SearchResult,
+    pub(crate) search: SearchResult,
 }
 
 /// The ship of `variant` with its MCR set to `mcr_w`; the rated speed, the envelope shape and
 /// any power limitation as a fraction of MCR are kept, so the whole envelope scales.
-pub fn ship_at_power(variant: &Variant, mcr_w: f64) -> ShipModel {
+pub(crate) fn ship_at_power(variant: &Variant, mcr_w: f64) -> ShipModel {
     let mut ship = variant.ship.clone();
     if let Some(e) = ship.engine.as_mut() {
         e.mcr_w = mcr_w;
@@ -104,7 +104,7 @@ pub fn ship_at_power(variant: &Variant, mcr_w: f64) -> ShipModel {
 
 /// Runs `template` from the run's initial conditions `start` in its sea state (the scenario
 /// itself never fails; the error is a ship that cannot be commanded full ahead).
-pub fn run_scenario(
+pub(crate) fn run_scenario(
     ship: &ShipModel,
     weather: &Weather,
     sea: &SeaDraw,
@@ -183,12 +183,12 @@ fn simulate_row(
 }
 
 /// The power level of grid point `k` of a bisection with `steps` halvings over `range`.
-pub fn grid_power_w(range: (f64, f64), steps: u32, k: u64) -> f64 {
+pub(crate) fn grid_power_w(range: (f64, f64), steps: u32, k: u64) -> f64 {
     range.0 + (range.1 - range.0) * k as f64 / (1u64 << steps) as f64
 }
 
 /// The nearest grid index of power `p` [W].
-pub fn grid_index(range: (f64, f64), steps: u32, p: f64) -> u64 {
+pub(crate) fn grid_index(range: (f64, f64), steps: u32, p: f64) -> u64 {
     (((p - range.0) / (range.1 - range.0)) * (1u64 << steps) as f64)
         .round()
         .clamp(0.0, (1u64 << steps) as f64) as u64
@@ -196,7 +196,7 @@ pub fn grid_index(range: (f64, f64), steps: u32, p: f64) -> u64 {
 
 /// The sea state of `run_index` for variant `variant_index` and its realised weather for
 /// `duration_s` (an error message when the ship cannot be put in it).
-pub fn weather_of(
+pub(crate) fn weather_of(
     study: &Study,
     point: &[f64],
     variant: &Variant,

@@ -11,8 +11,8 @@
 //! scheduling, shards or restarts.
 
 pub mod diff;
-pub mod distribution;
-pub mod draw;
+pub(crate) mod distribution;
+pub(crate) mod draw;
 pub mod evaluate;
 pub mod parts;
 pub mod raw;

@@ -15,108 +15,108 @@ use super::evaluate::{Evaluation, RowStatus, RunRow, SearchResult};
 use super::resolve::Study;
 
 /// Version of the run-table layout, in the file metadata.
-pub const SCHEMA_VERSION: &str = "1";
+pub(crate) const SCHEMA_VERSION: &str = "1";
 
 /// The folder of the part files inside a study's output folder.
-pub const RUNS_DIR: &str = "runs";
+pub(crate) const RUNS_DIR: &str = "runs";
 
 /// Path of part `part` in `out`.
-pub fn part_path(out: &Path, part: u64) -> PathBuf {
+pub(crate) fn part_path(out: &Path, part: u64) -> PathBuf {
     out.join(RUNS_DIR).join(format!("part-{part:05}.parquet"))
 }
 
 /// The run indices of part `part`.
-pub fn part_runs(study: &Study, part: u64, total_runs: u64) -> std::ops::Range<u64> {
+pub(crate) fn part_runs(study: &Study, part: u64, total_runs: u64) -> std::ops::Range<u64> {
     let n = study.sampling.runs_per_part;
     (part * n).min(total_runs)..((part + 1) * n).min(total_runs)
 }
 
 /// Number of parts of `total_runs` runs.
-pub fn part_count(study: &Study, total_runs: u64) -> u64 {
+pub(crate) fn part_count(study: &Study, total_runs: u64) -> u64 {
     total_runs.div_ceil(study.sampling.runs_per_part)
 }
 
 /// Column names of the run table, shared by its writer ([`columns`]) and its readers
 /// ([`read_part`], the tests); `studies/README.md` documents each.
-pub mod column {
+pub(crate) mod column {
     /// Global run index: every random stream derives from (seed, run_index).
-    pub const RUN_INDEX: &str = "run_index";
+    pub(crate) const RUN_INDEX: &str = "run_index";
     /// Design variant.
-    pub const VARIANT: &str = "variant";
+    pub(crate) const VARIANT: &str = "variant";
     /// Scenario.
-    pub const SCENARIO: &str = "scenario";
+    pub(crate) const SCENARIO: &str = "scenario";
     /// Nominal: at the variant's MCR; search: a level of the minimum-power bisection.
-    pub const EVALUATION: &str = "evaluation";
+    pub(crate) const EVALUATION: &str = "evaluation";
     /// MCR of this run (the envelope scales with it) [kW].
-    pub const MCR_KW: &str = "mcr_kw";
+    pub(crate) const MCR_KW: &str = "mcr_kw";
     /// EPL/ShaPoLi cap (NaN: none) [kW].
-    pub const POWER_LIMIT_KW: &str = "power_limit_kw";
+    pub(crate) const POWER_LIMIT_KW: &str = "power_limit_kw";
     /// Significant wave height [m].
-    pub const HS_M: &str = "hs_m";
+    pub(crate) const HS_M: &str = "hs_m";
     /// Peak period [s].
-    pub const TP_S: &str = "tp_s";
+    pub(crate) const TP_S: &str = "tp_s";
     /// Zero-crossing period of the scatter cell (NaN: not from a scatter diagram) [s].
-    pub const TZ_S: &str = "tz_s";
+    pub(crate) const TZ_S: &str = "tz_s";
     /// JONSWAP peak enhancement (1: Pierson-Moskowitz) [-].
-    pub const GAMMA: &str = "gamma";
+    pub(crate) const GAMMA: &str = "gamma";
     /// Directional spreading exponent (NaN: long-crested) [-].
-    pub const SPREADING_EXPONENT: &str = "spreading_exponent";
+    pub(crate) const SPREADING_EXPONENT: &str = "spreading_exponent";
     /// True direction the waves come from, clockwise from north [rad].
-    pub const WAVE_FROM_RAD: &str = "wave_from_rad";
+    pub(crate) const WAVE_FROM_RAD: &str = "wave_from_rad";
     /// 1-hour mean wind speed at 10 m [m/s].
-    pub const WIND_SPEED_MPS: &str = "wind_speed_mps";
+    pub(crate) const WIND_SPEED_MPS: &str = "wind_speed_mps";
     /// True direction the wind comes from [rad].
-    pub const WIND_FROM_RAD: &str = "wind_from_rad";
+    pub(crate) const WIND_FROM_RAD: &str = "wind_from_rad";
     /// Scatter-diagram cell (-1: none).
-    pub const SCATTER_CELL: &str = "scatter_cell";
+    pub(crate) const SCATTER_CELL: &str = "scatter_cell";
     /// Weather-on-bow angle at the start (0 head, pi/2 beam from starboard) [rad].
-    pub const INITIAL_WEATHER_ON_BOW_RAD: &str = "initial_weather_on_bow_rad";
+    pub(crate) const INITIAL_WEATHER_ON_BOW_RAD: &str = "initial_weather_on_bow_rad";
     /// Weather-on-bow angle to hold or reach [rad].
-    pub const TARGET_WEATHER_ON_BOW_RAD: &str = "target_weather_on_bow_rad";
+    pub(crate) const TARGET_WEATHER_ON_BOW_RAD: &str = "target_weather_on_bow_rad";
     /// Initial speed [m/s].
-    pub const INITIAL_SPEED_MPS: &str = "initial_speed_mps";
+    pub(crate) const INITIAL_SPEED_MPS: &str = "initial_speed_mps";
     /// Ok, diverged or failed.
-    pub const STATUS: &str = "status";
+    pub(crate) const STATUS: &str = "status";
     /// Why a run failed (empty otherwise).
-    pub const REASON: &str = "reason";
+    pub(crate) const REASON: &str = "reason";
     /// Every criterion met.
-    pub const PASS: &str = "pass";
+    pub(crate) const PASS: &str = "pass";
     /// Criteria not met, comma-separated.
-    pub const FAILED_CRITERIA: &str = "failed_criteria";
+    pub(crate) const FAILED_CRITERIA: &str = "failed_criteria";
     /// The speed criterion's measure (headway or speed made good) [m/s].
-    pub const SPEED_MPS: &str = "speed_mps";
+    pub(crate) const SPEED_MPS: &str = "speed_mps";
     /// Least headway through the water in the window [m/s].
-    pub const MIN_HEADWAY_MPS: &str = "min_headway_mps";
+    pub(crate) const MIN_HEADWAY_MPS: &str = "min_headway_mps";
     /// Mean headway in the window [m/s].
-    pub const MEAN_HEADWAY_MPS: &str = "mean_headway_mps";
+    pub(crate) const MEAN_HEADWAY_MPS: &str = "mean_headway_mps";
     /// Speed made good along the target heading in the window [m/s].
-    pub const SPEED_MADE_GOOD_MPS: &str = "speed_made_good_mps";
+    pub(crate) const SPEED_MADE_GOOD_MPS: &str = "speed_made_good_mps";
     /// Largest heading error in the window [rad].
-    pub const MAX_HEADING_ERROR_RAD: &str = "max_heading_error_rad";
+    pub(crate) const MAX_HEADING_ERROR_RAD: &str = "max_heading_error_rad";
     /// Mean |rudder angle| in the window [rad].
-    pub const MEAN_ABS_RUDDER_RAD: &str = "mean_abs_rudder_rad";
+    pub(crate) const MEAN_ABS_RUDDER_RAD: &str = "mean_abs_rudder_rad";
     /// Largest |rudder angle| in the window [rad].
-    pub const MAX_ABS_RUDDER_RAD: &str = "max_abs_rudder_rad";
+    pub(crate) const MAX_ABS_RUDDER_RAD: &str = "max_abs_rudder_rad";
     /// First time within the turn tolerance of the target (NaN: never, or no turn) [s].
-    pub const TIME_TO_TURN_S: &str = "time_to_turn_s";
+    pub(crate) const TIME_TO_TURN_S: &str = "time_to_turn_s";
     /// Largest brake power / MCR (NaN: engine not simulated) [-].
-    pub const MAX_ENGINE_LOAD: &str = "max_engine_load";
+    pub(crate) const MAX_ENGINE_LOAD: &str = "max_engine_load";
     /// Largest engine torque / envelope torque [-].
-    pub const MAX_TORQUE_UTILISATION: &str = "max_torque_utilisation";
+    pub(crate) const MAX_TORQUE_UTILISATION: &str = "max_torque_utilisation";
     /// Speed measure minus its criterion (> 0 passes) [m/s].
-    pub const MARGIN_SPEED_MPS: &str = "margin_speed_mps";
+    pub(crate) const MARGIN_SPEED_MPS: &str = "margin_speed_mps";
     /// Heading-error limit minus the error [rad].
-    pub const MARGIN_HEADING_RAD: &str = "margin_heading_rad";
+    pub(crate) const MARGIN_HEADING_RAD: &str = "margin_heading_rad";
     /// Mean-rudder limit minus the mean [rad].
-    pub const MARGIN_MEAN_RUDDER_RAD: &str = "margin_mean_rudder_rad";
+    pub(crate) const MARGIN_MEAN_RUDDER_RAD: &str = "margin_mean_rudder_rad";
     /// Peak-rudder limit minus the peak [rad].
-    pub const MARGIN_PEAK_RUDDER_RAD: &str = "margin_peak_rudder_rad";
+    pub(crate) const MARGIN_PEAK_RUDDER_RAD: &str = "margin_peak_rudder_rad";
     /// Turn-time limit minus the time to turn (NaN: no turn criterion) [s].
-    pub const MARGIN_TURN_TIME_S: &str = "margin_turn_time_s";
+    pub(crate) const MARGIN_TURN_TIME_S: &str = "margin_turn_time_s";
     /// Nominal rows: the lowest MCR of the bisection grid that passes (inf: none in the range; NaN: no search) [kW].
-    pub const MIN_PASSING_MCR_KW: &str = "min_passing_mcr_kw";
+    pub(crate) const MIN_PASSING_MCR_KW: &str = "min_passing_mcr_kw";
     /// Accepted integrator steps.
-    pub const STEPS: &str = "steps";
+    pub(crate) const STEPS: &str = "steps";
 }
 
 fn nan_or(x: Option<f64>) -> f64 {
@@ -124,7 +124,7 @@ fn nan_or(x: Option<f64>) -> f64 {
 }
 
 /// The columns of `rows`.
-pub fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
+pub(crate) fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
     let f = |name: &str, unit: &str, desc: &str, get: &dyn Fn(&RunRow) -> f64| {
         Column::f64(name, unit, desc, rows.iter().map(get).collect())
     };
@@ -396,43 +396,46 @@ pub fn write_part(
 
 /// What the verdict needs of one row.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RowSummary {
+pub(crate) struct RowSummary {
     /// Run index.
-    pub run_index: u64,
+    pub(crate) run_index: u64,
     /// Variant name.
-    pub variant: String,
+    pub(crate) variant: String,
     /// Scenario name.
-    pub scenario: String,
+    pub(crate) scenario: String,
     /// `nominal` or `search`.
-    pub nominal: bool,
+    pub(crate) nominal: bool,
     /// `ok`, `diverged` or `failed`.
-    pub status: String,
+    pub(crate) status: String,
     /// Passed.
-    pub pass: bool,
+    pub(crate) pass: bool,
     /// Failed criteria.
-    pub failed_criteria: String,
+    pub(crate) failed_criteria: String,
     /// Peak period [s].
-    pub tp_s: f64,
+    pub(crate) tp_s: f64,
     /// Initial weather-on-bow angle [rad].
-    pub initial_on_bow_rad: f64,
+    pub(crate) initial_on_bow_rad: f64,
     /// Speed margin [m/s].
-    pub margin_speed_mps: f64,
+    pub(crate) margin_speed_mps: f64,
     /// Lowest passing MCR [kW].
-    pub min_passing_mcr_kw: f64,
+    pub(crate) min_passing_mcr_kw: f64,
 }
 
 /// An error reading a part.
 #[derive(Debug, thiserror::Error)]
 #[error("cannot read run part `{path}`: {message}")]
-pub struct PartReadError {
+pub(crate) struct PartReadError {
     /// The part.
-    pub path: PathBuf,
+    pub(crate) path: PathBuf,
     /// What went wrong.
-    pub message: String,
+    pub(crate) message: String,
 }
 
 /// Reads the rows of a part file, in order, calling `each` for every row.
-pub fn read_part(path: &Path, mut each: impl FnMut(RowSummary)) -> Result<u64, PartReadError> {
+pub(crate) fn read_part(
+    path: &Path,
+    mut each: impl FnMut(RowSummary),
+) -> Result<u64, PartReadError> {
     let err = |m: String| PartReadError {
         path: path.to_path_buf(),
         message: m,

@@ -61,7 +61,7 @@ impl Shard {
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
     /// Whether part `p` is this shard's.
-    pub fn owns(&self, part: u64) -> bool {
+    pub(crate) fn owns(&self, part: u64) -> bool {
         part % self.count == self.index
     }
 }
@@ -70,23 +70,23 @@ impl Shard {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
     /// Study name.
-    pub study: String,
+    pub(crate) study: String,
     /// The study file (absolute), or `embedded:<name>`.
     pub study_file: String,
     /// Input digest.
-    pub input_digest: String,
+    pub(crate) input_digest: String,
     /// Seed.
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// weatherly version.
-    pub weatherly_version: String,
+    pub(crate) weatherly_version: String,
     /// Run-table layout version.
-    pub schema_version: String,
+    pub(crate) schema_version: String,
     /// Largest number of runs.
-    pub max_runs: u64,
+    pub(crate) max_runs: u64,
     /// Runs per part.
-    pub runs_per_part: u64,
+    pub(crate) runs_per_part: u64,
     /// Number of parts at most.
-    pub parts: u64,
+    pub(crate) parts: u64,
 }
 
 /// Options of a run.
@@ -436,7 +436,11 @@ fn add_part(tally: &mut Tally, path: &Path) -> Result<(), RunError> {
 /// `verdict.json` and the requested time series; returns the runs counted. Its Markdown
 /// rendering, `verdict.md`, belongs to the report layer (`report::verdict_md`), which the
 /// command line calls after this.
-pub fn finish(study: &Study, out: &Path, imo: Option<Vec<ImoChecks>>) -> Result<u64, RunError> {
+pub(crate) fn finish(
+    study: &Study,
+    out: &Path,
+    imo: Option<Vec<ImoChecks>>,
+) -> Result<u64, RunError> {
     let max_runs = study.sampling.runs.max();
     let mut n_parts = part_count(study, max_runs);
     if matches!(study.sampling.runs, RunCount::Adaptive { .. })

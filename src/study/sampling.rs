@@ -35,7 +35,7 @@ pub enum Design {
 
 /// Why a [`Sampler`] cannot be built.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum SamplingError {
+pub(crate) enum SamplingError {
     /// More inputs than there are embedded Sobol' direction numbers.
     #[error(
         "the Sobol' design supports at most {max} sampled inputs (dimensions), got {requested}; use latin_hypercube or monte_carlo"
@@ -62,11 +62,11 @@ pub enum SamplingError {
 }
 
 /// Number of inputs the embedded Sobol' direction numbers cover.
-pub const SOBOL_MAX_DIMENSIONS: usize = 1 + JOE_KUO.len();
+pub(crate) const SOBOL_MAX_DIMENSIONS: usize = 1 + JOE_KUO.len();
 
 /// A sampling design of a given size, seed and dimension; see [`Sampler::point`].
 #[derive(Debug, Clone)]
-pub struct Sampler {
+pub(crate) struct Sampler {
     design: Design,
     seed: u64,
     dimensions: usize,
@@ -97,7 +97,7 @@ impl Sampler {
     ///
     /// Run indices ≥ N: the Latin hypercube design repeats, `point(i)` = `point(i mod N)`;
     /// Sobol' indices are taken mod 2^32; Monte Carlo has no limit.
-    pub fn new(
+    pub(crate) fn new(
         design: Design,
         seed: u64,
         dimensions: usize,
@@ -148,17 +148,17 @@ impl Sampler {
     }
 
     /// The design.
-    pub fn design(&self) -> Design {
+    pub(crate) fn design(&self) -> Design {
         self.design
     }
 
     /// Number of coordinates of every point.
-    pub fn dimensions(&self) -> usize {
+    pub(crate) fn dimensions(&self) -> usize {
         self.dimensions
     }
 
     /// The design size N given to [`Sampler::new`].
-    pub fn total_runs(&self) -> u64 {
+    pub(crate) fn total_runs(&self) -> u64 {
         self.total_runs
     }
 
@@ -166,7 +166,7 @@ impl Sampler {
     ///
     /// A pure function of (design, seed, dimensions, total_runs, run_index); see
     /// [`Sampler::new`] for indices ≥ N.
-    pub fn point(&self, run_index: u64) -> Vec<f64> {
+    pub(crate) fn point(&self, run_index: u64) -> Vec<f64> {
         let mut out = vec![0.0; self.dimensions];
         self.point_into(run_index, &mut out);
         out
@@ -174,7 +174,7 @@ impl Sampler {
 
     /// [`Sampler::point`] written into `out`, without allocating. Coordinate d goes to
     /// `out[d]` for d < min(out.len(), dimensions); pass a slice of length `dimensions`.
-    pub fn point_into(&self, run_index: u64, out: &mut [f64]) {
+    pub(crate) fn point_into(&self, run_index: u64, out: &mut [f64]) {
         let n = out.len().min(self.dimensions);
         let out = &mut out[..n];
         match &self.kind {

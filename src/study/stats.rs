@@ -39,7 +39,7 @@ impl Interval {
     }
 
     /// high − low.
-    pub fn width(&self) -> f64 {
+    pub(crate) fn width(&self) -> f64 {
         self.high - self.low
     }
 }
@@ -55,7 +55,12 @@ pub enum IntervalMethod {
 }
 
 /// The two-sided interval of `method` for `successes` out of `trials` at level `confidence`.
-pub fn interval(method: IntervalMethod, successes: u64, trials: u64, confidence: f64) -> Interval {
+pub(crate) fn interval(
+    method: IntervalMethod,
+    successes: u64,
+    trials: u64,
+    confidence: f64,
+) -> Interval {
     match method {
         IntervalMethod::Wilson => wilson(successes, trials, confidence),
         IntervalMethod::ClopperPearson => clopper_pearson(successes, trials, confidence),
@@ -150,7 +155,7 @@ pub fn clopper_pearson(successes: u64, trials: u64, confidence: f64) -> Interval
 /// At p̂ = 1/2 the Wilson half-width is z / (2√(n + z²)), so n = ⌈z²/(4h²) − z²⌉ (at least 1).
 /// `None` if `half_width` is not in (0, 0.5] or `confidence` not in (0, 1), or n overflows u64.
 /// Example: ±0.01 at 95 % needs 9600 runs.
-pub fn wilson_runs_for_half_width(half_width: f64, confidence: f64) -> Option<u64> {
+pub(crate) fn wilson_runs_for_half_width(half_width: f64, confidence: f64) -> Option<u64> {
     if !(half_width > 0.0 && half_width <= 0.5 && confidence > 0.0 && confidence < 1.0) {
         return None;
     }
@@ -178,7 +183,7 @@ pub fn wilson_runs_for_half_width(half_width: f64, confidence: f64) -> Option<u6
 /// A normal approximation: trust it when n·p̄ and n·(1 − p̄) are ≳ 5 for both studies. When
 /// p̄ is 0 or 1 (both studies all-fail or all-pass) the samples agree and the p-value is 1.
 /// NaN if n₁ or n₂ is 0 or kᵢ > nᵢ.
-pub fn two_proportion_p_value(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
+pub(crate) fn two_proportion_p_value(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
     if n1 == 0 || n2 == 0 || k1 > n1 || k2 > n2 {
         return f64::NAN;
     }
@@ -203,7 +208,7 @@ pub fn two_proportion_p_value(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
 /// (all terms positive, so no cancellation); for x ≥ 1.5 as the upper incomplete gamma
 /// function erfc(x) = Q(½, x²), evaluated by its continued fraction with the modified Lentz
 /// method (Numerical Recipes, 3rd ed., §6.2). erfc(−x) = 2 − erfc(x).
-pub fn erfc(x: f64) -> f64 {
+pub(crate) fn erfc(x: f64) -> f64 {
     if x.is_nan() {
         return f64::NAN;
     }
@@ -272,7 +277,7 @@ fn erfc_continued_fraction(x: f64) -> f64 {
 
 /// Standard normal CDF Φ(x) = ½ erfc(−x/√2); accurate in relative terms in the lower tail
 /// (Φ(−30) ≈ 4.9e-198 is returned, not 0).
-pub fn normal_cdf(x: f64) -> f64 {
+pub(crate) fn normal_cdf(x: f64) -> f64 {
     0.5 * erfc(-x / std::f64::consts::SQRT_2)
 }
 
@@ -360,7 +365,7 @@ fn acklam(p: f64) -> f64 {
 
 /// ln Γ(x) for x > 0 by the Lanczos approximation with g = 7, n = 9 (relative error ~1e-15;
 /// coefficients as tabulated by P. Godfrey), with the reflection formula below ½.
-pub fn ln_gamma(x: f64) -> f64 {
+pub(crate) fn ln_gamma(x: f64) -> f64 {
     const G: f64 = 7.0;
     const COEF: [f64; 9] = [
         0.999_999_999_999_809_9,
@@ -437,7 +442,7 @@ fn stirling_remainder(x: f64) -> f64 {
 /// x < (a + 1)/(a + b + 2) and through I_x(a, b) = 1 − I_{1−x}(b, a) otherwise, where it
 /// converges fast (Numerical Recipes, 3rd ed., §6.4, `betai`/`betacf`). x ≤ 0 gives 0, x ≥ 1
 /// gives 1; a or b ≤ 0 or NaN gives NaN.
-pub fn regularized_incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+pub(crate) fn regularized_incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
     if !(a > 0.0 && b > 0.0) || x.is_nan() || a.is_infinite() || b.is_infinite() {
         return f64::NAN;
     }
@@ -513,7 +518,7 @@ fn beta_continued_fraction(a: f64, b: f64, x: f64) -> f64 {
 /// not halve it often enough, is replaced by bisection, so it always converges (a
 /// "safeguarded Newton", NR §9.4 `rtsafe`). Absolute error < 1e-12 and, for small quantiles,
 /// relative error ~1e-14. p ≤ 0 gives 0, p ≥ 1 gives 1; a or b ≤ 0 or NaN gives NaN.
-pub fn beta_quantile(a: f64, b: f64, p: f64) -> f64 {
+pub(crate) fn beta_quantile(a: f64, b: f64, p: f64) -> f64 {
     if !(a > 0.0 && b > 0.0) || p.is_nan() || a.is_infinite() || b.is_infinite() {
         return f64::NAN;
     }

@@ -67,7 +67,7 @@ struct Pending {
 
 /// Streaming aggregation of run rows.
 #[derive(Debug, Clone)]
-pub struct Tally {
+pub(crate) struct Tally {
     variants: Vec<VariantTally>,
     variant_index: HashMap<String, usize>,
     scenario_index: HashMap<String, usize>,
@@ -83,7 +83,7 @@ pub struct Tally {
 
 impl Tally {
     /// An empty tally for `study`.
-    pub fn new(study: &Study) -> Tally {
+    pub(crate) fn new(study: &Study) -> Tally {
         Tally {
             variants: study
                 .variants
@@ -125,7 +125,7 @@ impl Tally {
     }
 
     /// Adds one row (rows must come in the order they are written).
-    pub fn add(&mut self, row: &RowSummary) -> Result<(), String> {
+    pub(crate) fn add(&mut self, row: &RowSummary) -> Result<(), String> {
         if !row.nominal {
             return Ok(());
         }
@@ -221,22 +221,22 @@ impl Tally {
     }
 
     /// Completes the pending run; call before reading results.
-    pub fn finish(&mut self) {
+    pub(crate) fn finish(&mut self) {
         self.flush();
     }
 
     /// Runs counted for variant `v`.
-    pub fn runs(&self, v: usize) -> u64 {
+    pub(crate) fn runs(&self, v: usize) -> u64 {
         self.variants[v].runs
     }
 
     /// Largest run index + 1 seen.
-    pub fn runs_seen(&self) -> u64 {
+    pub(crate) fn runs_seen(&self) -> u64 {
         self.runs_seen
     }
 
     /// Largest interval half-width over the variants (adaptive stopping).
-    pub fn max_half_width(&self, method: IntervalMethod, confidence: f64) -> f64 {
+    pub(crate) fn max_half_width(&self, method: IntervalMethod, confidence: f64) -> f64 {
         self.variants
             .iter()
             .map(|t| {
@@ -247,7 +247,7 @@ impl Tally {
     }
 
     /// The worst runs: (variant, run, scenario, speed margin).
-    pub fn worst_runs(&self) -> Vec<(usize, u64, usize, f64)> {
+    pub(crate) fn worst_runs(&self) -> Vec<(usize, u64, usize, f64)> {
         self.variants
             .iter()
             .enumerate()
@@ -364,14 +364,14 @@ pub fn imo_checks(variant: &Variant) -> ImoChecks {
 }
 
 /// The IMO checks of every variant (in parallel: Level 2 is a few hundred milliseconds each).
-pub fn imo_checks_all(study: &Study) -> Vec<ImoChecks> {
+pub(crate) fn imo_checks_all(study: &Study) -> Vec<ImoChecks> {
     use rayon::prelude::*;
     study.variants.par_iter().map(imo_checks).collect()
 }
 
 /// The verdict of a finished tally (`verdict.json`); `imo` holds [`imo_checks_all`] of the
 /// study.
-pub fn verdict(study: &Study, tally: &Tally, runs: u64, imo: &[ImoChecks]) -> Verdict {
+pub(crate) fn verdict(study: &Study, tally: &Tally, runs: u64, imo: &[ImoChecks]) -> Verdict {
     let method = study.sampling.interval;
     let confidence = study.sampling.confidence;
     let target = study

@@ -14,25 +14,25 @@ pub(super) type Span = (f64, f64);
 
 /// Linear map from data units to pixels along one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scale {
+pub(crate) struct Scale {
     /// Data value at the start of the axis.
-    pub min: f64,
+    pub(crate) min: f64,
     /// Data value at the end of the axis.
-    pub max: f64,
+    pub(crate) max: f64,
     /// Pixel position of `min` (for a y axis, the bottom of the plot area).
-    pub px_min: f64,
+    pub(crate) px_min: f64,
     /// Pixel position of `max` (for a y axis, the top of the plot area).
-    pub px_max: f64,
+    pub(crate) px_max: f64,
 }
 
 impl Scale {
     /// Pixel position of the data value `v`.
-    pub fn map(&self, v: f64) -> f64 {
+    pub(crate) fn map(&self, v: f64) -> f64 {
         self.px_min + (v - self.min) / (self.max - self.min) * (self.px_max - self.px_min)
     }
 
     /// Pixels per data unit (positive, whatever the direction of the axis).
-    pub fn px_per_unit(&self) -> f64 {
+    pub(crate) fn px_per_unit(&self) -> f64 {
         (self.px_max - self.px_min).abs() / (self.max - self.min)
     }
 
@@ -44,18 +44,18 @@ impl Scale {
 
 /// One axis of a [`LineChart`]: its label (with units) and an optional fixed range.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
+pub(crate) struct Axis {
     /// Axis label, with units, e.g. `"significant wave height H_s [m]"`.
-    pub label: String,
+    pub(crate) label: String,
     /// Fixed lower end; `None` (or non-finite) = from the data, rounded down to a tick.
-    pub min: Option<f64>,
+    pub(crate) min: Option<f64>,
     /// Fixed upper end; `None` (or non-finite) = from the data, rounded up to a tick.
-    pub max: Option<f64>,
+    pub(crate) max: Option<f64>,
 }
 
 impl Axis {
     /// An axis with an automatic range.
-    pub fn new(label: impl Into<String>) -> Self {
+    pub(crate) fn new(label: impl Into<String>) -> Self {
         Axis {
             label: label.into(),
             min: None,
@@ -64,20 +64,20 @@ impl Axis {
     }
 
     /// Fixes both ends of the range.
-    pub fn range(mut self, min: f64, max: f64) -> Self {
+    pub(crate) fn range(mut self, min: f64, max: f64) -> Self {
         self.min = Some(min);
         self.max = Some(max);
         self
     }
 
     /// Fixes the lower end of the range.
-    pub fn min(mut self, min: f64) -> Self {
+    pub(crate) fn min(mut self, min: f64) -> Self {
         self.min = Some(min);
         self
     }
 
     /// Fixes the upper end of the range.
-    pub fn max(mut self, max: f64) -> Self {
+    pub(crate) fn max(mut self, max: f64) -> Self {
         self.max = Some(max);
         self
     }

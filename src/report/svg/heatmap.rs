@@ -12,37 +12,37 @@ use super::ticks::{format_tick, widen};
 /// A grid of cells coloured on a sequential scale, with a colour bar; e.g. the failure rate over
 /// significant wave height × wave direction.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Heatmap {
+pub(crate) struct Heatmap {
     /// Title above the plot; empty = none.
-    pub title: String,
+    pub(crate) title: String,
     /// Horizontal axis label, with units.
-    pub x_label: String,
+    pub(crate) x_label: String,
     /// Vertical axis label, with units.
-    pub y_label: String,
+    pub(crate) y_label: String,
     /// Cell edges along x, ascending; `nx + 1` values for `nx` columns.
-    pub x_edges: Vec<f64>,
+    pub(crate) x_edges: Vec<f64>,
     /// Cell edges along y, ascending; `ny + 1` values for `ny` rows.
-    pub y_edges: Vec<f64>,
+    pub(crate) y_edges: Vec<f64>,
     /// Cell values `[y][x]`; `None` or non-finite = no data, drawn grey and hatched. Missing
     /// rows or columns count as no data.
-    pub values: Vec<Vec<Option<f64>>>,
+    pub(crate) values: Vec<Vec<Option<f64>>>,
     /// Colour bar label, with units.
-    pub value_label: String,
+    pub(crate) value_label: String,
     /// Value at the bottom of the colour scale (values below are clamped).
-    pub min: f64,
+    pub(crate) min: f64,
     /// Value at the top of the colour scale (values above are clamped).
-    pub max: f64,
+    pub(crate) max: f64,
     /// Optional text per cell `[y][x]`, e.g. `"3/10"`; empty or missing = none.
-    pub annotations: Vec<Vec<String>>,
+    pub(crate) annotations: Vec<Vec<String>>,
     /// Width in px (at least 200).
-    pub width: u32,
+    pub(crate) width: u32,
     /// Height in px (at least 150).
-    pub height: u32,
+    pub(crate) height: u32,
 }
 
 impl Heatmap {
     /// A 720 × 420 px heatmap whose colour range spans the finite values (0–1 without any).
-    pub fn new(
+    pub(crate) fn new(
         title: impl Into<String>,
         x_label: impl Into<String>,
         y_label: impl Into<String>,
@@ -76,26 +76,26 @@ impl Heatmap {
     }
 
     /// Sets the colour bar label.
-    pub fn value_label(mut self, label: impl Into<String>) -> Self {
+    pub(crate) fn value_label(mut self, label: impl Into<String>) -> Self {
         self.value_label = label.into();
         self
     }
 
     /// Sets the colour range.
-    pub fn range(mut self, min: f64, max: f64) -> Self {
+    pub(crate) fn range(mut self, min: f64, max: f64) -> Self {
         self.min = min;
         self.max = max;
         self
     }
 
     /// Sets the cell texts `[y][x]`.
-    pub fn annotations(mut self, annotations: Vec<Vec<String>>) -> Self {
+    pub(crate) fn annotations(mut self, annotations: Vec<Vec<String>>) -> Self {
         self.annotations = annotations;
         self
     }
 
     /// Sets the size in px.
-    pub fn size(mut self, width: u32, height: u32) -> Self {
+    pub(crate) fn size(mut self, width: u32, height: u32) -> Self {
         self.width = width;
         self.height = height;
         self
@@ -113,7 +113,7 @@ impl Heatmap {
     /// Renders the heatmap. Cells are `<rect>`s inside the group with id ending in `-cells`,
     /// row by row from the first y bin; no-data cells are filled with the pattern whose id ends
     /// in `-nodata`.
-    pub fn to_svg(&self) -> String {
+    pub(crate) fn to_svg(&self) -> String {
         let w = self.width.max(200) as f64;
         let h = self.height.max(150) as f64;
         let id = format!("wl{:016x}", fnv1a(&format!("{self:?}")));

@@ -14,29 +14,29 @@ use super::ticks::{Ticks, format_tick};
 
 /// An x–y chart of series, bands and reference lines, with a legend on the right.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LineChart {
+pub(crate) struct LineChart {
     /// Title above the plot; empty = none.
-    pub title: String,
+    pub(crate) title: String,
     /// Horizontal axis.
-    pub x: Axis,
+    pub(crate) x: Axis,
     /// Vertical axis.
-    pub y: Axis,
+    pub(crate) y: Axis,
     /// Series, coloured by index from [`PALETTE`].
-    pub series: Vec<Series>,
+    pub(crate) series: Vec<Series>,
     /// Bands, drawn under the series; band *i* has the colour of series *i*.
-    pub bands: Vec<Band>,
+    pub(crate) bands: Vec<Band>,
     /// Vertical reference lines.
-    pub vlines: Vec<Marker>,
+    pub(crate) vlines: Vec<Marker>,
     /// Horizontal reference lines.
-    pub hlines: Vec<Marker>,
+    pub(crate) hlines: Vec<Marker>,
     /// Width in px (at least 200).
-    pub width: u32,
+    pub(crate) width: u32,
     /// Height in px (at least 150).
-    pub height: u32,
+    pub(crate) height: u32,
     /// Same px per unit on both axes (trajectories: north/east in metres): the axis whose range
     /// fills its length at the larger scale is widened about its centre. Overrides fixed ranges
     /// on the widened axis.
-    pub equal_aspect: bool,
+    pub(crate) equal_aspect: bool,
 }
 
 /// Everything the drawing code needs, computed once.
@@ -55,7 +55,7 @@ struct Layout {
 
 impl LineChart {
     /// An empty 720 × 420 px chart.
-    pub fn new(title: impl Into<String>, x: Axis, y: Axis) -> Self {
+    pub(crate) fn new(title: impl Into<String>, x: Axis, y: Axis) -> Self {
         LineChart {
             title: title.into(),
             x,
@@ -71,38 +71,38 @@ impl LineChart {
     }
 
     /// Adds a series.
-    pub fn series(mut self, series: Series) -> Self {
+    pub(crate) fn series(mut self, series: Series) -> Self {
         self.series.push(series);
         self
     }
 
     /// Adds a band.
-    pub fn band(mut self, band: Band) -> Self {
+    pub(crate) fn band(mut self, band: Band) -> Self {
         self.bands.push(band);
         self
     }
 
     /// Adds a vertical reference line at x = `at`.
-    pub fn vline(mut self, label: impl Into<String>, at: f64) -> Self {
+    pub(crate) fn vline(mut self, label: impl Into<String>, at: f64) -> Self {
         self.vlines.push(Marker::new(label, at));
         self
     }
 
     /// Adds a horizontal reference line at y = `at`.
-    pub fn hline(mut self, label: impl Into<String>, at: f64) -> Self {
+    pub(crate) fn hline(mut self, label: impl Into<String>, at: f64) -> Self {
         self.hlines.push(Marker::new(label, at));
         self
     }
 
     /// Sets the size in px.
-    pub fn size(mut self, width: u32, height: u32) -> Self {
+    pub(crate) fn size(mut self, width: u32, height: u32) -> Self {
         self.width = width;
         self.height = height;
         self
     }
 
     /// Sets [`LineChart::equal_aspect`].
-    pub fn equal_aspect(mut self, equal: bool) -> Self {
+    pub(crate) fn equal_aspect(mut self, equal: bool) -> Self {
         self.equal_aspect = equal;
         self
     }
@@ -112,7 +112,7 @@ impl LineChart {
     }
 
     /// The data-to-pixel maps of the x and y axes as drawn by [`LineChart::to_svg`].
-    pub fn scales(&self) -> (Scale, Scale) {
+    pub(crate) fn scales(&self) -> (Scale, Scale) {
         let l = self.layout();
         (l.x, l.y)
     }
@@ -252,7 +252,7 @@ impl LineChart {
     }
 
     /// Renders the chart.
-    pub fn to_svg(&self) -> String {
+    pub(crate) fn to_svg(&self) -> String {
         let (w, h) = self.size_px();
         let l = self.layout();
         let (pl, pt, pr, pb) = l.plot;

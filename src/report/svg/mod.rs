@@ -59,13 +59,13 @@ mod testing;
 mod text;
 mod ticks;
 
-pub use axis::{Axis, Scale};
-pub use heatmap::Heatmap;
-pub use line_chart::LineChart;
-pub use palette::{PALETTE, sequential_colour};
-pub use series::{Band, Marker, Series, Style};
-pub use text::escape;
-pub use ticks::{Ticks, format_tick, nice_ticks};
+pub(crate) use axis::{Axis, Scale};
+pub(crate) use heatmap::Heatmap;
+pub(crate) use line_chart::LineChart;
+pub(crate) use palette::{PALETTE, sequential_colour};
+pub(crate) use series::{Band, Marker, Series, Style};
+pub(crate) use text::escape;
+pub(crate) use ticks::{Ticks, format_tick, nice_ticks};
 
 #[cfg(test)]
 mod tests {

@@ -3,7 +3,7 @@
 
 /// The Okabe–Ito colour-blind-safe palette, in the order series take it: blue, vermillion,
 /// bluish green, orange, reddish purple, sky blue, black, yellow (last: weak on white).
-pub const PALETTE: [&str; 8] = [
+pub(crate) const PALETTE: [&str; 8] = [
     "#0072B2", "#D55E00", "#009E73", "#E69F00", "#CC79A7", "#56B4E9", "#000000", "#F0E442",
 ];
 
@@ -32,7 +32,7 @@ pub(super) const NO_DATA_HATCH: &str = "#a6a6a6";
 /// The colour of `t` ∈ [0, 1] on the sequential (viridis-like) scale, as `#rrggbb`: dark purple
 /// at 0, yellow at 1, linear interpolation between nine viridis samples. `t` is clamped; NaN
 /// gives the colour of 0.
-pub fn sequential_colour(t: f64) -> String {
+pub(crate) fn sequential_colour(t: f64) -> String {
     let (r, g, b) = sequential_rgb(t);
     format!("#{r:02x}{g:02x}{b:02x}")
 }

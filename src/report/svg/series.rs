@@ -8,7 +8,7 @@ use super::text::px;
 
 /// How a [`Series`] is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Style {
+pub(crate) enum Style {
     /// Solid line through the points in order.
     Line,
     /// A dot per point, no line.
@@ -22,18 +22,18 @@ pub enum Style {
 
 /// A named sequence of `(x, y)` points.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Series {
+pub(crate) struct Series {
     /// Legend entry.
-    pub name: String,
+    pub(crate) name: String,
     /// Points in plot units, drawn in order; non-finite points break the line.
-    pub points: Vec<(f64, f64)>,
+    pub(crate) points: Vec<(f64, f64)>,
     /// How the points are drawn.
-    pub style: Style,
+    pub(crate) style: Style,
 }
 
 impl Series {
     /// A series drawn with `style`.
-    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
+    pub(crate) fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
         Series {
             name: name.into(),
             points,
@@ -42,22 +42,22 @@ impl Series {
     }
 
     /// A solid line.
-    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Line)
     }
 
     /// Dots.
-    pub fn points(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn points(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Points)
     }
 
     /// A step line.
-    pub fn step(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn step(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Step)
     }
 
     /// A dashed line.
-    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::LineDashed)
     }
 }
@@ -65,18 +65,22 @@ impl Series {
 /// A translucent filled area between two curves, e.g. a confidence band. Drawn as the polygon
 /// along `upper` forwards and `lower` backwards; non-finite points are skipped.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Band {
+pub(crate) struct Band {
     /// Legend entry, e.g. `"95 % confidence"`.
-    pub name: String,
+    pub(crate) name: String,
     /// Lower curve, ascending x.
-    pub lower: Vec<(f64, f64)>,
+    pub(crate) lower: Vec<(f64, f64)>,
     /// Upper curve, ascending x.
-    pub upper: Vec<(f64, f64)>,
+    pub(crate) upper: Vec<(f64, f64)>,
 }
 
 impl Band {
     /// A band between `lower` and `upper`.
-    pub fn new(name: impl Into<String>, lower: Vec<(f64, f64)>, upper: Vec<(f64, f64)>) -> Self {
+    pub(crate) fn new(
+        name: impl Into<String>,
+        lower: Vec<(f64, f64)>,
+        upper: Vec<(f64, f64)>,
+    ) -> Self {
         Band {
             name: name.into(),
             lower,
@@ -89,16 +93,16 @@ impl Band {
 /// `"IMO Level 1 25,520 kW"`), horizontal at y = `at` in [`LineChart::hlines`] (e.g. a target
 /// probability). Markers outside the axis range are omitted.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Marker {
+pub(crate) struct Marker {
     /// Label, drawn beside the line and listed in the legend.
-    pub label: String,
+    pub(crate) label: String,
     /// Position in plot units of the axis it crosses.
-    pub at: f64,
+    pub(crate) at: f64,
 }
 
 impl Marker {
     /// A marker at `at`.
-    pub fn new(label: impl Into<String>, at: f64) -> Self {
+    pub(crate) fn new(label: impl Into<String>, at: f64) -> Self {
         Marker {
             label: label.into(),
             at,

@@ -21,7 +21,7 @@ pub(super) const PX_LIMIT: f64 = 1.0e6;
 /// Escapes text for SVG/XML character data and attribute values: `&`, `<`, `>`, `"` and `'`
 /// become entities, and control characters that XML 1.0 forbids are dropped (tab, newline and
 /// carriage return are kept).
-pub fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {

@@ -2,22 +2,22 @@
 
 /// Ticks of one axis: the axis range and the tick values inside it, all multiples of `step`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Ticks {
+pub(crate) struct Ticks {
     /// Lower end of the axis.
-    pub min: f64,
+    pub(crate) min: f64,
     /// Upper end of the axis.
-    pub max: f64,
+    pub(crate) max: f64,
     /// Tick spacing, 1, 2 or 5 × 10ᵏ.
-    pub step: f64,
+    pub(crate) step: f64,
     /// Tick values, ascending, within `[min, max]`.
-    pub values: Vec<f64>,
+    pub(crate) values: Vec<f64>,
 }
 
 /// Nice ticks for data in `[lo, hi]` with at most about `max_ticks` ticks: the step is the
 /// smallest 1-2-5 × 10ᵏ giving at most `max_ticks − 1` intervals over the data, and the range is
 /// rounded out to multiples of the step, so the ticks cover the data. Degenerate input (lo = hi,
 /// lo > hi, non-finite) is widened or swapped first.
-pub fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Ticks {
+pub(crate) fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Ticks {
     let (lo, hi) = widen(lo, hi, false, false);
     let step = nice_step((hi - lo) / max_ticks.saturating_sub(1).max(1) as f64);
     ticks_rounded_out(lo, hi, step)
@@ -110,7 +110,7 @@ pub(super) fn widen(lo: f64, hi: f64, lo_fixed: bool, hi_fixed: bool) -> (f64, f
 
 /// Formats a tick value with the decimals that `step` needs, a real minus sign and thin-space
 /// grouping of integer parts with five or more digits (see the module documentation).
-pub fn format_tick(value: f64, step: f64) -> String {
+pub(crate) fn format_tick(value: f64, step: f64) -> String {
     let decimals = if step.is_finite() && step > 0.0 {
         (-(step.log10() + 1e-9).floor()).clamp(0.0, 12.0) as usize
     } else {

@@ -2,7 +2,7 @@
 
 /// 64-bit FNV-1a, fed incrementally.
 #[derive(Debug, Clone, Copy)]
-pub struct Fnv1a(u64);
+pub(crate) struct Fnv1a(u64);
 
 impl Default for Fnv1a {
     fn default() -> Self {
@@ -12,7 +12,7 @@ impl Default for Fnv1a {
 
 impl Fnv1a {
     /// Adds bytes (with a length prefix, so that concatenations differ).
-    pub fn add(&mut self, bytes: &[u8]) {
+    pub(crate) fn add(&mut self, bytes: &[u8]) {
         for b in (bytes.len() as u64).to_le_bytes().iter().chain(bytes) {
             self.0 ^= u64::from(*b);
             self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
@@ -20,7 +20,7 @@ impl Fnv1a {
     }
 
     /// The digest as 16 hex digits.
-    pub fn hex(&self) -> String {
+    pub(crate) fn hex(&self) -> String {
         format!("{:016x}", self.0)
     }
 }

@@ -21,14 +21,14 @@ mod scenarios;
 mod types;
 mod variants;
 
-pub use digest::Fnv1a;
+pub(crate) use digest::Fnv1a;
 pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
 pub use types::*;
 
 use crate::config::{Check, FileKind};
 
 /// Everything that can be wrong with a study file: the one input-file error.
-pub use crate::config::FileError;
+pub(crate) use crate::config::FileError;
 
 /// Bisection steps are at most this many (2^20 grid cells is far below any useful MCR
 /// resolution).

@@ -14,19 +14,19 @@ use crate::study::stats::IntervalMethod;
 
 /// A value sampled from a distribution given in user units, converted to SI.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SampledInput {
+pub(crate) struct SampledInput {
     /// The distribution in the file's units.
-    pub distribution: Distribution,
+    pub(crate) distribution: Distribution,
     /// Factor from the file's unit to SI.
-    pub to_si: f64,
+    pub(crate) to_si: f64,
     /// The key's physical range in the file's units. Resolution checks that at most
     /// [`TAIL_PROBABILITY`] of the distribution lies outside it on either side (so unbounded
     /// distributions such as the lognormal are usable); the rare values beyond are clamped.
-    pub range: (f64, f64),
+    pub(crate) range: (f64, f64),
 }
 
 /// Largest probability a distribution may put beyond either end of its key's range.
-pub const TAIL_PROBABILITY: f64 = 1e-6;
+pub(crate) const TAIL_PROBABILITY: f64 = 1e-6;
 
 impl SampledInput {
     pub(super) fn si(distribution: Distribution, range: (f64, f64)) -> Self {
@@ -42,7 +42,7 @@ impl SampledInput {
     }
 
     /// The SI value at the uniform number `u` in [0, 1).
-    pub fn value(&self, u: f64) -> f64 {
+    pub(crate) fn value(&self, u: f64) -> f64 {
         self.distribution
             .quantile(u)
             .clamp(self.range.0, self.range.1)
@@ -50,7 +50,7 @@ impl SampledInput {
     }
 
     /// Whether the value is the same for every run.
-    pub fn is_constant(&self) -> bool {
+    pub(crate) fn is_constant(&self) -> bool {
         matches!(self.distribution, Distribution::Constant(_))
     }
 }
@@ -76,7 +76,7 @@ pub struct Variant {
 
 /// How the sea state of a run is drawn.
 #[derive(Debug, Clone)]
-pub enum SeaModel {
+pub(crate) enum SeaModel {
     /// MEPC.1/Circ.850/Rev.3 adverse conditions for each ship's Lpp (H_s and wind speed fixed),
     /// with the peak period sampled.
     ImoAdverse {
@@ -101,7 +101,7 @@ pub enum SeaModel {
 
 /// The wave spectrum shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpectrumShape {
+pub(crate) enum SpectrumShape {
     /// JONSWAP with the sampled γ.
     Jonswap,
     /// Pierson–Moskowitz (γ = 1).
@@ -110,7 +110,7 @@ pub enum SpectrumShape {
 
 /// How the mean wind speed is drawn.
 #[derive(Debug, Clone)]
-pub enum WindSpeedModel {
+pub(crate) enum WindSpeedModel {
     /// The Rev.3 adverse-conditions wind for the ship's Lpp.
     ImoAdverse,
     /// Sampled [m/s].
@@ -121,31 +121,31 @@ pub enum WindSpeedModel {
 
 /// The environment model of a study.
 #[derive(Debug, Clone)]
-pub struct EnvironmentModel {
+pub(crate) struct EnvironmentModel {
     /// Sea states.
-    pub sea: SeaModel,
+    pub(crate) sea: SeaModel,
     /// Spectrum shape.
-    pub spectrum: SpectrumShape,
+    pub(crate) spectrum: SpectrumShape,
     /// γ [-].
-    pub gamma: SampledInput,
+    pub(crate) gamma: SampledInput,
     /// Spreading family.
-    pub spreading: SpreadingModel,
+    pub(crate) spreading: SpreadingModel,
     /// Spreading exponent [-].
-    pub spreading_exponent: SampledInput,
+    pub(crate) spreading_exponent: SampledInput,
     /// True direction the waves come from [rad].
-    pub wave_from_rad: SampledInput,
+    pub(crate) wave_from_rad: SampledInput,
     /// Wind speed.
-    pub wind_speed: WindSpeedModel,
+    pub(crate) wind_speed: WindSpeedModel,
     /// Wind direction relative to the waves [rad].
-    pub wind_relative_rad: SampledInput,
+    pub(crate) wind_relative_rad: SampledInput,
     /// Gusts.
-    pub gust: GustSpectrum,
+    pub(crate) gust: GustSpectrum,
     /// Wave components.
-    pub components: usize,
+    pub(crate) components: usize,
     /// Gust components.
-    pub gust_components: usize,
+    pub(crate) gust_components: usize,
     /// Second-order loads.
-    pub drift: WaveDriftMode,
+    pub(crate) drift: WaveDriftMode,
 }
 
 /// A scenario of the study with its sampled initial conditions.
@@ -155,13 +155,13 @@ pub struct StudyScenario {
     pub name: String,
     /// The scenario template of each variant, by variant index (its angles and speed are
     /// replaced per run; rudder limits default to each variant's steering gear).
-    pub templates: Vec<Scenario>,
+    pub(crate) templates: Vec<Scenario>,
     /// Initial weather-on-bow angle [rad].
-    pub initial_on_bow_rad: SampledInput,
+    pub(crate) initial_on_bow_rad: SampledInput,
     /// Target weather-on-bow angle [rad].
-    pub target_on_bow_rad: SampledInput,
+    pub(crate) target_on_bow_rad: SampledInput,
     /// Initial speed [m/s].
-    pub initial_speed_mps: SampledInput,
+    pub(crate) initial_speed_mps: SampledInput,
 }
 
 /// How many runs.
@@ -183,7 +183,7 @@ pub enum RunCount {
 
 impl RunCount {
     /// The largest number of runs.
-    pub fn max(&self) -> u64 {
+    pub(crate) fn max(&self) -> u64 {
         match *self {
             RunCount::Fixed(n) => n,
             RunCount::Adaptive { max, .. } => max,
@@ -199,13 +199,13 @@ pub struct SamplingPlan {
     /// Runs.
     pub runs: RunCount,
     /// Confidence level.
-    pub confidence: f64,
+    pub(crate) confidence: f64,
     /// Interval.
-    pub interval: IntervalMethod,
+    pub(crate) interval: IntervalMethod,
     /// Runs per part file.
-    pub runs_per_part: u64,
+    pub(crate) runs_per_part: u64,
     /// The sampler (seeded).
-    pub sampler: Sampler,
+    pub(crate) sampler: Sampler,
 }
 
 /// The minimum-power search: per run, bisection over MCR on the dyadic grid
@@ -220,17 +220,17 @@ pub struct PowerSearch {
 
 /// Extra outputs.
 #[derive(Debug, Clone)]
-pub struct OutputPlan {
+pub(crate) struct OutputPlan {
     /// Worst runs per variant written as time series.
-    pub worst_runs: usize,
+    pub(crate) worst_runs: usize,
     /// Runs written as time series.
-    pub timeseries_runs: Vec<u64>,
+    pub(crate) timeseries_runs: Vec<u64>,
     /// Time-series step [s].
-    pub timeseries_step_s: f64,
+    pub(crate) timeseries_step_s: f64,
     /// Failure-map peak-period bin [s].
-    pub tp_bin_s: f64,
+    pub(crate) tp_bin_s: f64,
     /// Failure-map heading bin [rad].
-    pub heading_bin_rad: f64,
+    pub(crate) heading_bin_rad: f64,
 }
 
 /// A validated study.
@@ -239,17 +239,17 @@ pub struct Study {
     /// Name.
     pub name: String,
     /// Description.
-    pub description: String,
+    pub(crate) description: String,
     /// The study file.
-    pub source: PathBuf,
+    pub(crate) source: PathBuf,
     /// The study file's text (embedded in outputs).
-    pub text: String,
+    pub(crate) text: String,
     /// Seed.
     pub seed: u64,
     /// Variants.
     pub variants: Vec<Variant>,
     /// Environment.
-    pub environment: EnvironmentModel,
+    pub(crate) environment: EnvironmentModel,
     /// Scenarios.
     pub scenarios: Vec<StudyScenario>,
     /// Sampling.
@@ -257,18 +257,18 @@ pub struct Study {
     /// Power search.
     pub power_search: Option<PowerSearch>,
     /// Outputs.
-    pub output: OutputPlan,
+    pub(crate) output: OutputPlan,
     /// FNV-1a digest of every input (study text, ship texts, overrides, tables), hex.
-    pub input_digest: String,
+    pub(crate) input_digest: String,
 }
 
 /// Hypercube dimensions the environment uses (fixed, so that adding a scenario does not move
 /// the sea states): sea primary, secondary, tertiary, γ, spreading, wave direction, wind speed,
 /// wind direction.
-pub const ENVIRONMENT_DIMENSIONS: usize = 8;
+pub(crate) const ENVIRONMENT_DIMENSIONS: usize = 8;
 /// Hypercube dimensions per scenario: initial angle, target angle, initial speed.
-pub const SCENARIO_DIMENSIONS: usize = 3;
+pub(crate) const SCENARIO_DIMENSIONS: usize = 3;
 
 /// Worst runs per variant whose time series are written (and shown in the report) unless the
 /// study says otherwise.
-pub const DEFAULT_WORST_RUNS: usize = 3;
+pub(crate) const DEFAULT_WORST_RUNS: usize = 3;

@@ -123,60 +123,60 @@ pub struct VariantVerdict {
 pub struct PowerCurvePoint {
     /// Grid MCR [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub mcr_kw: f64,
+    pub(crate) mcr_kw: f64,
     /// Runs passing at this MCR.
-    pub passes: u64,
+    pub(crate) passes: u64,
     /// passes / runs [-] (NaN, written null, without runs).
     #[serde(deserialize_with = "nan_if_null")]
-    pub pass_probability: f64,
+    pub(crate) pass_probability: f64,
     /// Lower bound of its interval [-].
     #[serde(deserialize_with = "nan_if_null")]
-    pub ci_low: f64,
+    pub(crate) ci_low: f64,
     /// Upper bound [-].
     #[serde(deserialize_with = "nan_if_null")]
-    pub ci_high: f64,
+    pub(crate) ci_high: f64,
 }
 
 /// The verdict of one scenario of a variant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioVerdict {
     /// Scenario name.
-    pub scenario: String,
+    pub(crate) scenario: String,
     /// Scenario kind.
-    pub kind: ScenarioKind,
+    pub(crate) kind: ScenarioKind,
     /// Runs counted.
-    pub runs: u64,
+    pub(crate) runs: u64,
     /// Runs passing.
-    pub passes: u64,
+    pub(crate) passes: u64,
     /// passes / runs (none without runs).
-    pub pass_probability: Option<f64>,
+    pub(crate) pass_probability: Option<f64>,
     /// Lower bound of the interval [-].
     #[serde(deserialize_with = "nan_if_null")]
-    pub ci_low: f64,
+    pub(crate) ci_low: f64,
     /// Upper bound [-].
     #[serde(deserialize_with = "nan_if_null")]
-    pub ci_high: f64,
+    pub(crate) ci_high: f64,
     /// Minimum MCR for this scenario alone [kW].
-    pub minimum_power_kw: Option<f64>,
+    pub(crate) minimum_power_kw: Option<f64>,
     /// Runs by status (`ok`, `diverged`, `failed`).
-    pub status_counts: BTreeMap<String, u64>,
+    pub(crate) status_counts: BTreeMap<String, u64>,
     /// Runs by failed criterion.
-    pub failed_criteria_counts: BTreeMap<String, u64>,
+    pub(crate) failed_criteria_counts: BTreeMap<String, u64>,
     /// Failures by peak period and initial weather on the bow.
-    pub failure_map: Vec<FailureCell>,
+    pub(crate) failure_map: Vec<FailureCell>,
 }
 
 /// One cell of a scenario's failure map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FailureCell {
     /// Peak-period bin [s]: lower and upper edge.
-    pub tp_s: [f64; 2],
+    pub(crate) tp_s: [f64; 2],
     /// Initial weather-on-bow bin [deg]: lower and upper edge.
-    pub initial_weather_on_bow_deg: [f64; 2],
+    pub(crate) initial_weather_on_bow_deg: [f64; 2],
     /// Runs in the cell.
-    pub runs: u64,
+    pub(crate) runs: u64,
     /// Failed runs in the cell.
-    pub failures: u64,
+    pub(crate) failures: u64,
 }
 
 /// An IMO check: its result, or why it does not apply (written `{"error": "..."}`).
@@ -194,7 +194,7 @@ pub enum ImoEntry<T> {
 
 impl<T> ImoEntry<T> {
     /// The result, if assessed.
-    pub fn assessed(&self) -> Option<&T> {
+    pub(crate) fn assessed(&self) -> Option<&T> {
         match self {
             ImoEntry::Assessed(t) => Some(t),
             ImoEntry::NotAssessed { .. } => None,
@@ -218,12 +218,12 @@ pub struct ImoChecks {
 pub struct Level1Entry {
     /// Minimum power line value [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub required_power_kw: f64,
+    pub(crate) required_power_kw: f64,
     /// Available power (the limited power with an EPL) [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub available_power_kw: f64,
+    pub(crate) available_power_kw: f64,
     /// available ≥ required.
-    pub pass: bool,
+    pub(crate) pass: bool,
 }
 
 /// IMO Level 2: the governing case.
@@ -231,21 +231,21 @@ pub struct Level1Entry {
 pub struct Level2Entry {
     /// Required brake power [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub required_power_kw: f64,
+    pub(crate) required_power_kw: f64,
     /// Available brake power at the required speed [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub available_power_kw: f64,
+    pub(crate) available_power_kw: f64,
     /// Required ≤ available in every case.
-    pub pass: bool,
+    pub(crate) pass: bool,
     /// Governing peak period [s].
     #[serde(deserialize_with = "nan_if_null")]
-    pub tp_s: f64,
+    pub(crate) tp_s: f64,
     /// Governing off-bow angle [deg].
     #[serde(deserialize_with = "nan_if_null")]
-    pub heading_off_bow_deg: f64,
+    pub(crate) heading_off_bow_deg: f64,
     /// Propeller speed at the governing case [rpm].
     #[serde(deserialize_with = "nan_if_null")]
-    pub propeller_rpm: f64,
+    pub(crate) propeller_rpm: f64,
 }
 
 /// EEDI and EEXI of a variant: the JSON form of `rules::eedi::EediAssessment`, field for field
@@ -253,47 +253,47 @@ pub struct Level2Entry {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EediEntry {
     /// Ship type as written in the ship file.
-    pub ship_type: Option<String>,
+    pub(crate) ship_type: Option<String>,
     /// Deadweight [t].
-    pub deadweight_t: Option<f64>,
+    pub(crate) deadweight_t: Option<f64>,
     /// Capacity [t].
     #[serde(deserialize_with = "nan_if_null")]
-    pub capacity_t: f64,
+    pub(crate) capacity_t: f64,
     /// MCR [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub mcr_kw: f64,
+    pub(crate) mcr_kw: f64,
     /// Overridable power limitation MCR_lim [kW], if any.
-    pub power_limit_kw: Option<f64>,
+    pub(crate) power_limit_kw: Option<f64>,
     /// Shaft efficiency used for V_ref [-].
     #[serde(deserialize_with = "nan_if_null")]
-    pub shaft_efficiency: f64,
+    pub(crate) shaft_efficiency: f64,
     /// P_AE [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub p_ae_kw: f64,
+    pub(crate) p_ae_kw: f64,
     /// P_ME for the EEDI [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub p_me_kw: f64,
+    pub(crate) p_me_kw: f64,
     /// V_ref for the EEDI [kn].
     #[serde(deserialize_with = "nan_if_null")]
-    pub v_ref_kn: f64,
+    pub(crate) v_ref_kn: f64,
     /// Where V_ref came from (`computed`, `ship_file`, `ship_file_scaled`).
-    pub v_ref_source: String,
+    pub(crate) v_ref_source: String,
     /// Attained EEDI with its breakdown.
-    pub attained_eedi: AttainedIndex,
+    pub(crate) attained_eedi: AttainedIndex,
     /// Required EEDI and verdict for phases 0, 1, 2, 3 (in order).
-    pub phases: Vec<PhaseEntry>,
+    pub(crate) phases: Vec<PhaseEntry>,
     /// P_ME for the EEXI [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub eexi_p_me_kw: f64,
+    pub(crate) eexi_p_me_kw: f64,
     /// V_ref for the EEXI [kn].
     #[serde(deserialize_with = "nan_if_null")]
-    pub eexi_v_ref_kn: f64,
+    pub(crate) eexi_v_ref_kn: f64,
     /// Where the EEXI V_ref came from.
-    pub eexi_v_ref_source: String,
+    pub(crate) eexi_v_ref_source: String,
     /// Attained EEXI with its breakdown.
-    pub attained_eexi: AttainedIndex,
+    pub(crate) attained_eexi: AttainedIndex,
     /// Required EEXI and verdict.
-    pub eexi: PhaseEntry,
+    pub(crate) eexi: PhaseEntry,
 }
 
 /// An attained EEDI or EEXI and its parts (MEPC.364(79) §2).
@@ -301,84 +301,84 @@ pub struct EediEntry {
 pub struct AttainedIndex {
     /// Attained index [g CO₂/(t·nm)].
     #[serde(deserialize_with = "nan_if_null")]
-    pub index_g_per_t_nm: f64,
+    pub(crate) index_g_per_t_nm: f64,
     /// Main-engine term [g CO₂/(t·nm)].
     #[serde(deserialize_with = "nan_if_null")]
-    pub main_term_g_per_t_nm: f64,
+    pub(crate) main_term_g_per_t_nm: f64,
     /// Auxiliary term [g CO₂/(t·nm)].
     #[serde(deserialize_with = "nan_if_null")]
-    pub aux_term_g_per_t_nm: f64,
+    pub(crate) aux_term_g_per_t_nm: f64,
     /// Main-engine CO₂ [g/h].
     #[serde(deserialize_with = "nan_if_null")]
-    pub main_co2_g_per_h: f64,
+    pub(crate) main_co2_g_per_h: f64,
     /// Auxiliary CO₂ [g/h].
     #[serde(deserialize_with = "nan_if_null")]
-    pub aux_co2_g_per_h: f64,
+    pub(crate) aux_co2_g_per_h: f64,
     /// Transport work, the denominator [t·nm/h].
     #[serde(deserialize_with = "nan_if_null")]
-    pub transport_work_t_nm_per_h: f64,
+    pub(crate) transport_work_t_nm_per_h: f64,
     /// P_ME used [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub p_me_kw: f64,
+    pub(crate) p_me_kw: f64,
     /// P_AE used [kW].
     #[serde(deserialize_with = "nan_if_null")]
-    pub p_ae_kw: f64,
+    pub(crate) p_ae_kw: f64,
     /// V_ref used [kn].
     #[serde(deserialize_with = "nan_if_null")]
-    pub v_ref_kn: f64,
+    pub(crate) v_ref_kn: f64,
 }
 
 /// The required index of one EEDI phase (or the EEXI) against the attained one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseEntry {
     /// The phase (`phase_0` … `phase_3`; none for the EEXI).
-    pub phase: Option<String>,
+    pub(crate) phase: Option<String>,
     /// The required index, when the phase applies.
-    pub required: Option<RequiredIndex>,
+    pub(crate) required: Option<RequiredIndex>,
     /// Why there is no required index.
-    pub error: Option<String>,
+    pub(crate) error: Option<String>,
     /// Attained ≤ required, when there is a required index.
-    pub pass: Option<bool>,
+    pub(crate) pass: Option<bool>,
 }
 
 /// A required EEDI or EEXI (MARPOL Annex VI reg. 24 and 25).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RequiredIndex {
     /// The phase (none for the EEXI).
-    pub phase: Option<String>,
+    pub(crate) phase: Option<String>,
     /// The reference line.
-    pub reference_line: ReferenceLineEntry,
+    pub(crate) reference_line: ReferenceLineEntry,
     /// Reduction factor X (EEDI) or y (EEXI) [%].
     #[serde(deserialize_with = "nan_if_null")]
-    pub reduction_percent: f64,
+    pub(crate) reduction_percent: f64,
     /// Required index [g CO₂/(t·nm)].
     #[serde(deserialize_with = "nan_if_null")]
-    pub required_g_per_t_nm: f64,
+    pub(crate) required_g_per_t_nm: f64,
     /// Size band [t]: lower (inclusive) and upper (exclusive, none = open).
-    pub band_t: (f64, Option<f64>),
+    pub(crate) band_t: (f64, Option<f64>),
     /// Confirmation tag of the reduction factor.
-    pub tag: String,
+    pub(crate) tag: String,
 }
 
 /// A reference line value a × b^(−c) (MARPOL Annex VI reg. 24 Table 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceLineEntry {
     /// Ship type.
-    pub ship_type: String,
+    pub(crate) ship_type: String,
     /// a.
     #[serde(deserialize_with = "nan_if_null")]
-    pub a: f64,
+    pub(crate) a: f64,
     /// b used [t] (deadweight, capped).
     #[serde(deserialize_with = "nan_if_null")]
-    pub b_t: f64,
+    pub(crate) b_t: f64,
     /// c.
     #[serde(deserialize_with = "nan_if_null")]
-    pub c: f64,
+    pub(crate) c: f64,
     /// a × b^(−c) [g CO₂/(t·nm)].
     #[serde(deserialize_with = "nan_if_null")]
-    pub value_g_per_t_nm: f64,
+    pub(crate) value_g_per_t_nm: f64,
     /// Confirmation tag of the line.
-    pub tag: String,
+    pub(crate) tag: String,
 }
 
 /// A verdict that cannot be read.
