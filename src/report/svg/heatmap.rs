@@ -6,7 +6,7 @@ use super::axis::{Axis, Scale, axis_labels, grid_and_axes, resolve_axis};
 use super::palette::{
     FRAME_COLOUR, NO_DATA_FILL, NO_DATA_HATCH, VIRIDIS, sequential_colour, sequential_rgb,
 };
-use super::text::{EM_ADVANCE, FONT_LABEL, FONT_TICK, escape, fnv1a, px, svg_open, text_width};
+use super::text::{EM_ADVANCE, FONT_LABEL, FONT_TICK, escape, px, svg_open, text_width};
 use super::ticks::{format_tick, widen};
 
 /// A grid of cells coloured on a sequential scale, with a colour bar; e.g. the failure rate over
@@ -116,7 +116,10 @@ impl Heatmap {
     pub(crate) fn to_svg(&self) -> String {
         let w = self.width.max(200) as f64;
         let h = self.height.max(150) as f64;
-        let id = format!("wl{:016x}", fnv1a(&format!("{self:?}")));
+        let id = format!(
+            "wl{:016x}",
+            crate::math::fnv1a(format!("{self:?}").as_bytes())
+        );
         let nx = self.x_edges.len().saturating_sub(1);
         let ny = self.y_edges.len().saturating_sub(1);
         let any_missing = (0..ny).any(|iy| (0..nx).any(|ix| self.value(ix, iy).is_none()));

@@ -8,7 +8,7 @@ use super::legend::{LEGEND_SWATCH, LegendEntry, draw_legend, legend_height};
 use super::palette::{MARKER_COLOUR, MARKER_DASHES, PALETTE};
 use super::series::{Band, Marker, Series, draw_series};
 use super::text::{
-    EM_ADVANCE, FONT_LEGEND, FONT_MARKER, FONT_TICK, fnv1a, halo_text, px, svg_open, text_width,
+    EM_ADVANCE, FONT_LEGEND, FONT_MARKER, FONT_TICK, halo_text, px, svg_open, text_width,
 };
 use super::ticks::{Ticks, format_tick};
 
@@ -256,7 +256,10 @@ impl LineChart {
         let (w, h) = self.size_px();
         let l = self.layout();
         let (pl, pt, pr, pb) = l.plot;
-        let id = format!("wl{:016x}", fnv1a(&format!("{self:?}")));
+        let id = format!(
+            "wl{:016x}",
+            crate::math::fnv1a(format!("{self:?}").as_bytes())
+        );
         let mut s = String::new();
         svg_open(&mut s, w, h, &self.title);
         out!(

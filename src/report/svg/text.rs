@@ -54,13 +54,6 @@ pub(super) fn text_width(text: &str, font: f64) -> f64 {
     text.chars().count() as f64 * font * EM_ADVANCE
 }
 
-/// FNV-1a 64 of `text`, for element ids that differ between charts.
-pub(super) fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
 /// Word-wraps `text` into lines of at most `max_chars` characters (longer words stay whole).
 pub(super) fn wrap(text: &str, max_chars: usize) -> Vec<String> {
     let mut lines = Vec::new();

@@ -1,4 +1,6 @@
-//! The input digest: 64-bit FNV-1a over every input a study reads.
+//! The input digest: 64-bit FNV-1a ([`crate::math::fnv1a`]) over every input a study reads.
+
+use crate::math::{FNV1A_OFFSET, fnv1a_continue};
 
 /// 64-bit FNV-1a, fed incrementally.
 #[derive(Debug, Clone, Copy)]
@@ -6,17 +8,15 @@ pub(crate) struct Fnv1a(u64);
 
 impl Default for Fnv1a {
     fn default() -> Self {
-        Fnv1a(0xcbf2_9ce4_8422_2325)
+        Fnv1a(FNV1A_OFFSET)
     }
 }
 
 impl Fnv1a {
     /// Adds bytes (with a length prefix, so that concatenations differ).
     pub(crate) fn add(&mut self, bytes: &[u8]) {
-        for b in (bytes.len() as u64).to_le_bytes().iter().chain(bytes) {
-            self.0 ^= u64::from(*b);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        self.0 = fnv1a_continue(self.0, &(bytes.len() as u64).to_le_bytes());
+        self.0 = fnv1a_continue(self.0, bytes);
     }
 
     /// The digest as 16 hex digits.
