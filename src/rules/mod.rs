@@ -1,5 +1,5 @@
 //! Regulatory rules as data: each constant with its source and verification tag, so that a
-//! rule-set version is a table, not code (handbook `regulation.md` §1.8).
+//! rule-set version is a table, not code.
 //!
 //! The rules take the physics' ship model and the ship's [`Particulars`]; quantities that need
 //! a manoeuvring solution (the EEDI's V_ref) are passed in by the caller, so that this layer
@@ -10,4 +10,4 @@ pub mod level1;
 pub mod level2;
 pub(crate) mod particulars;
 
-pub(crate) use particulars::{Particulars, ShipType};
+pub use particulars::{Particulars, ShipType};

@@ -83,9 +83,9 @@ impl std::fmt::Display for ShipType {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Particulars {
     /// Ship type (`ship.ship_type`), if given.
-    pub(crate) ship_type: Option<ShipType>,
+    pub ship_type: Option<ShipType>,
     /// Deadweight [t] (`ship.deadweight_t`), if given.
-    pub(crate) deadweight_t: Option<f64>,
+    pub deadweight_t: Option<f64>,
     /// EEDI/EEXI design data (capacity, fuels, SFC, correction factors) from the ship file's
     /// `[eedi]` section, if given; see [`super::eedi::assess`].
     pub(crate) eedi: Option<EediInputs>,
