@@ -6,6 +6,7 @@
 //! against the same range in every file that has it.
 
 pub mod check;
+pub(crate) mod format;
 pub mod ranges;
 pub(crate) mod vocabulary;
 

@@ -39,8 +39,8 @@ impl fmt::Display for Range {
         write!(
             f,
             "allowed range is {} to {}",
-            super::check::number(self.lo),
-            super::check::number(self.hi)
+            super::format::number(self.lo),
+            super::format::number(self.hi)
         )
     }
 }
