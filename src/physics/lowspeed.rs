@@ -396,20 +396,41 @@ impl Default for LowSpeedBlend {
     }
 }
 
+/// What is wrong with the limits of a [`LowSpeedBlend`] ([`LowSpeedBlend::validate`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub(crate) enum LowSpeedBlendError {
+    /// The speed limits are not 0 ≤ low < high, finite.
+    #[error(
+        "low-speed blend: need 0 <= speed_low_mps < speed_high_mps (finite), got {low} and {high}"
+    )]
+    Speeds {
+        /// `speed_low_mps`.
+        low: f64,
+        /// `speed_high_mps`.
+        high: f64,
+    },
+    /// The drift limits are not 0 ≤ low < high ≤ π.
+    #[error(
+        "low-speed blend: need 0 <= drift_low_rad < drift_high_rad <= pi, got {low} and {high}"
+    )]
+    Drifts {
+        /// `drift_low_rad`.
+        low: f64,
+        /// `drift_high_rad`.
+        high: f64,
+    },
+}
+
 impl LowSpeedBlend {
     /// Checks 0 ≤ speed_low < speed_high, 0 ≤ drift_low < drift_high ≤ π, all finite.
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), LowSpeedBlendError> {
         let (s0, s1) = (self.speed_low_mps, self.speed_high_mps);
         if !(s0.is_finite() && s1.is_finite() && 0.0 <= s0 && s0 < s1) {
-            return Err(format!(
-                "low-speed blend: need 0 <= speed_low_mps < speed_high_mps (finite), got {s0} and {s1}"
-            ));
+            return Err(LowSpeedBlendError::Speeds { low: s0, high: s1 });
         }
         let (b0, b1) = (self.drift_low_rad, self.drift_high_rad);
         if !(b0.is_finite() && b1.is_finite() && 0.0 <= b0 && b0 < b1 && b1 <= PI) {
-            return Err(format!(
-                "low-speed blend: need 0 <= drift_low_rad < drift_high_rad <= pi, got {b0} and {b1}"
-            ));
+            return Err(LowSpeedBlendError::Drifts { low: b0, high: b1 });
         }
         Ok(())
     }

@@ -103,20 +103,22 @@ impl WaveDriftTable {
         out.map(|x| x * taper)
     }
 
-    /// Checks the grid: sizes, ordering, finiteness. Returns a message on the first problem.
-    pub(crate) fn validate(&self) -> Result<(), String> {
-        let increasing = |name: &str, g: &[f64]| -> Result<(), String> {
+    /// Checks the grid: sizes, ordering, finiteness. Returns the first problem.
+    pub(crate) fn validate(&self) -> Result<(), WaveDriftTableError> {
+        use WaveDriftTableError as E;
+        let increasing = |axis: &'static str, g: &[f64]| -> Result<(), WaveDriftTableError> {
             if g.is_empty() {
-                return Err(format!("{name}: no values"));
+                return Err(E::Empty { axis });
             }
             if let Some(w) = g.windows(2).find(|w| w[1] <= w[0] || w[1].is_nan()) {
-                return Err(format!(
-                    "{name} must be strictly increasing, found {} then {}",
-                    w[0], w[1]
-                ));
+                return Err(E::NotIncreasing {
+                    axis,
+                    before: w[0],
+                    after: w[1],
+                });
             }
             if g.iter().any(|x| !x.is_finite()) {
-                return Err(format!("{name}: non-finite value"));
+                return Err(E::NonFiniteAxis { axis });
             }
             Ok(())
         };
@@ -124,40 +126,101 @@ impl WaveDriftTable {
         increasing("headings", &self.headings_rad)?;
         increasing("frequencies", &self.omegas_rad_s)?;
         if self.speeds_mps[0] < 0.0 {
-            return Err(format!("speeds must be ≥ 0, found {}", self.speeds_mps[0]));
+            return Err(E::NegativeSpeed {
+                speed_mps: self.speeds_mps[0],
+            });
         }
         if self.omegas_rad_s[0] <= 0.0 {
-            return Err(format!(
-                "frequencies must be > 0, found {}",
-                self.omegas_rad_s[0]
-            ));
+            return Err(E::NonPositiveFrequency {
+                omega_rad_s: self.omegas_rad_s[0],
+            });
         }
         let (lo, hi) = (
             self.headings_rad[0],
             *self.headings_rad.last().unwrap_or(&0.0),
         );
         if lo <= -PI - 1e-9 || hi > PI + 1e-9 {
-            return Err(format!(
-                "headings must lie in (−180°, 180°], found {:.3}° to {:.3}°",
-                lo.to_degrees(),
-                hi.to_degrees()
-            ));
+            return Err(E::HeadingsOutOfRange {
+                first_deg: lo.to_degrees(),
+                last_deg: hi.to_degrees(),
+            });
         }
         let expected = self.speeds_mps.len() * self.headings_rad.len() * self.omegas_rad_s.len();
         if self.values.len() != expected {
-            return Err(format!(
-                "{} values for a {}×{}×{} grid",
-                self.values.len(),
-                self.speeds_mps.len(),
-                self.headings_rad.len(),
-                self.omegas_rad_s.len()
-            ));
+            return Err(E::GridSize {
+                values: self.values.len(),
+                speeds: self.speeds_mps.len(),
+                headings: self.headings_rad.len(),
+                frequencies: self.omegas_rad_s.len(),
+            });
         }
         if self.values.iter().flatten().any(|v| !v.is_finite()) {
-            return Err("non-finite coefficient".to_string());
+            return Err(E::NonFiniteCoefficient);
         }
         Ok(())
     }
+}
+
+/// What is wrong with a [`WaveDriftTable`]'s grid ([`WaveDriftTable::validate`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(crate) enum WaveDriftTableError {
+    /// An axis (`speeds`, `headings` or `frequencies`) has no values.
+    #[error("{axis}: no values")]
+    Empty {
+        /// The axis.
+        axis: &'static str,
+    },
+    /// An axis does not increase strictly (or has a NaN).
+    #[error("{axis} must be strictly increasing, found {before} then {after}")]
+    NotIncreasing {
+        /// The axis.
+        axis: &'static str,
+        /// The value before the offending one.
+        before: f64,
+        /// The offending value.
+        after: f64,
+    },
+    /// An axis has an infinite value.
+    #[error("{axis}: non-finite value")]
+    NonFiniteAxis {
+        /// The axis.
+        axis: &'static str,
+    },
+    /// The lowest speed is negative.
+    #[error("speeds must be ≥ 0, found {speed_mps}")]
+    NegativeSpeed {
+        /// The lowest speed [m/s].
+        speed_mps: f64,
+    },
+    /// The lowest frequency is not positive.
+    #[error("frequencies must be > 0, found {omega_rad_s}")]
+    NonPositiveFrequency {
+        /// The lowest frequency [rad/s].
+        omega_rad_s: f64,
+    },
+    /// The headings leave (−180°, 180°].
+    #[error("headings must lie in (−180°, 180°], found {first_deg:.3}° to {last_deg:.3}°")]
+    HeadingsOutOfRange {
+        /// The first heading [deg].
+        first_deg: f64,
+        /// The last heading [deg].
+        last_deg: f64,
+    },
+    /// The number of values is not speeds × headings × frequencies.
+    #[error("{values} values for a {speeds}×{headings}×{frequencies} grid")]
+    GridSize {
+        /// Values given.
+        values: usize,
+        /// Speeds.
+        speeds: usize,
+        /// Headings.
+        headings: usize,
+        /// Frequencies.
+        frequencies: usize,
+    },
+    /// A coefficient is not finite.
+    #[error("non-finite coefficient")]
+    NonFiniteCoefficient,
 }
 
 /// A ship's second-order wave data.
@@ -314,7 +377,7 @@ mod tests {
     fn validation_catches_bad_grids() {
         let mut t = table();
         t.omegas_rad_s[1] = 0.4;
-        assert!(t.validate().unwrap_err().contains("increasing"));
+        assert!(t.validate().unwrap_err().to_string().contains("increasing"));
         let mut t = table();
         t.values.pop();
         assert!(t.validate().is_err());

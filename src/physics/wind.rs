@@ -326,50 +326,99 @@ pub(crate) struct WindTable {
     rows: Vec<[f64; 4]>,
 }
 
+/// Why a [`WindTable`] cannot be built ([`WindTable::new`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(crate) enum WindTableError {
+    /// Not one coefficient row per angle.
+    #[error("wind table: {angles} angles but {rows} coefficient rows")]
+    RowCount {
+        /// Angles given.
+        angles: usize,
+        /// Rows given.
+        rows: usize,
+    },
+    /// Fewer than two angles.
+    #[error("wind table: at least two angles (0 and 180°) are needed")]
+    TooFew,
+    /// An angle is not finite.
+    #[error("wind table: angle {index} is not finite")]
+    NonFiniteAngle {
+        /// 0-based index of the angle.
+        index: usize,
+    },
+    /// A coefficient row has a non-finite value.
+    #[error("wind table: coefficient row {index} is not finite")]
+    NonFiniteRow {
+        /// 0-based index of the row.
+        index: usize,
+    },
+    /// The angles do not increase strictly.
+    #[error(
+        "wind table: angles must increase strictly (angle {index} = {angle_rad} rad is not above {previous_rad} rad)"
+    )]
+    NotIncreasing {
+        /// 0-based index of the offending angle.
+        index: usize,
+        /// The offending angle [rad].
+        angle_rad: f64,
+        /// The angle before it [rad].
+        previous_rad: f64,
+    },
+    /// The first angle is not 0.
+    #[error("wind table: the first angle must be 0 (head wind), not {angle_rad} rad")]
+    FirstNotHead {
+        /// The first angle [rad].
+        angle_rad: f64,
+    },
+    /// The last angle is not π.
+    #[error("wind table: the last angle must be π (180°, following wind), not {angle_rad} rad")]
+    LastNotFollowing {
+        /// The last angle [rad].
+        angle_rad: f64,
+    },
+}
+
 impl WindTable {
     /// Builds a table from angles [rad] and rows `[C_X, C_Y, C_K, C_N]`.
     ///
     /// Errors unless there are at least two rows, as many rows as angles, all values finite,
     /// angles strictly increasing, the first within [`TABLE_END_ANGLE_TOLERANCE_RAD`] of 0 and
     /// the last within it of π (those two are then set to exactly 0 and π).
-    pub(crate) fn new(angles_rad: Vec<f64>, rows: Vec<[f64; 4]>) -> Result<Self, String> {
+    pub(crate) fn new(angles_rad: Vec<f64>, rows: Vec<[f64; 4]>) -> Result<Self, WindTableError> {
+        use WindTableError as E;
         if angles_rad.len() != rows.len() {
-            return Err(format!(
-                "wind table: {} angles but {} coefficient rows",
-                angles_rad.len(),
-                rows.len()
-            ));
+            return Err(E::RowCount {
+                angles: angles_rad.len(),
+                rows: rows.len(),
+            });
         }
         if angles_rad.len() < 2 {
-            return Err("wind table: at least two angles (0 and 180°) are needed".to_string());
+            return Err(E::TooFew);
         }
-        if let Some(i) = angles_rad.iter().position(|a| !a.is_finite()) {
-            return Err(format!("wind table: angle {i} is not finite"));
+        if let Some(index) = angles_rad.iter().position(|a| !a.is_finite()) {
+            return Err(E::NonFiniteAngle { index });
         }
-        if let Some(i) = rows.iter().position(|r| r.iter().any(|c| !c.is_finite())) {
-            return Err(format!("wind table: coefficient row {i} is not finite"));
+        if let Some(index) = rows.iter().position(|r| r.iter().any(|c| !c.is_finite())) {
+            return Err(E::NonFiniteRow { index });
         }
         if let Some(i) = angles_rad.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "wind table: angles must increase strictly (angle {} = {} rad is not above {} rad)",
-                i + 1,
-                angles_rad[i + 1],
-                angles_rad[i]
-            ));
+            return Err(E::NotIncreasing {
+                index: i + 1,
+                angle_rad: angles_rad[i + 1],
+                previous_rad: angles_rad[i],
+            });
         }
         let mut angles_rad = angles_rad;
         let last = angles_rad.len() - 1;
         if angles_rad[0].abs() > TABLE_END_ANGLE_TOLERANCE_RAD {
-            return Err(format!(
-                "wind table: the first angle must be 0 (head wind), not {} rad",
-                angles_rad[0]
-            ));
+            return Err(E::FirstNotHead {
+                angle_rad: angles_rad[0],
+            });
         }
         if (angles_rad[last] - PI).abs() > TABLE_END_ANGLE_TOLERANCE_RAD {
-            return Err(format!(
-                "wind table: the last angle must be π (180°, following wind), not {} rad",
-                angles_rad[last]
-            ));
+            return Err(E::LastNotFollowing {
+                angle_rad: angles_rad[last],
+            });
         }
         angles_rad[0] = 0.0;
         angles_rad[last] = PI;

@@ -242,9 +242,14 @@ pub(crate) fn resolve(
                 omegas_rad_s: mean.omegas_rad_s.clone(),
                 values,
             };
-            table
-                .validate()
-                .map_err(|e| invalid(path, "drift.mean_file", format!("\"{mean_file}\""), &e))?;
+            table.validate().map_err(|e| {
+                invalid(
+                    path,
+                    "drift.mean_file",
+                    format!("\"{mean_file}\""),
+                    &e.to_string(),
+                )
+            })?;
             let qtf = match qtf_file {
                 None => None,
                 Some(file) => {

@@ -141,7 +141,7 @@ pub fn parse(text: &str, source: &str) -> Result<WaveDriftTable, TableError> {
         omegas_rad_s: omegas,
         values,
     };
-    table.validate().map_err(whole)?;
+    table.validate().map_err(|e| whole(e.to_string()))?;
     Ok(table)
 }
 

@@ -206,7 +206,7 @@ pub(crate) fn resolve(
             }
             let rows = (0..n).map(|i| [c_x[i], c_y[i], c_k[i], c_n[i]]).collect();
             let table = WindTable::new(angle_deg.iter().map(|a| a.to_radians()).collect(), rows)
-                .map_err(|m| err("angle_deg", list(angle_deg), m))?;
+                .map_err(|m| err("angle_deg", list(angle_deg), m.to_string()))?;
             let mut m = WindLoadModel::table(
                 table,
                 area("frontal_area_m2", *frontal_area_m2)?,
