@@ -145,20 +145,32 @@ impl Scenario {
     }
 
     /// The commanded propeller rate [rev/s], or why there is none.
-    pub fn commanded_rate_rps(&self, ship: &ShipModel) -> Result<f64, String> {
+    pub fn commanded_rate_rps(&self, ship: &ShipModel) -> Result<f64, PropulsionError> {
         match self.propulsion {
             Propulsion::Rate(n) => Ok(n),
-            Propulsion::FullAhead => ship
-                .simulated_engine()
-                .map(|e| e.rated_rps)
-                .ok_or_else(|| {
-                    format!(
-                        "ship `{}` has no simulated engine ([engine] shaft_inertia_kg_m2): give a propeller rate",
-                        ship.name
-                    )
-                }),
+            Propulsion::FullAhead => {
+                ship.simulated_engine().map(|e| e.rated_rps).ok_or_else(|| {
+                    PropulsionError::NoSimulatedEngine {
+                        ship: ship.name.clone(),
+                    }
+                })
+            }
         }
     }
+}
+
+/// Why a scenario's propeller cannot be commanded ([`Scenario::commanded_rate_rps`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PropulsionError {
+    /// Full ahead was asked of a ship whose engine is not simulated.
+    #[error(
+        "ship `{ship}` has no simulated engine ([engine] shaft_inertia_kg_m2): give a propeller rate"
+    )]
+    NoSimulatedEngine {
+        /// The ship's name.
+        ship: String,
+    },
 }
 
 /// A scenario run: what was simulated and how it went. Headings are in [0, 2π).

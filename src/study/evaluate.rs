@@ -3,10 +3,11 @@
 //! a run that cannot be set up is a row with status `failed` and its reason; one that blows
 //! up is `diverged`; both fail their criteria.
 
+use crate::config::FileError;
 use crate::physics::ship::ShipModel;
 use crate::physics::weather::Weather;
 use crate::scenario::criteria::Outcome;
-use crate::scenario::{self, Scenario, ScenarioRun};
+use crate::scenario::{self, PropulsionError, Scenario, ScenarioRun};
 
 use super::draw::{ScenarioDraw, SeaDraw};
 use super::resolve::{Study, Variant};
@@ -110,7 +111,7 @@ pub(crate) fn run_scenario(
     sea: &SeaDraw,
     start: ScenarioDraw,
     template: &Scenario,
-) -> Result<ScenarioRun, String> {
+) -> Result<ScenarioRun, PropulsionError> {
     let mut s = template.clone();
     s.initial_weather_on_bow_rad = start.initial_on_bow_rad;
     s.target_weather_on_bow_rad = start.target_on_bow_rad;
@@ -133,7 +134,7 @@ fn simulate_row(
     scenario_index: usize,
     evaluation: Evaluation,
     ship: &ShipModel,
-    weather: &Result<Weather, String>,
+    weather: &Result<Weather, FileError>,
     sea: SeaDraw,
     start: ScenarioDraw,
     template: &Scenario,
@@ -155,11 +156,11 @@ fn simulate_row(
     };
     let weather = match weather {
         Ok(w) => w,
-        Err(reason) => return failed(reason.clone()),
+        Err(reason) => return failed(reason.to_string()),
     };
     let result = match run_scenario(ship, weather, &sea, start, template) {
         Ok(r) => r,
-        Err(reason) => return failed(reason),
+        Err(reason) => return failed(reason.to_string()),
     };
     let outcome = result.outcome;
     RunRow {
@@ -195,20 +196,20 @@ pub(crate) fn grid_index(range: (f64, f64), steps: u32, p: f64) -> u64 {
 }
 
 /// The sea state of `run_index` for variant `variant_index` and its realised weather for
-/// `duration_s` (an error message when the ship cannot be put in it).
+/// `duration_s` (the error when the ship cannot be put in it).
 pub(crate) fn weather_of(
     study: &Study,
     point: &[f64],
     variant: &Variant,
     run_index: u64,
     duration_s: f64,
-) -> (SeaDraw, Result<Weather, String>) {
+) -> (SeaDraw, Result<Weather, FileError>) {
     let sea = study.environment.draw(point, &variant.ship);
-    let weather = study
-        .environment
-        .spec(&sea, study.seed)
-        .weather_for(&variant.ship, run_index, duration_s)
-        .map_err(|e| e.to_string());
+    let weather =
+        study
+            .environment
+            .spec(&sea, study.seed)
+            .weather_for(&variant.ship, run_index, duration_s);
     (sea, weather)
 }
 
