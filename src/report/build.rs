@@ -81,9 +81,26 @@ struct RunSeries {
     torque_limit_nm: Option<Vec<f64>>,
 }
 
-fn read_series(path: &Path) -> Result<RunSeries, String> {
-    let file = File::open(path).map_err(|e| e.to_string())?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| e.to_string())?;
+/// Why a time-series file cannot be read.
+#[derive(Debug, thiserror::Error)]
+enum SeriesError {
+    /// The file could not be opened.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    /// Not a Parquet file, or a corrupt one.
+    #[error(transparent)]
+    Parquet(#[from] parquet::errors::ParquetError),
+    /// A record batch could not be decoded.
+    #[error(transparent)]
+    Arrow(#[from] arrow_schema::ArrowError),
+    /// A column the plots need is missing (or not Float64).
+    #[error("no column `{0}`")]
+    MissingColumn(String),
+}
+
+fn read_series(path: &Path) -> Result<RunSeries, SeriesError> {
+    let file = File::open(path)?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file)?;
     let meta: Vec<(String, String)> = builder
         .metadata()
         .file_metadata()
@@ -100,13 +117,8 @@ fn read_series(path: &Path) -> Result<RunSeries, String> {
             .map(|(_, v)| v.clone())
             .unwrap_or_default()
     };
-    let reader = builder
-        .with_batch_size(1 << 20)
-        .build()
-        .map_err(|e| e.to_string())?;
-    let batches: Vec<RecordBatch> = reader
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
+    let reader = builder.with_batch_size(1 << 20).build()?;
+    let batches: Vec<RecordBatch> = reader.collect::<Result<_, _>>()?;
     let column = |name: &str| -> Option<Vec<f64>> {
         let mut out = Vec::new();
         for b in &batches {
@@ -116,7 +128,8 @@ fn read_series(path: &Path) -> Result<RunSeries, String> {
         }
         Some(out)
     };
-    let need = |name: &str| column(name).ok_or_else(|| format!("no column `{name}`"));
+    let need =
+        |name: &str| column(name).ok_or_else(|| SeriesError::MissingColumn(name.to_string()));
     Ok(RunSeries {
         label: format!(
             "run {} {} ({})",

@@ -603,10 +603,8 @@ mod tests {
         tp_s: Option<Distribution>,
     }
 
-    fn parse(toml_text: &str) -> Result<Distribution, String> {
-        toml::from_str::<Inputs>(toml_text)
-            .map(|i| i.hs_m)
-            .map_err(|e| e.to_string())
+    fn parse(toml_text: &str) -> Result<Distribution, toml::de::Error> {
+        toml::from_str::<Inputs>(toml_text).map(|i| i.hs_m)
     }
 
     #[test]
@@ -657,22 +655,31 @@ mod tests {
 
     #[test]
     fn parse_errors_are_clear() {
-        let e = parse("hs_m = \"six\"").unwrap_err();
+        let e = parse("hs_m = \"six\"").unwrap_err().to_string();
         assert!(e.contains("a number (a constant) or a table"), "{e}");
         let e = parse("hs_m = { distribution = \"uniform\", min = 4.0, max = 8.0, mean = 6 }")
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("unknown field `mean`"), "{e}");
-        let e = parse("hs_m = { distribution = \"gaussian\", mean = 6.0, sd = 1.0 }").unwrap_err();
+        let e = parse("hs_m = { distribution = \"gaussian\", mean = 6.0, sd = 1.0 }")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("unknown variant `gaussian`") && e.contains("lognormal"),
             "{e}"
         );
-        let e = parse("hs_m = { mean = 6.0, sd = 1.0 }").unwrap_err();
+        let e = parse("hs_m = { mean = 6.0, sd = 1.0 }")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("distribution"), "{e}");
-        let e = parse("hs_m = { distribution = \"normal\", mean = 6.0 }").unwrap_err();
+        let e = parse("hs_m = { distribution = \"normal\", mean = 6.0 }")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing field `sd`"), "{e}");
         // Validation runs at parse time, with the location of the table.
-        let e = parse("hs_m = { distribution = \"normal\", mean = 6.0, sd = -1 }").unwrap_err();
+        let e = parse("hs_m = { distribution = \"normal\", mean = 6.0, sd = -1 }")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("sd must be > 0") && e.contains("-1") && e.contains("line 1"),
             "{e}"

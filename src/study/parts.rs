@@ -423,12 +423,32 @@ pub(crate) struct RowSummary {
 
 /// An error reading a part.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot read run part `{path}`: {message}")]
+#[error("cannot read run part `{path}`: {problem}")]
 pub(crate) struct PartReadError {
     /// The part.
     pub(crate) path: PathBuf,
     /// What went wrong.
-    pub(crate) message: String,
+    pub(crate) problem: PartProblem,
+}
+
+/// What went wrong reading a part.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum PartProblem {
+    /// The file could not be opened.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    /// Not a Parquet file, or a corrupt one.
+    #[error(transparent)]
+    Parquet(#[from] parquet::errors::ParquetError),
+    /// A record batch could not be decoded.
+    #[error(transparent)]
+    Arrow(#[from] arrow_schema::ArrowError),
+    /// A column the summary needs is missing.
+    #[error("no column `{0}`")]
+    MissingColumn(String),
+    /// A column has another Arrow type than the run rows write.
+    #[error("column `{0}` has the wrong type")]
+    WrongType(String),
 }
 
 /// Reads the rows of a part file, in order, calling `each` for every row.
@@ -436,34 +456,34 @@ pub(crate) fn read_part(
     path: &Path,
     mut each: impl FnMut(RowSummary),
 ) -> Result<u64, PartReadError> {
-    let err = |m: String| PartReadError {
+    let err = |problem: PartProblem| PartReadError {
         path: path.to_path_buf(),
-        message: m,
+        problem,
     };
-    let file = File::open(path).map_err(|e| err(e.to_string()))?;
+    let file = File::open(path).map_err(|e| err(e.into()))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| err(e.to_string()))?
+        .map_err(|e| err(e.into()))?
         .with_batch_size(65_536)
         .build()
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(|e| err(e.into()))?;
     let mut n = 0;
     for batch in reader {
-        let batch = batch.map_err(|e| err(e.to_string()))?;
+        let batch = batch.map_err(|e| err(e.into()))?;
         n += read_batch(&batch, &mut each).map_err(err)?;
     }
     Ok(n)
 }
 
-fn col<'a, T: 'static>(batch: &'a RecordBatch, name: &str) -> Result<&'a T, String> {
+fn col<'a, T: 'static>(batch: &'a RecordBatch, name: &str) -> Result<&'a T, PartProblem> {
     batch
         .column_by_name(name)
-        .ok_or_else(|| format!("no column `{name}`"))?
+        .ok_or_else(|| PartProblem::MissingColumn(name.to_string()))?
         .as_any()
         .downcast_ref::<T>()
-        .ok_or_else(|| format!("column `{name}` has the wrong type"))
+        .ok_or_else(|| PartProblem::WrongType(name.to_string()))
 }
 
-fn read_batch(batch: &RecordBatch, each: &mut impl FnMut(RowSummary)) -> Result<u64, String> {
+fn read_batch(batch: &RecordBatch, each: &mut impl FnMut(RowSummary)) -> Result<u64, PartProblem> {
     let run = col::<UInt64Array>(batch, column::RUN_INDEX)?;
     let variant = col::<StringArray>(batch, column::VARIANT)?;
     let scenario = col::<StringArray>(batch, column::SCENARIO)?;

@@ -81,6 +81,17 @@ pub(crate) struct Tally {
     runs_seen: u64,
 }
 
+/// A run row the study does not know ([`Tally::add`]): the run table is another study's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub(crate) enum TallyError {
+    /// The row's variant is not one of the study's.
+    #[error("unknown variant `{0}` in the run table")]
+    UnknownVariant(String),
+    /// The row's scenario is not one of the study's.
+    #[error("unknown scenario `{0}` in the run table")]
+    UnknownScenario(String),
+}
+
 impl Tally {
     /// An empty tally for `study`.
     pub(crate) fn new(study: &Study) -> Tally {
@@ -125,18 +136,18 @@ impl Tally {
     }
 
     /// Adds one row (rows must come in the order they are written).
-    pub(crate) fn add(&mut self, row: &RowSummary) -> Result<(), String> {
+    pub(crate) fn add(&mut self, row: &RowSummary) -> Result<(), TallyError> {
         if !row.nominal {
             return Ok(());
         }
         let v = *self
             .variant_index
             .get(&row.variant)
-            .ok_or_else(|| format!("unknown variant `{}` in the run table", row.variant))?;
+            .ok_or_else(|| TallyError::UnknownVariant(row.variant.clone()))?;
         let s = *self
             .scenario_index
             .get(&row.scenario)
-            .ok_or_else(|| format!("unknown scenario `{}` in the run table", row.scenario))?;
+            .ok_or_else(|| TallyError::UnknownScenario(row.scenario.clone()))?;
         if self
             .pending
             .as_ref()
