@@ -1,7 +1,7 @@
 //! The words of every closed choice in the input files, each concept one enum with one spelling
 //! and one default, used by every file that has the key.
 //!
-//! | concept | key (environment file / study file) | words (default first) | older spellings accepted |
+//! | concept | key (environment file / study file) | words (default first) | other spellings accepted |
 //! |---|---|---|---|
 //! | wave spectrum | `waves.spectrum.model` / `environment.spectrum` | [`SpectrumModel`] | |
 //! | directional spreading | `waves.spreading.model` / `environment.spreading` | `long_crested`, `cos_2s`, `cos_n` | `none`, `cos2s`, `cosn` |
@@ -15,6 +15,8 @@
 //! | confidence interval | `sampling.interval` | `wilson` (default), `clopper_pearson` | |
 //! | engine envelope (ship file) | `engine.envelope` | `continuous`, `transient` | |
 //! | low-speed cross-flow (ship file) | `hull.low_speed.cross_flow` | `yoshimura`, `hoerner` | |
+//! | Blendermann wind ship type (ship file) | `wind.ship_type` (with `model = "blendermann"`) | [`BlendermannShipType`]: `car_carrier`, …, `tender` (required) | |
+//! | EEDI fuel (ship file) | `eedi.fuel` | [`Fuel`]: `mdo`, `lfo`, `hfo`, `lpg_propane`, `lpg_butane`, `ethane`, `lng`, `methanol`, `ethanol` (optional: without it C_F defaults to HFO main, diesel auxiliary) | `mgo` (= `mdo`) |
 //!
 //! The ship file's model choices (`resistance`, `propeller.open_water`, `propeller.wake`,
 //! `rudder`, `drift`, `wind`) and the study's `distribution` are serde-tagged enums of their own
@@ -33,6 +35,8 @@ use serde::{Deserialize, Serialize};
 use crate::environment::gust::GustSpectrum;
 use crate::physics::engine::EnvelopeLine;
 use crate::physics::waves::WaveDriftMode;
+use crate::physics::wind::BlendermannShipType;
+use crate::rules::eedi::Fuel;
 pub(crate) use crate::scenario::ScenarioKind;
 pub(crate) use crate::scenario::criteria::SpeedMeasure;
 
@@ -220,6 +224,24 @@ impl Word for CrossFlow {
     const ALL: &'static [Self] = &[CrossFlow::Yoshimura, CrossFlow::Hoerner];
 }
 
+impl Word for BlendermannShipType {
+    const ALL: &'static [Self] = &BlendermannShipType::ALL;
+}
+
+impl Word for Fuel {
+    const ALL: &'static [Self] = &[
+        Fuel::DieselGasOil,
+        Fuel::LightFuelOil,
+        Fuel::HeavyFuelOil,
+        Fuel::LpgPropane,
+        Fuel::LpgButane,
+        Fuel::Ethane,
+        Fuel::Lng,
+        Fuel::Methanol,
+        Fuel::Ethanol,
+    ];
+}
+
 impl Word for ScenarioKind {
     const ALL: &'static [Self] = &[
         ScenarioKind::Escape,
@@ -255,6 +277,31 @@ mod tests {
         round_trips::<CrossFlow>();
         round_trips::<ScenarioKind>();
         round_trips::<SpeedMeasure>();
+        round_trips::<BlendermannShipType>();
+        round_trips::<Fuel>();
+    }
+
+    #[test]
+    fn ship_file_spellings_are_kept() {
+        // The spellings ship files used before these were enums.
+        assert_eq!(
+            BlendermannShipType::from_word("cargo_vessel_container_on_deck"),
+            Some(BlendermannShipType::CargoVesselContainerOnDeck)
+        );
+        assert_eq!(
+            BlendermannShipType::from_word("lng_tanker"),
+            Some(BlendermannShipType::LngTanker)
+        );
+        assert_eq!(
+            BlendermannShipType::from_word("tanker_in_ballast"),
+            Some(BlendermannShipType::TankerInBallast)
+        );
+        assert_eq!(Fuel::from_word("mdo"), Some(Fuel::DieselGasOil));
+        assert_eq!(Fuel::from_word("mgo"), Some(Fuel::DieselGasOil));
+        assert_eq!(Fuel::from_word("lfo"), Some(Fuel::LightFuelOil));
+        assert_eq!(Fuel::from_word("hfo"), Some(Fuel::HeavyFuelOil));
+        assert_eq!(Fuel::from_word("lpg_propane"), Some(Fuel::LpgPropane));
+        assert_eq!(Fuel::from_word("coal"), None);
     }
 
     #[test]

@@ -45,6 +45,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use serde::{Deserialize, Serialize};
+
 use crate::math::{bracket, lerp};
 use crate::physics::Loads;
 
@@ -171,8 +173,10 @@ pub(crate) struct BlendermannCoefficients {
 }
 
 /// The 17 ship types of Blendermann (1994) as tabulated in Fossen (2021) §10.1.2 and MSS
-/// `blendermann94.m` (wind.md §3), in the table's order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// `blendermann94.m`, in the table's order; ship files name them in snake case (`wind.ship_type`,
+/// read as a `config` word).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub(crate) enum BlendermannShipType {
     /// 1. Car carrier.
     CarCarrier,

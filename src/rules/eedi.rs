@@ -21,7 +21,7 @@
 //! main engines with different fuels, dual-fuel weighting, and passenger / ro-ro / cruise
 //! ships (capacity in GT, uncertain reference lines, regulation.md §3.2 [M]).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::particulars::{Particulars, ShipType};
 use crate::physics::ship::ShipModel;
@@ -128,15 +128,19 @@ pub(crate) const CONTAINER_CAPACITY_FRACTION: f64 = 0.70;
 /// ΣMCR_ME [kW] from which the auxiliary power rule changes (regulation.md §3.1, [M]).
 pub(crate) const AUX_POWER_MCR_THRESHOLD_KW: f64 = 10_000.0;
 
-/// Fuels with a conversion factor C_F (MEPC.364(79) §2.2.1; regulation.md §3.1, [M]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// Fuels with a conversion factor C_F (MEPC.364(79) §2.2.1), as the ship file's `eedi.fuel`
+/// names them (read as a `config` word).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub(crate) enum Fuel {
-    /// Diesel / gas oil (ISO 8217 DMX–DMB; "mdo", "mgo").
+    /// Diesel / gas oil (ISO 8217 DMX–DMB): `mdo`, also read as `mgo`.
+    #[serde(rename = "mdo", alias = "mgo")]
     DieselGasOil,
-    /// Light fuel oil.
+    /// Light fuel oil: `lfo`.
+    #[serde(rename = "lfo")]
     LightFuelOil,
-    /// Heavy fuel oil.
+    /// Heavy fuel oil: `hfo`.
+    #[serde(rename = "hfo")]
     HeavyFuelOil,
     /// LPG, propane.
     LpgPropane,
@@ -153,20 +157,6 @@ pub(crate) enum Fuel {
 }
 
 impl Fuel {
-    /// The ship-file names (`eedi.fuel`), each with its fuel.
-    pub(crate) const NAMES: [(&'static str, Fuel); 10] = [
-        ("mdo", Fuel::DieselGasOil),
-        ("mgo", Fuel::DieselGasOil),
-        ("lfo", Fuel::LightFuelOil),
-        ("hfo", Fuel::HeavyFuelOil),
-        ("lpg_propane", Fuel::LpgPropane),
-        ("lpg_butane", Fuel::LpgButane),
-        ("ethane", Fuel::Ethane),
-        ("lng", Fuel::Lng),
-        ("methanol", Fuel::Methanol),
-        ("ethanol", Fuel::Ethanol),
-    ];
-
     /// C_F [t CO₂ / t fuel] (MEPC.364(79) §2.2.1 table; regulation.md §3.1, [M]).
     pub(crate) fn carbon_factor(self) -> f64 {
         match self {
@@ -180,19 +170,6 @@ impl Fuel {
             Fuel::Methanol => 1.375,
             Fuel::Ethanol => 1.913,
         }
-    }
-
-    /// The fuel of a ship-file name, if known.
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::NAMES
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, f)| *f)
-    }
-
-    /// The known ship-file names, comma-separated, for error messages.
-    pub(crate) fn names() -> String {
-        Self::NAMES.map(|(n, _)| n).join(", ")
     }
 }
 
@@ -1283,9 +1260,6 @@ mod tests {
         assert!(e.contains("3000") && e.contains("4000 t and above"), "{e}");
         assert!(required_eedi(ShipType::BulkCarrier, f64::NAN, EediPhase::Phase2).is_err());
         assert!(required_eexi(ShipType::ContainerShip, 9_000.0).is_err());
-        assert_eq!(Fuel::parse("coal"), None);
-        assert!(Fuel::names().contains("hfo"));
-        assert_eq!(Fuel::parse("mgo"), Some(Fuel::DieselGasOil));
     }
 
     #[test]

@@ -336,10 +336,25 @@ mod tests {
     }
 
     #[test]
+    fn unknown_blendermann_ship_type_names_file_key_and_words() {
+        let m = message(&S175.replace(
+            "ship_type = \"container_ship_loaded\"",
+            "ship_type = \"yacht\"",
+        ));
+        assert!(
+            m.contains("test.toml")
+                && m.contains("key `wind.ship_type` = \"yacht\"")
+                && m.contains("\"car_carrier\", ")
+                && m.contains("or \"tender\""),
+            "{m}"
+        );
+    }
+
+    #[test]
     fn eedi_section_errors_name_the_key() {
         let m = message(&KVLCC2.replace("fuel = \"hfo\"", "fuel = \"coal\""));
         assert!(
-            m.contains("eedi.fuel") && m.contains("coal") && m.contains("hfo, "),
+            m.contains("eedi.fuel") && m.contains("coal") && m.contains("\"hfo\", "),
             "{m}"
         );
         let m =

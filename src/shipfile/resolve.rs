@@ -807,13 +807,7 @@ fn resolve_eedi(
             Fuel::DieselGasOil.carbon_factor(),
         ),
         Some(name) => {
-            let f = Fuel::parse(name).ok_or_else(|| {
-                c.invalid(
-                    "eedi.fuel",
-                    format!("\"{name}\""),
-                    format!("must be one of {}", Fuel::names()),
-                )
-            })?;
+            let f: Fuel = c.word("eedi.fuel", name)?;
             (f.carbon_factor(), f.carbon_factor())
         }
     };

@@ -1,8 +1,9 @@
 //! The `[wind]` section of a ship file: the ship's wind-load coefficients and windage.
 //!
-//! - `model = "fujiwara"`: Fujiwara et al. (2005) regression (handbook `wind.md` §2); no heel
-//!   coefficient is published, so K_w = 0;
-//! - `model = "blendermann"`: Blendermann (1994) with a ship type from his table (`wind.md` §3);
+//! - `model = "fujiwara"`: Fujiwara et al. (2005) regression; no heel coefficient is
+//!   published, so K_w = 0;
+//! - `model = "blendermann"`: Blendermann (1994) with a ship type from his table
+//!   ([`BlendermannShipType`], a `config` word);
 //! - `model = "table"`: the user's C_X, C_Y, C_K, C_N over the apparent wind angle 0–180°
 //!   (coming from, 0 = head wind, weatherly signs: C_X > 0 forward, C_Y > 0 to starboard,
 //!   C_K > 0 starboard down, C_N > 0 bow to starboard, for wind from starboard), mirrored for
@@ -55,27 +56,6 @@ pub(crate) enum RawWind {
         air_density_kg_m3: Option<f64>,
     },
 }
-
-/// Names of the Blendermann ship types in ship files, in his table's order.
-pub(crate) const BLENDERMANN_TYPE_NAMES: [&str; 17] = [
-    "car_carrier",
-    "cargo_vessel_loaded",
-    "cargo_vessel_container_on_deck",
-    "container_ship_loaded",
-    "destroyer",
-    "diving_support_vessel",
-    "drilling_vessel",
-    "ferry",
-    "fishing_vessel",
-    "lng_tanker",
-    "offshore_supply_vessel",
-    "passenger_liner",
-    "research_vessel",
-    "speed_boat",
-    "tanker_loaded",
-    "tanker_in_ballast",
-    "tender",
-];
 
 /// Resolves `[wind]`; `beam_m` and `lpp_m` bound the inputs.
 pub(crate) fn resolve(
@@ -151,17 +131,7 @@ pub(crate) fn resolve(
             lateral_centroid_x_m,
             air_density_kg_m3,
         } => {
-            let kind = BLENDERMANN_TYPE_NAMES
-                .iter()
-                .position(|n| n == ship_type)
-                .map(|i| BlendermannShipType::ALL[i])
-                .ok_or_else(|| {
-                    err(
-                        "ship_type",
-                        format!("\"{ship_type}\""),
-                        format!("must be one of {}", BLENDERMANN_TYPE_NAMES.join(", ")),
-                    )
-                })?;
+            let kind: BlendermannShipType = c.word("wind.ship_type", ship_type)?;
             let mut m = WindLoadModel::blendermann(BlendermannInputs {
                 coefficients: kind.coefficients(),
                 frontal_area_m2: area("frontal_area_m2", *frontal_area_m2)?,
