@@ -85,9 +85,10 @@ pub(crate) fn gamma(x: f64) -> f64 {
     }
 }
 
-/// The JONSWAP peak-enhancement factor γ recommended for a sea state (`waves.md` §2.3).
+/// The JONSWAP peak-enhancement factor γ recommended for a sea state: the default of
+/// environment files and studies.
 ///
-/// The OpenFAST/mhkit/WEC-Sim "DEFAULT" rule, with r = T_p/√H_s (H_s in m, T_p in s): γ = 5 for
+/// The DNV-RP-C205 §3.5.5.5 rule (also the OpenFAST/MHKiT/WEC-Sim "DEFAULT"), with r = T_p/√H_s (H_s in m, T_p in s): γ = 5 for
 /// r ≤ 3.6, exp(5.75 − 1.15 r) for 3.6 < r < 5, and 1 for r ≥ 5. A zero or negative H_s (no wind
 /// sea to speak of) and NaN inputs give γ = 1, i.e. plain Pierson–Moskowitz.
 pub fn default_jonswap_gamma(hs_m: f64, tp_s: f64) -> f64 {

@@ -10,14 +10,14 @@ use std::path::PathBuf;
 
 use crate::envfile::{EnvironmentSpec, Sea, WaveSpec, WindSpec};
 use crate::environment::scatter::peak_period_from_zero_crossing;
-use crate::environment::spectrum::{Spectrum, Spreading};
+use crate::environment::spectrum::{Spectrum, Spreading, default_jonswap_gamma};
 use crate::physics::ship::ShipModel;
 use crate::rules::level2::adverse_conditions;
 use crate::units::GRAVITY_MPS2;
 
 use super::resolve::{
-    ENVIRONMENT_DIMENSIONS, EnvironmentModel, SCENARIO_DIMENSIONS, SeaModel, SpectrumShape,
-    StudyScenario, WindSpeedModel,
+    ENVIRONMENT_DIMENSIONS, EnvironmentModel, JonswapGamma, SCENARIO_DIMENSIONS, SeaModel,
+    SpectrumShape, StudyScenario, WindSpeedModel,
 };
 use crate::config::vocabulary::SpreadingModel;
 
@@ -64,29 +64,52 @@ pub(crate) fn fully_developed_wind_mps(hs_m: f64) -> f64 {
     (GRAVITY_MPS2 * hs_m.max(0.0) / 0.21).sqrt() / U195_OVER_U10
 }
 
+/// The DNV-RP-C205 γ of a scatter cell's sea state, which gives T_z where the rule needs T_p:
+/// the γ consistent with the T_p it implies. T_p falls as γ rises and the rule's γ falls as T_p
+/// rises, so iterating from Pierson–Moskowitz (γ = 1) rises monotonically to the smallest
+/// consistent γ (at most 5).
+fn scatter_rule_gamma(hs_m: f64, tz_s: f64) -> f64 {
+    let mut gamma = 1.0;
+    for _ in 0..50 {
+        let next = default_jonswap_gamma(hs_m, peak_period_from_zero_crossing(tz_s, gamma));
+        if (next - gamma).abs() <= 1e-9 {
+            return next;
+        }
+        gamma = next;
+    }
+    gamma
+}
+
 impl EnvironmentModel {
     /// The environment for `ship` at hypercube point `u` (its first
     /// [`ENVIRONMENT_DIMENSIONS`] coordinates are used).
     pub(crate) fn draw(&self, u: &[f64], ship: &ShipModel) -> SeaDraw {
         let (adverse_hs, adverse_wind) = adverse_conditions(ship.lpp_m);
-        let mut gamma = match self.spectrum {
-            SpectrumShape::Jonswap => self.gamma.value(u[3]),
-            SpectrumShape::PiersonMoskowitz => 1.0,
+        // γ given (or prescribed by the sea model), or None for the DNV-RP-C205 rule.
+        let given_gamma = match (self.spectrum, &self.gamma) {
+            (SpectrumShape::PiersonMoskowitz, _) => Some(1.0),
+            (SpectrumShape::Jonswap, JonswapGamma::Sampled(g)) => Some(g.value(u[3])),
+            (SpectrumShape::Jonswap, JonswapGamma::Dnv) => None,
         };
-        let (hs_m, tp_s, tz_s, scatter_cell) = match &self.sea {
-            SeaModel::ImoAdverse { tp_s } => (adverse_hs, tp_s.value(u[0]), f64::NAN, -1),
+        let (hs_m, tp_s, tz_s, gamma, scatter_cell) = match &self.sea {
+            SeaModel::ImoAdverse { tp_s } => {
+                let tp_s = tp_s.value(u[0]);
+                let gamma = given_gamma.unwrap_or_else(|| default_jonswap_gamma(adverse_hs, tp_s));
+                (adverse_hs, tp_s, f64::NAN, gamma, -1)
+            }
             SeaModel::Distributions { hs_m, tp_s } => {
-                (hs_m.value(u[0]), tp_s.value(u[1]), f64::NAN, -1)
+                let (hs_m, tp_s) = (hs_m.value(u[0]), tp_s.value(u[1]));
+                let gamma = given_gamma.unwrap_or_else(|| default_jonswap_gamma(hs_m, tp_s));
+                (hs_m, tp_s, f64::NAN, gamma, -1)
             }
             SeaModel::Scatter { diagram, .. } => {
                 let s = diagram.sample(u[0], u[1], u[2]);
-                if self.spectrum == SpectrumShape::PiersonMoskowitz {
-                    gamma = 1.0;
-                }
+                let gamma = given_gamma.unwrap_or_else(|| scatter_rule_gamma(s.hs_m, s.tz_s));
                 (
                     s.hs_m,
                     peak_period_from_zero_crossing(s.tz_s, gamma),
                     s.tz_s,
+                    gamma,
                     s.cell_index as i64,
                 )
             }
@@ -179,5 +202,19 @@ mod tests {
         let hs = 0.21 * 20.0 * 20.0 / GRAVITY_MPS2;
         assert!((fully_developed_wind_mps(hs) * U195_OVER_U10 - 20.0).abs() < 1e-9);
         assert!((U195_OVER_U10 - 1.95f64.powf(1.0 / 7.0)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn scatter_gamma_is_consistent_with_its_peak_period() {
+        // Steep (γ = 5), intermediate and swell-like (γ = 1) cells.
+        for (hs, tz) in [(8.0, 7.5), (4.0, 7.5), (5.0, 8.5), (2.0, 11.5)] {
+            let g = scatter_rule_gamma(hs, tz);
+            let tp = peak_period_from_zero_crossing(tz, g);
+            assert!(
+                (default_jonswap_gamma(hs, tp) - g).abs() < 1e-6,
+                "{hs} {tz}: {g}"
+            );
+            assert!((1.0..=5.0).contains(&g), "{g}");
+        }
     }
 }

@@ -81,7 +81,8 @@ pub(crate) struct RawEnvironment {
     pub(crate) hs_max_m: Option<f64>,
     /// Spectrum: `jonswap` (default) or `pierson_moskowitz` (default for `scatter`, IACS Rec. 34).
     pub(crate) spectrum: Option<String>,
-    /// JONSWAP peak enhancement γ [-] (default 3.3).
+    /// JONSWAP peak enhancement γ [-] (default: the DNV-RP-C205 rule of each sea state; 3.3
+    /// for `imo_adverse`, MEPC.1/Circ.850/Rev.3).
     pub(crate) gamma: Option<Distribution>,
     /// `long_crested` (default for `distributions`), `cos_2s` or `cos_n` (default for
     /// `imo_adverse` and `scatter`: n = 2 is the IMO and IACS cos² rule).

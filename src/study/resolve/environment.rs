@@ -4,7 +4,8 @@ use super::check::StudyCheck;
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
 use super::{
-    EnvironmentModel, FileError, SampledInput, SeaModel, SpectrumShape, Variant, WindSpeedModel,
+    EnvironmentModel, FileError, JonswapGamma, SampledInput, SeaModel, SpectrumShape, Variant,
+    WindSpeedModel,
 };
 use crate::config::Check;
 use crate::config::ranges;
@@ -149,13 +150,19 @@ pub(super) fn resolve_environment(
             e.gamma.is_some(),
         )?;
     }
-    let gamma = ctx.input(
-        "environment.gamma",
-        e.gamma.as_ref(),
-        3.3,
-        ranges::JONSWAP_GAMMA,
-        1.0,
-    )?;
+    // γ defaults to the DNV-RP-C205 rule of each sea state, as in environment files; the
+    // Rev.3 adverse conditions prescribe JONSWAP with γ = 3.3 (MEPC.1/Circ.850/Rev.3).
+    let gamma = match (&e.gamma, kind) {
+        (None, SeaModelKind::ImoAdverse) => JonswapGamma::Sampled(SampledInput::constant(3.3)),
+        (None, _) => JonswapGamma::Dnv,
+        (Some(d), _) => JonswapGamma::Sampled(ctx.input(
+            "environment.gamma",
+            Some(d),
+            1.0,
+            ranges::JONSWAP_GAMMA,
+            1.0,
+        )?),
+    };
     // The rule-based sea states carry their rule's spreading, cos² (MEPC.1/Circ.850/Rev.3 and
     // IACS Rec. 34), as `scatter` carries its spectrum; otherwise the sea is long-crested unless
     // told, as in environment files.

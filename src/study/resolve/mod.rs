@@ -246,6 +246,29 @@ mod tests {
     }
 
     #[test]
+    fn gamma_defaults_to_the_dnv_rule_except_for_the_rev3_sea() {
+        // Without `gamma`, a study follows DNV-RP-C205 §3.5.5.5 per sea state, as environment
+        // files do; the Rev.3 adverse conditions keep their prescribed 3.3.
+        let t = nightly_text().replace("gamma = 3.3\n", "");
+        assert!(!t.contains("gamma ="));
+        let s = resolve(&t).unwrap();
+        assert!(matches!(s.environment.gamma, JonswapGamma::Dnv));
+        let ship = &s.variants[0].ship;
+        let u = [0.5; ENVIRONMENT_DIMENSIONS];
+        let draw = s.environment.draw(&u, ship);
+        let rule = crate::environment::spectrum::default_jonswap_gamma(draw.hs_m, draw.tp_s);
+        assert_eq!(draw.gamma, rule);
+        let t = t
+            .replace("model = \"distributions\"", "model = \"imo_adverse\"")
+            .lines()
+            .filter(|l| !l.starts_with("hs_m =") && !l.starts_with("wind_speed_kn ="))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let s = resolve(&t).unwrap();
+        assert_eq!(s.environment.draw(&u, ship).gamma, 3.3);
+    }
+
+    #[test]
     fn spreading_defaults_follow_the_sea_model() {
         use crate::config::vocabulary::SpreadingModel;
         // Without `spreading`, independent distributions are long-crested (as environment

@@ -119,6 +119,17 @@ pub(crate) enum WindSpeedModel {
     PiersonMoskowitz,
 }
 
+/// Where a study's JONSWAP γ comes from.
+#[derive(Debug, Clone)]
+pub(crate) enum JonswapGamma {
+    /// The study's `gamma`, or the value a rule-based sea model prescribes (3.3 for
+    /// `imo_adverse`, MEPC.1/Circ.850/Rev.3).
+    Sampled(SampledInput),
+    /// The DNV-RP-C205 §3.5.5.5 rule for each drawn sea state
+    /// ([`crate::environment::spectrum::default_jonswap_gamma`]), as in environment files.
+    Dnv,
+}
+
 /// The environment model of a study.
 #[derive(Debug, Clone)]
 pub(crate) struct EnvironmentModel {
@@ -126,8 +137,8 @@ pub(crate) struct EnvironmentModel {
     pub(crate) sea: SeaModel,
     /// Spectrum shape.
     pub(crate) spectrum: SpectrumShape,
-    /// γ [-].
-    pub(crate) gamma: SampledInput,
+    /// JONSWAP γ [-] (unused with Pierson–Moskowitz).
+    pub(crate) gamma: JonswapGamma,
     /// Spreading family.
     pub(crate) spreading: SpreadingModel,
     /// Spreading exponent [-].
