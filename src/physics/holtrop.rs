@@ -6,9 +6,10 @@
 //!
 //! The two papers differ in the form factor 1 + k₁ and in the wave resistance R_W, and the two
 //! forms are **not interchangeable** (handbook §3.3: 1.156 vs 1.185 for the 1982 example ship).
-//! [`resistance`] uses the 1984 forms of both; [`resistance_with`] lets the caller pick each one
-//! through [`HoltropOptions`] (the 1982 worked example of handbook §3.9 is only reproduced with
-//! the 1982 forms). Which paper each part comes from, as the handbook documents it:
+//! The simulation ([`PreparedHoltrop`]) uses the 1984 forms of both; the 1982 forms are compiled
+//! for the unit tests only, which reproduce the worked example of handbook §3.9 with them (it is
+//! only reproduced with the 1982 forms). Which paper each part comes from, as the handbook
+//! documents it:
 //!
 //! | Part | Form used | Handbook | Tag |
 //! |---|---|---|---|
@@ -21,7 +22,6 @@
 //! | bow-thruster tunnel R_BTO = ρV²πd²C_BTO | one form | §3.7 | **\[M\]** |
 //! | roughness allowance ΔC_A (k_S > 150 µm) | one form | §3.7 | **\[M\]** |
 //! | C_stern and 1 + k₂ tables (input guidance only) | – | §3.3, §3.7 | **\[M\]** |
-//! | regression ranges in [`validity_warnings`] | H&M 1982 sample | §3.8 | **\[M\]** |
 //!
 //! Low speed (handbook §3.5 and `model.md` §5 S9): R_W contains Fn^−0.9, Fn^−2 and Fn^−3.29,
 //! which are infinite at Fn = 0 (and cos(λ Fn^−2) is then NaN). Wave resistance is negligible for
@@ -29,8 +29,8 @@
 //! factor V², so R(0) = 0 exactly, and every component is finite for every finite speed ≥ 0.
 //!
 //! Nothing here validates the hull: a hull outside the method's range still gives finite numbers
-//! (bases of fractional powers are clamped, see [`HoltropHull`]), and [`validity_warnings`] says
-//! what is out of range.
+//! (bases of fractional powers are clamped, see [`HoltropHull`]); nothing checks the handbook's
+//! regression ranges (§3.8).
 
 use crate::physics::friction::ittc1957_friction;
 
@@ -38,13 +38,6 @@ use crate::physics::friction::ittc1957_friction;
 /// "g = 9.81 m/s²"). The crate's standard gravity is 9.80665; the 0.035 % difference changes Fn
 /// and R_W slightly, so pass this value to reproduce the published numbers.
 pub(crate) const HOLTROP_GRAVITY_MPS2: f64 = 9.81;
-
-/// Sea-water density \[kg/m³\] of the Holtrop–Mennen 1982 example (handbook §3.1, 15 °C).
-pub(crate) const SEA_WATER_DENSITY_KG_M3: f64 = 1025.0;
-
-/// Sea-water kinematic viscosity \[m²/s\] at 15 °C, the value of the Holtrop–Mennen 1982 example
-/// (handbook §3.1).
-pub(crate) const SEA_WATER_VISCOSITY_M2_S: f64 = 1.18831e-6;
 
 /// Below this Froude number R_W is returned as 0 \[-\].
 ///
@@ -129,6 +122,7 @@ pub(crate) struct HoltropHull {
 /// Which published form of the form factor 1 + k₁ to use (handbook §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) enum FormFactorVariant {
+    #[cfg(test)]
     /// Holtrop & Mennen (1982): c₁₃{0.93 + c₁₂ (B/L_R)^0.92497 (0.95 − C_P)^−0.521448 …}.
     Holtrop1982,
     /// Holtrop (1984): 0.93 + 0.487118 c₁₄ (B/L)^1.06806 (T/L)^0.46106 ….
@@ -139,6 +133,7 @@ pub(crate) enum FormFactorVariant {
 /// Which published form of the wave resistance R_W to use (handbook §3.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) enum WaveResistanceVariant {
+    #[cfg(test)]
     /// Holtrop & Mennen (1982): one formula with m₂ = c₁₅ C_P² exp(−0.1 Fn^−2), at every Fn.
     Holtrop1982,
     /// Holtrop (1984): m₄ = 0.4 c₁₅ exp(−0.034 Fn^−3.29); R_W-A up to Fn 0.40, R_W-B from
@@ -157,11 +152,12 @@ pub(crate) struct HoltropOptions {
 }
 
 impl HoltropOptions {
-    /// Holtrop (1984) throughout: what [`resistance`] uses.
+    /// Holtrop (1984) throughout: what the simulation uses.
     pub(crate) const HOLTROP_1984: HoltropOptions = HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1984,
         wave_resistance: WaveResistanceVariant::Holtrop1984,
     };
+    #[cfg(test)]
     /// Holtrop & Mennen (1982) throughout: reproduces the worked example of handbook §3.9.
     pub(crate) const HOLTROP_MENNEN_1982: HoltropOptions = HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1982,
@@ -250,19 +246,6 @@ pub(crate) struct HoltropComponents {
     pub(crate) correlation_allowance: f64,
     /// Effective power P_E = R_T V \[W\].
     pub(crate) effective_power_w: f64,
-}
-
-/// (1 + k₂)_eq = Σ(1 + k₂)ᵢ Sᵢ / Σ Sᵢ (handbook §3.7, \[V\]) and the total area Σ Sᵢ, from
-/// `(area_m2, one_plus_k2)` pairs. Returns `(total_area_m2, equivalent_one_plus_k2)`;
-/// the equivalent factor is 1 when the total area is not positive.
-pub(crate) fn equivalent_appendage_form_factor(appendages: &[(f64, f64)]) -> (f64, f64) {
-    let area: f64 = appendages.iter().map(|&(s, _)| s).sum();
-    let weighted: f64 = appendages.iter().map(|&(s, k)| s * k).sum();
-    if area > 0.0 {
-        (area, weighted / area)
-    } else {
-        (area, 1.0)
-    }
 }
 
 /// x^e with the base clamped to at least [`MIN_POWER_BASE`], so out-of-range hulls stay finite.
@@ -363,7 +346,7 @@ pub(crate) fn hull_coefficients(hull: &HoltropHull) -> HoltropCoefficients {
     let c1 = 2223105.0 * ppow(c7, 3.78613) * ppow(t / b, 1.07961) * ppow(90.0 - ie_deg, -1.37565);
     // c₃ = 0.56 A_BT^1.5/{B T (0.31 √A_BT + T_F − h_B)}. A bulb whose centroid sits above
     // T_F + 0.31√A_BT makes the denominator ≤ 0, where the regression means nothing: treat it as
-    // no bulb effect on R_W (c₃ = 0, c₂ = 1); validity_warnings reports it.
+    // no bulb effect on R_W (c₃ = 0, c₂ = 1).
     let c3 = {
         let d = b * t * (0.31 * abt.sqrt() + tf - hb);
         if abt > 0.0 && d > 0.0 {
@@ -458,6 +441,7 @@ fn wave_resistance_per_weight(
     // d = −0.9 (handbook §3.5).
     const D: f64 = -0.9;
     match variant {
+        #[cfg(test)]
         WaveResistanceVariant::Holtrop1982 => {
             let m2 = c.c15 * c.prismatic_coefficient.powi(2) * (-0.1 * fn_.powi(-2)).exp();
             let cos_term = (c.lambda * fn_.powi(-2)).cos();
@@ -492,10 +476,12 @@ fn wave_resistance_per_weight(
 ///
 /// Negative speeds are treated as 0 (the method is for ahead motion only); the result is finite
 /// and every component except the signed R_A is ≥ 0 for every finite speed; R(0) = 0 exactly.
+#[cfg(test)]
 pub(crate) fn resistance(hull: &HoltropHull, speed_mps: f64) -> HoltropComponents {
     resistance_with(hull, speed_mps, HoltropOptions::HOLTROP_1984)
 }
 
+#[cfg(test)]
 /// As [`resistance`], with the 1982/1984 variant of 1 + k₁ and R_W chosen by `options`.
 pub(crate) fn resistance_with(
     hull: &HoltropHull,
@@ -506,7 +492,7 @@ pub(crate) fn resistance_with(
 }
 
 /// A hull with its speed-independent coefficients worked out once, for evaluation at every
-/// step of a simulation: [`PreparedHoltrop::resistance`] gives exactly what [`resistance`] gives.
+/// step of a simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedHoltrop {
     /// The hull form.
@@ -522,7 +508,7 @@ impl PreparedHoltrop {
         PreparedHoltrop { hull, coefficients }
     }
 
-    /// The Holtrop (1984) resistance at `speed_mps`, as [`resistance`].
+    /// The Holtrop (1984) resistance at `speed_mps`.
     pub(crate) fn resistance(&self, speed_mps: f64) -> HoltropComponents {
         resistance_for(
             &self.hull,
@@ -558,6 +544,7 @@ fn resistance_for(
     let frictional_n = q * s * cf;
 
     let form_factor = match options.form_factor {
+        #[cfg(test)]
         FormFactorVariant::Holtrop1982 => c.form_factor_1982,
         FormFactorVariant::Holtrop1984 => c.form_factor_1984,
     };
@@ -640,205 +627,16 @@ fn resistance_for(
     }
 }
 
-/// One row of the Holtrop & Mennen (1982) regression sample (handbook §3.8, \[M\]).
-struct SampleRange {
-    name: &'static str,
-    fn_max: f64,
-    cp: (f64, f64),
-    l_over_b: (f64, f64),
-    b_over_t: (f64, f64),
-}
-
-/// Handbook §3.8 table \[M\] (approximate ranges of the 1982 regression sample).
-const SAMPLE_RANGES: [SampleRange; 5] = [
-    SampleRange {
-        name: "tankers, bulk carriers",
-        fn_max: 0.24,
-        cp: (0.73, 0.85),
-        l_over_b: (5.1, 7.1),
-        b_over_t: (2.4, 3.2),
-    },
-    SampleRange {
-        name: "trawlers, coasters, tugs",
-        fn_max: 0.38,
-        cp: (0.55, 0.65),
-        l_over_b: (3.9, 6.3),
-        b_over_t: (2.1, 3.0),
-    },
-    SampleRange {
-        name: "container ships, destroyer types",
-        fn_max: 0.45,
-        cp: (0.55, 0.67),
-        l_over_b: (6.0, 9.5),
-        b_over_t: (3.0, 4.0),
-    },
-    SampleRange {
-        name: "cargo liners",
-        fn_max: 0.30,
-        cp: (0.56, 0.75),
-        l_over_b: (5.3, 8.0),
-        b_over_t: (2.4, 4.0),
-    },
-    SampleRange {
-        name: "RoRo ships, car ferries",
-        fn_max: 0.35,
-        cp: (0.55, 0.67),
-        l_over_b: (5.3, 8.0),
-        b_over_t: (3.2, 4.0),
-    },
-];
-
-/// Human-readable warnings for `hull` at `speed_mps` outside the range of the method (handbook
-/// §3.8): non-positive or non-finite inputs, the structural limits visible in the formulas \[V\]
-/// (0.25 < C_P < 0.95, 1 − C_P ± 0.0225 lcb > 0, L_R > 0, i_E < 90°, and the clamps applied in
-/// this module), and the approximate regression ranges of the 1982 sample by ship type \[M\].
-/// An empty vector means no warning. The ranges do not depend on the variant; note that the
-/// 1984 revision extends R_W beyond the 1982 Fn limits through the R_W-B branch.
-pub(crate) fn validity_warnings(hull: &HoltropHull, speed_mps: f64) -> Vec<String> {
-    let mut w = Vec::new();
-    let positive = [
-        ("L_WL", hull.length_wl_m),
-        ("B", hull.beam_m),
-        ("T_F", hull.draught_fore_m),
-        ("T_A", hull.draught_aft_m),
-        ("displacement", hull.displacement_m3),
-        ("C_M", hull.midship_coefficient),
-        ("C_WP", hull.waterplane_coefficient),
-        ("water density", hull.water_density_kg_m3),
-        ("kinematic viscosity", hull.kinematic_viscosity_m2_s),
-        ("gravity", hull.gravity_mps2),
-    ];
-    for (name, x) in positive {
-        if !(x.is_finite() && x > 0.0) {
-            w.push(format!("{name} = {x} must be finite and > 0"));
-        }
-    }
-    let non_negative = [
-        ("A_BT", hull.bulb_area_m2),
-        ("A_T", hull.transom_area_m2),
-        ("S_APP", hull.appendage_area_m2),
-        ("bow-thruster diameter", hull.bow_thruster_diameter_m),
-        ("C_BTO", hull.bow_thruster_drag_coefficient),
-    ];
-    for (name, x) in non_negative {
-        if !(x.is_finite() && x >= 0.0) {
-            w.push(format!("{name} = {x} must be finite and ≥ 0"));
-        }
-    }
-    for (name, x) in [
-        ("lcb", hull.lcb_percent_l),
-        ("h_B", hull.bulb_centre_height_m),
-        ("C_stern", hull.stern_coefficient),
-        ("1 + k2", hull.appendage_form_factor),
-    ] {
-        if !x.is_finite() {
-            w.push(format!("{name} = {x} must be finite"));
-        }
-    }
-    if let Some(s) = hull.wetted_surface_m2
-        && !(s.is_finite() && s > 0.0)
-    {
-        w.push(format!("given S = {s} m² must be finite and > 0"));
-    }
-    if !speed_mps.is_finite() || speed_mps < 0.0 {
-        w.push(format!(
-            "speed {speed_mps} m/s: the method is for ahead speed ≥ 0 (treated as 0)"
-        ));
-    }
-    if !w.is_empty() {
-        // The derived quantities below would be meaningless.
-        return w;
-    }
-
-    let c = hull_coefficients(hull);
-    let cp = c.prismatic_coefficient;
-    let lcb = hull.lcb_percent_l;
-    let l_over_b = hull.length_wl_m / hull.beam_m;
-    let b_over_t = hull.beam_m / c.mean_draught_m;
-    let fn_ = speed_mps / (hull.gravity_mps2 * hull.length_wl_m).sqrt();
-
-    // Structural limits [V] (handbook §3.8).
-    if !(cp > 0.25 && cp < 0.95) {
-        w.push(format!(
-            "C_P = {cp:.4} outside 0.25 < C_P < 0.95 (L_R and 1 + k1 formulas)"
-        ));
-    }
-    if 1.0 - cp + 0.0225 * lcb <= 0.0 || 1.0 - cp - 0.0225 * lcb <= 0.0 {
-        w.push(format!(
-            "1 − C_P ± 0.0225 lcb ≤ 0 (C_P = {cp:.4}, lcb = {lcb} %)"
-        ));
-    }
-    if c.length_of_run_m <= 0.0 {
-        w.push(format!(
-            "length of run L_R = {:.3} m ≤ 0",
-            c.length_of_run_m
-        ));
-    }
-    let ie_deg = c.half_entrance_angle_rad.to_degrees();
-    if !(ie_deg > 0.0 && ie_deg < 90.0) {
-        w.push(format!(
-            "half angle of entrance i_E = {ie_deg:.2}° outside (0°, 90°)"
-        ));
-    }
-    if c.c5 <= 0.0 {
-        w.push("A_T ≥ 1.25 B T C_M: c5 clamped to 0, so R_W = 0".to_string());
-    }
-    if hull.bulb_area_m2 > 0.0 {
-        let tf = hull.draught_fore_m;
-        let hb = hull.bulb_centre_height_m;
-        if 0.31 * hull.bulb_area_m2.sqrt() + tf - hb <= 0.0 {
-            w.push(
-                "bulb centroid above T_F + 0.31√A_BT: c3 set to 0 (no bulb effect on R_W)"
-                    .to_string(),
-            );
-        }
-        if tf - 1.5 * hb <= 0.0 {
-            w.push("T_F ≤ 1.5 h_B: bulb emergence factor exp(−3 P_B^−2) set to 1".to_string());
-        }
-        if tf - hb - 0.25 * hull.bulb_area_m2.sqrt() < 0.0 {
-            w.push("bulb immersion T_F − h_B − 0.25√A_BT < 0: clamped to 0 in Fn_i".to_string());
-        }
-    }
-    if c.correlation_allowance < 0.0 {
-        w.push(format!(
-            "correlation allowance C_A = {:.3e} < 0 (very long ship)",
-            c.correlation_allowance
-        ));
-    }
-    if fn_ > 0.40 && l_over_b <= 2.0 {
-        w.push(format!(
-            "L/B = {l_over_b:.3} ≤ 2: the 1984 c17 (Fn ≥ 0.4) is undefined"
-        ));
-    }
-
-    // Regression ranges by ship type [M] (handbook §3.8).
-    let inside = |x: f64, (lo, hi): (f64, f64)| x >= lo && x <= hi;
-    let form_matches: Vec<&SampleRange> = SAMPLE_RANGES
-        .iter()
-        .filter(|r| {
-            inside(cp, r.cp) && inside(l_over_b, r.l_over_b) && inside(b_over_t, r.b_over_t)
-        })
-        .collect();
-    if form_matches.is_empty() {
-        w.push(format!(
-            "C_P = {cp:.3}, L/B = {l_over_b:.2}, B/T = {b_over_t:.2} fit no ship type of the 1982 \
-             regression sample (handbook §3.8, approximate [M])"
-        ));
-    } else if !form_matches.iter().any(|r| fn_ <= r.fn_max) {
-        let names: Vec<&str> = form_matches.iter().map(|r| r.name).collect();
-        let fn_max = form_matches.iter().map(|r| r.fn_max).fold(0.0, f64::max);
-        w.push(format!(
-            "Fn = {fn_:.3} above the 1982 sample's Fn max {fn_max} for {} (handbook §3.8, \
-             approximate [M]; the 1984 R_W-B branch extends to higher Fn)",
-            names.join(" / ")
-        ));
-    }
-    w
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Sea-water density \[kg/m³\] of the Holtrop–Mennen 1982 example (handbook §3.1, 15 °C).
+    const SEA_WATER_DENSITY_KG_M3: f64 = 1025.0;
+
+    /// Sea-water kinematic viscosity \[m²/s\] at 15 °C, the value of the Holtrop–Mennen 1982 example
+    /// (handbook §3.1).
+    const SEA_WATER_VISCOSITY_M2_S: f64 = 1.18831e-6;
 
     const KNOT: f64 = 1852.0 / 3600.0;
 
@@ -1181,12 +979,7 @@ mod tests {
     }
 
     #[test]
-    fn appendage_helpers() {
-        // Rudder 30 m² at 1.5 and shafts 10 m² at 3.0 → 40 m², (45 + 30)/40 = 1.875.
-        let (s, k) = equivalent_appendage_form_factor(&[(30.0, 1.5), (10.0, 3.0)]);
-        close("S_APP", s, 40.0, 1e-12);
-        close("(1+k2)eq", k, 1.875, 1e-12);
-        assert_eq!(equivalent_appendage_form_factor(&[]), (0.0, 1.0));
+    fn bow_thruster_tunnel_adds_to_appendage_resistance() {
         // Bow-thruster tunnel R_BTO = ρV²πd²C_BTO adds to R_APP.
         let mut h = example_1982();
         let v = 5.0;
@@ -1227,10 +1020,6 @@ mod tests {
         h.draught_aft_m = 0.1; // T/L < 0.02, huge L/T
         hulls.push(h);
         for (i, h) in hulls.iter().enumerate() {
-            assert!(
-                !validity_warnings(h, 10.0).is_empty(),
-                "hull {i} should warn"
-            );
             for v in [0.0, 0.01, 0.5, 5.0, 15.0, 30.0, 60.0] {
                 for opts in [
                     HoltropOptions::HOLTROP_1984,
@@ -1253,35 +1042,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn validity_warnings_follow_handbook_ranges() {
-        // Example 1 at 25 kn: container-ship / cargo-liner form, Fn 0.287 ≤ 0.45 → no warning.
-        let h = example_1982();
-        assert!(
-            validity_warnings(&h, 25.0 * KNOT).is_empty(),
-            "{:?}",
-            validity_warnings(&h, 25.0 * KNOT)
-        );
-        // At 40 kn (Fn 0.46) it is above every matching type's Fn max.
-        let w = validity_warnings(&h, 40.0 * KNOT);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("Fn"), "{w:?}");
-        // Example 2 (B/T 3.75 at L/B 4.17) lies outside the 1982 sample: one form warning.
-        let w = validity_warnings(&example_1984(), 25.0 * KNOT);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("no ship type"), "{w:?}");
-        // Bad inputs are reported and stop the derived checks.
-        let mut bad = example_1982();
-        bad.beam_m = 0.0;
-        bad.wetted_surface_m2 = Some(f64::NAN);
-        let w = validity_warnings(&bad, -1.0);
-        assert_eq!(w.len(), 3, "{w:?}");
-        // C_P ≥ 0.95.
-        let mut full = example_1982();
-        full.displacement_m3 = 62000.0;
-        let w = validity_warnings(&full, 5.0);
-        assert!(w.iter().any(|s| s.contains("0.25 < C_P < 0.95")), "{w:?}");
     }
 }
