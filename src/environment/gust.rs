@@ -30,10 +30,12 @@ pub(crate) const GUST_BAND_TOP_HZ: f64 = 0.5;
 /// Simpson intervals per decade of frequency in the numerical variance integrals. The
 /// integrands f·S(f) are smooth in ln f and vary over about two decades, so this is far
 /// more than needed for 1e-6 relative accuracy.
+#[cfg(test)]
 const INTERVALS_PER_DECADE: f64 = 64.0;
 
 /// The numerical integrals run from 10⁻⁸ to 10⁸ times the spectrum's characteristic
 /// frequency, with analytic tails outside (see [`GustSpectrum::variance_in_band`]).
+#[cfg(test)]
 const CORE_DECADES: f64 = 8.0;
 
 /// A gust spectrum S(f) of the along-wind speed (wind.md §6).
@@ -107,6 +109,7 @@ impl GustSpectrum {
 
     /// The variance σ² = ∫₀^∞ S(f) df [(m/s)²], by numerical integration
     /// ([`GustSpectrum::variance_in_band`] over [0, ∞)).
+    #[cfg(test)]
     pub(crate) fn variance(&self, mean_speed_10m_mps: f64, height_m: f64) -> f64 {
         self.variance_in_band(0.0, f64::INFINITY, mean_speed_10m_mps, height_m)
     }
@@ -118,6 +121,7 @@ impl GustSpectrum {
     /// a trapezoid below it, where S is flat (NPD) or linear (Davenport) in f; and above it
     /// the exact integral of the f^(−5/3) inertial-range tail both spectra share. The tails
     /// are below 10⁻⁵ of σ², the Simpson error far below that.
+    #[cfg(test)]
     pub(crate) fn variance_in_band(
         &self,
         low_hz: f64,
@@ -163,6 +167,7 @@ impl GustSpectrum {
 
     /// The frequency [Hz] where the spectrum turns from its low-frequency form to its f^(−5/3)
     /// tail; `None` when the spectrum is zero for these inputs.
+    #[cfg(test)]
     fn characteristic_frequency(&self, mean_speed_10m_mps: f64, height_m: f64) -> Option<f64> {
         let u = mean_speed_10m_mps;
         if u <= 0.0 || !u.is_finite() {
@@ -183,6 +188,7 @@ impl GustSpectrum {
 }
 
 /// Composite Simpson rule for ∫ₐᵇ S(f) df = ∫ f S(f) d(ln f), 0 < a < b.
+#[cfg(test)]
 fn simpson_log(a: f64, b: f64, s: &dyn Fn(f64) -> f64) -> f64 {
     let (la, lb) = (a.ln(), b.ln());
     let decades = (lb - la) / std::f64::consts::LN_10;
@@ -219,6 +225,7 @@ pub(crate) const SAMPLE_INTERVAL_S: f64 = 0.1;
 
 impl GustRealisation {
     /// A realisation with no components: u'(t) ≡ 0.
+    #[cfg(test)]
     pub(crate) fn none() -> Self {
         GustRealisation::default()
     }
@@ -315,11 +322,13 @@ impl GustRealisation {
     }
 
     /// The components (ωᵢ [rad/s], aᵢ [m/s], φᵢ [rad]), in increasing frequency.
+    #[cfg(test)]
     pub(crate) fn components(&self) -> &[(f64, f64, f64)] {
         &self.components
     }
 
     /// The realisation's variance Σ aᵢ²/2 [(m/s)²], the long-record mean of u'(t)².
+    #[cfg(test)]
     pub(crate) fn variance(&self) -> f64 {
         self.components.iter().map(|&(_, a, _)| 0.5 * a * a).sum()
     }

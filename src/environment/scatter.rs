@@ -54,11 +54,13 @@ pub(crate) struct Cell {
 
 impl Cell {
     /// Midpoint of the H_s class [m].
+    #[cfg(test)]
     pub(crate) fn hs_mid_m(&self) -> f64 {
         0.5 * (self.hs_min_m + self.hs_max_m)
     }
 
     /// Midpoint of the T_z class [s].
+    #[cfg(test)]
     pub(crate) fn tz_mid_s(&self) -> f64 {
         0.5 * (self.tz_min_s + self.tz_max_s)
     }
@@ -403,11 +405,13 @@ impl ScatterDiagram {
     }
 
     /// Name and provenance of the diagram (the parse source plus any conditioning).
+    #[cfg(test)]
     pub(crate) fn name(&self) -> &str {
         &self.name
     }
 
     /// The cells, row-major by H_s then T_z.
+    #[cfg(test)]
     pub(crate) fn cells(&self) -> &[Cell] {
         &self.cells
     }
@@ -419,15 +423,18 @@ impl ScatterDiagram {
 
     /// Occurrence-weighted mean H_s [m]; with the uniform-within-cell assumption each cell
     /// contributes its class midpoint.
+    #[cfg(test)]
     pub(crate) fn mean_hs_m(&self) -> f64 {
         self.weighted_mean(Cell::hs_mid_m)
     }
 
     /// Occurrence-weighted mean T_z [s] (class midpoints, as for [`Self::mean_hs_m`]).
+    #[cfg(test)]
     pub(crate) fn mean_tz_s(&self) -> f64 {
         self.weighted_mean(Cell::tz_mid_s)
     }
 
+    #[cfg(test)]
     fn weighted_mean(&self, value: fn(&Cell) -> f64) -> f64 {
         let sum: f64 = self.cells.iter().map(|c| c.count * value(c)).sum();
         sum / self.total()
@@ -437,6 +444,7 @@ impl ScatterDiagram {
     /// T_z ∈ [tz_min_s, tz_max_s), taking each cell as uniform in both variables, so partly
     /// covered cells count in proportion to the covered area. Infinite bounds are allowed; an
     /// empty or NaN range gives 0.
+    #[cfg(test)]
     pub(crate) fn probability_of(
         &self,
         hs_min_m: f64,
@@ -556,6 +564,7 @@ fn within(lo: f64, hi: f64, u: f64) -> f64 {
 }
 
 /// Fraction of the class [lo, hi) covered by the range [a, b); 0 for an empty or NaN range.
+#[cfg(test)]
 fn overlap_fraction(lo: f64, hi: f64, a: f64, b: f64) -> f64 {
     let covered = hi.min(b) - lo.max(a);
     if covered > 0.0 {

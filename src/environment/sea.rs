@@ -130,6 +130,7 @@ impl SeaState {
 
     /// Surface elevation η [m] (positive up) at time t [s] and earth position (north, east) [m]:
     /// η = Σ a_i cos(ω_i t − k_i (x cos θ_i + y sin θ_i) + φ_i).
+    #[cfg(test)]
     pub(crate) fn elevation(&self, t_s: f64, north_m: f64, east_m: f64) -> f64 {
         self.components
             .iter()
@@ -143,16 +144,12 @@ impl SeaState {
     }
 
     /// Variance of the realised elevation Σ a_i²/2 [m²]: the realised m₀.
+    #[cfg(test)]
     pub(crate) fn variance_m2(&self) -> f64 {
         self.components
             .iter()
             .map(|c| 0.5 * c.amplitude_m * c.amplitude_m)
             .sum()
-    }
-
-    /// Significant height of the realised sea, 4√(Σ a_i²/2) [m].
-    pub(crate) fn significant_height_m(&self) -> f64 {
-        4.0 * self.variance_m2().sqrt()
     }
 }
 

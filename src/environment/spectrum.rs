@@ -76,6 +76,7 @@ fn ln_gamma_lanczos(x: f64) -> f64 {
 /// The Gamma function Γ(x), including its sign for negative non-integer x.
 ///
 /// Overflows to +∞ above x ≈ 171.6; use [`ln_gamma`] for ratios of large arguments.
+#[cfg(test)]
 pub(crate) fn gamma(x: f64) -> f64 {
     if x < 0.5 {
         // Reflection, so the sign of Γ for negative x comes out of sin(πx).
@@ -423,6 +424,7 @@ impl Spectrum {
     /// JONSWAP exactly as written in DNV-RP-C205/IEC, with A_γ = 1 − 0.287 ln γ. It reproduces the
     /// handbook reference values (`waves.md` §3), but its H_m0 differs from H_s by −0.9 … +0.1 %
     /// (H_m0 = 4.0048 m for H_s = 4 m, γ = 3.3).
+    #[cfg(test)]
     pub(crate) fn jonswap_dnv(hs_m: f64, tp_s: f64, gamma: f64) -> Spectrum {
         Spectrum::Jonswap {
             hs_m,
@@ -570,6 +572,7 @@ impl Spectrum {
     }
 
     /// H_m0 = 4√m₀ [m].
+    #[cfg(test)]
     pub(crate) fn significant_height_m(&self) -> f64 {
         self.moments().significant_height_m()
     }
@@ -858,6 +861,7 @@ impl Spreading {
     }
 
     /// The normalising constant C of D = C·shape (`waves.md` §4), None for a long-crested sea.
+    #[cfg(test)]
     pub(crate) fn normalisation(&self) -> Option<f64> {
         match self {
             Spreading::LongCrested => None,
