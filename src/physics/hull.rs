@@ -8,8 +8,10 @@
 //! motion ([`crate::physics::equations`]), as the seed paper's reconstruction note 5 prescribes
 //! (handbook `model.md` §2.2).
 
+#[cfg(test)]
+use super::Kinematics;
 use super::lowspeed::{LowSpeedBlend, UnifiedLowSpeedHull};
-use super::{ForceInput, ForceModel, Kinematics, Loads};
+use super::{ForceInput, ForceModel, Loads};
 
 /// A 4×4 matrix in the DOF order (u, v, p, r).
 pub(crate) type Matrix4 = [[f64; 4]; 4];
@@ -340,6 +342,7 @@ pub(crate) fn transform_to_origin(m: &Matrix4, depth_m: f64) -> Matrix4 {
 }
 
 /// Convenience for tests and trims: hull loads at a kinematic state with no rudder/propeller.
+#[cfg(test)]
 pub(crate) fn hull_loads_at(hull: &Hull, kinematics: Kinematics) -> Loads {
     hull.loads(&ForceInput {
         time_s: 0.0,

@@ -84,6 +84,7 @@ impl MotionState {
     }
 
     /// Back from the integrator layout.
+    #[cfg(test)]
     pub(crate) fn from_vector(y: &StateVector) -> Self {
         MotionState {
             north_m: y[IX_NORTH],
@@ -96,11 +97,6 @@ impl MotionState {
             roll_rate_rad_s: y[IX_ROLL_RATE],
             propeller_rate_rps: y[IX_SHAFT_RATE],
         }
-    }
-
-    /// Speed U [m/s].
-    pub(crate) fn speed_mps(&self) -> f64 {
-        self.surge_mps.hypot(self.sway_mps)
     }
 }
 

@@ -68,6 +68,7 @@ impl SteeringGear {
     }
 
     /// The commanded (target) angle [rad].
+    #[cfg(test)]
     pub(crate) fn target(&self) -> f64 {
         self.target_rad
     }

@@ -27,9 +27,9 @@
 //! # Validity
 //!
 //! The regression covers 2 ≤ Z ≤ 7, 0.30 ≤ A_E/A_0 ≤ 1.05, 0.50 ≤ P/D ≤ 1.40 and J ≥ 0
-//! ([`BLADES_RANGE`], [`AREA_RATIO_RANGE`], [`PITCH_RATIO_RANGE`], [`ADVANCE_RATIO_RANGE`]).
-//! Not every (Z, A_E/A_0) pair inside those ranges was tested in the tank; see
-//! [`tested_area_ratio_range`]. Physically the open-water curves end where K_T = 0
+//! ([`BLADES_RANGE`], [`AREA_RATIO_RANGE`], [`PITCH_RATIO_RANGE`]; J up to about 1.5). Not
+//! every (Z, A_E/A_0) pair inside those ranges was tested in the tank (handbook
+//! `propulsion.md` §2.5). Physically the open-water curves end where K_T = 0
 //! ([`BSeriesPropeller::zero_thrust_advance_ratio`]). This module does not reject inputs: the caller
 //! checks the geometry with [`validity_issues`] and keeps J inside the regression range. Outside it
 //! the polynomials are still evaluated (they extrapolate), and nothing here panics.
@@ -61,6 +61,7 @@
 //! All quantities are SI and `f64`: diameters in m, speeds in m/s, rotation rates in rev/s
 //! (not rad/s), kinematic viscosity in m²/s. K_T, K_Q, J, P/D and A_E/A_0 are dimensionless.
 
+#[cfg(test)]
 use std::f64::consts::PI;
 use std::ops::RangeInclusive;
 
@@ -73,28 +74,25 @@ pub(crate) const AREA_RATIO_RANGE: RangeInclusive<f64> = 0.30..=1.05;
 /// Regression range of the pitch ratio P/D at 0.7R (inclusive), 0.50 ≤ P/D ≤ 1.40.
 pub(crate) const PITCH_RATIO_RANGE: RangeInclusive<f64> = 0.50..=1.40;
 
-/// Advance-ratio range J over which the regression is normally used, 0 ≤ J ≤ 1.5.
-///
-/// J < 0 is outside the regression. xdyn warns outside [0, 1.5]; physically the curve ends at
-/// K_T = 0 ([`BSeriesPropeller::zero_thrust_advance_ratio`]), which may come earlier.
-pub(crate) const ADVANCE_RATIO_RANGE: RangeInclusive<f64> = 0.0..=1.5;
-
 /// Reynolds number of the open-water tests of the series, R_n = 2·10⁶, at which the polynomials hold.
 pub(crate) const REFERENCE_REYNOLDS: f64 = 2.0e6;
 
 /// Upper Reynolds number up to which the Reynolds correction is stated valid, R_n = 2·10⁹.
 ///
 /// [`BSeriesPropeller::with_reynolds`] does not clamp; above this value the correction extrapolates.
+#[cfg(test)]
 pub(crate) const MAX_CORRECTION_REYNOLDS: f64 = 2.0e9;
 
 /// Chord factor of a B-series blade at 0.75R: c₀.₇₅ = `CHORD_075R_FACTOR` · (A_E/A_0) · D / Z.
 ///
 /// Handbook `propulsion.md` §2.5, marked \[M\] (unverified, from memory of the literature); used
 /// only for the Reynolds number of [`BSeriesPropeller::chord_reynolds_number`].
+#[cfg(test)]
 pub(crate) const CHORD_075R_FACTOR: f64 = 2.073;
 
 /// Upper end of the interval (0, 2] searched by [`BSeriesPropeller::zero_thrust_advance_ratio`],
 /// and the value it returns when K_T has no zero there.
+#[cfg(test)]
 pub(crate) const ZERO_THRUST_SEARCH_MAX: f64 = 2.0;
 
 /// One regression term: coefficient C and the exponents (s, t, u, v) of J, P/D, A_E/A_0 and Z.
@@ -208,12 +206,14 @@ fn collapse(terms: &[Term], pitch_ratio: f64, area_ratio: f64, blades: f64) -> [
 
 /// Evaluates c0 + c1 x + c2 x² + c3 x³ by Horner's rule.
 #[inline]
+#[cfg(test)]
 fn horner(c: &[f64; 4], x: f64) -> f64 {
     c[0] + x * (c[1] + x * (c[2] + x * c[3]))
 }
 
 /// Oosterveld & van Oossanen Reynolds correction, as polynomials in J: returns (ΔK_T, ΔK_Q)
 /// coefficients of 1, J, J², J³ at Reynolds number `reynolds` (> 2·10⁶ assumed by the caller).
+#[cfg(test)]
 fn reynolds_correction(
     blades: f64,
     pitch_ratio: f64,
@@ -286,23 +286,6 @@ pub(crate) fn validity_issues(blades: u32, pitch_ratio: f64, area_ratio: f64) ->
     issues
 }
 
-/// Range of expanded area ratios A_E/A_0 actually tested in the series for a blade number, as
-/// `(min, max)`, or `None` for a blade number outside 2..=7.
-///
-/// Handbook `propulsion.md` §2.5, marked \[M\] (unverified, from memory of the literature). Inside
-/// [`AREA_RATIO_RANGE`] but outside this pair the polynomial extrapolates; a caller may warn.
-pub(crate) fn tested_area_ratio_range(blades: u32) -> Option<(f64, f64)> {
-    match blades {
-        2 => Some((0.30, 0.30)),
-        3 => Some((0.35, 0.80)),
-        4 => Some((0.40, 1.00)),
-        5 => Some((0.45, 1.05)),
-        6 => Some((0.50, 0.80)),
-        7 => Some((0.55, 0.85)),
-        _ => None,
-    }
-}
-
 /// A Wageningen B-series propeller of fixed geometry, with K_T(J) and K_Q(J) precomputed as cubic
 /// polynomials in the advance ratio J.
 ///
@@ -353,6 +336,7 @@ impl BSeriesPropeller {
     /// returned. The correction is stated valid up to [`MAX_CORRECTION_REYNOLDS`]; above that it is
     /// extrapolated, not clamped. The result is still a cubic in J.
     #[must_use]
+    #[cfg(test)]
     pub(crate) fn with_reynolds(&self, reynolds: f64) -> BSeriesPropeller {
         let mut out = Self::new(self.blades, self.pitch_ratio, self.area_ratio);
         if reynolds > REFERENCE_REYNOLDS {
@@ -371,23 +355,9 @@ impl BSeriesPropeller {
         out
     }
 
-    /// Blade number Z.
-    pub(crate) fn blades(&self) -> u32 {
-        self.blades
-    }
-
-    /// Pitch ratio P/D at 0.7R.
-    pub(crate) fn pitch_ratio(&self) -> f64 {
-        self.pitch_ratio
-    }
-
-    /// Expanded blade area ratio A_E/A_0.
-    pub(crate) fn area_ratio(&self) -> f64 {
-        self.area_ratio
-    }
-
     /// Reynolds number the coefficients hold at: 2·10⁶ unless built by [`Self::with_reynolds`]
     /// with a larger value.
+    #[cfg(test)]
     pub(crate) fn reynolds_number(&self) -> f64 {
         self.reynolds
     }
@@ -399,6 +369,7 @@ impl BSeriesPropeller {
     /// regression; guarding it is the caller's responsibility, and the polynomial is evaluated
     /// anyway.
     #[inline]
+    #[cfg(test)]
     pub(crate) fn thrust_coefficient(&self, j: f64) -> f64 {
         horner(&self.kt, j)
     }
@@ -409,6 +380,7 @@ impl BSeriesPropeller {
     /// [`Self::with_reynolds`]. J < 0 is outside the regression; guarding it is the caller's
     /// responsibility, and the polynomial is evaluated anyway.
     #[inline]
+    #[cfg(test)]
     pub(crate) fn torque_coefficient(&self, j: f64) -> f64 {
         horner(&self.kq, j)
     }
@@ -416,6 +388,7 @@ impl BSeriesPropeller {
     /// Open-water efficiency η₀ = J K_T / (2π K_Q) at advance ratio `j`.
     ///
     /// Not guarded: it is negative beyond the zero-thrust point and non-finite where K_Q = 0.
+    #[cfg(test)]
     pub(crate) fn open_water_efficiency(&self, j: f64) -> f64 {
         j * self.thrust_coefficient(j) / (2.0 * PI * self.torque_coefficient(j))
     }
@@ -437,6 +410,7 @@ impl BSeriesPropeller {
     /// and the first piece with a sign change is bisected to full `f64` resolution, so the root
     /// found is the smallest one. If K_T has no zero in (0, 2] (or the coefficients are not
     /// finite), [`ZERO_THRUST_SEARCH_MAX`] = 2.0 is returned.
+    #[cfg(test)]
     pub(crate) fn zero_thrust_advance_ratio(&self) -> f64 {
         let [_, c1, c2, c3] = self.kt;
         let hi_end = ZERO_THRUST_SEARCH_MAX;
@@ -484,6 +458,7 @@ impl BSeriesPropeller {
     }
 
     /// Bisects K_T on [lo, hi], where K_T(lo) = `f_lo` and K_T changes sign over the interval.
+    #[cfg(test)]
     fn bisect_kt(&self, mut lo: f64, mut hi: f64, f_lo: f64) -> f64 {
         let lo_positive = f_lo > 0.0;
         for _ in 0..200 {
@@ -507,6 +482,7 @@ impl BSeriesPropeller {
     /// Chord length at 0.75R of a B-series blade, c₀.₇₅ = 2.073 (A_E/A_0) D / Z, in m, for
     /// diameter `diameter_m` in m. Handbook `propulsion.md` §2.5, marked \[M\]
     /// (unverified); the factor is [`CHORD_075R_FACTOR`].
+    #[cfg(test)]
     pub(crate) fn chord_at_075r(&self, diameter_m: f64) -> f64 {
         CHORD_075R_FACTOR * self.area_ratio * diameter_m / f64::from(self.blades)
     }
@@ -518,6 +494,7 @@ impl BSeriesPropeller {
     /// `kinematic_viscosity_m2_s` ν in m²/s. The formula is from handbook `propulsion.md` §2.5,
     /// marked \[M\] (unverified, from memory of the literature). Not guarded: ν = 0 gives an
     /// infinite value and Z = 0 a non-finite one.
+    #[cfg(test)]
     pub(crate) fn chord_reynolds_number(
         &self,
         diameter_m: f64,
@@ -972,7 +949,5 @@ mod tests {
         assert_eq!(validity_issues(4, 1.0, 0.29).len(), 1);
         assert_eq!(validity_issues(0, f64::NAN, f64::INFINITY).len(), 3);
         assert!(validity_issues(4, 0.4, 0.5)[0].contains("P/D"));
-        assert_eq!(tested_area_ratio_range(4), Some((0.40, 1.00)));
-        assert_eq!(tested_area_ratio_range(8), None);
     }
 }

@@ -220,14 +220,10 @@ impl QuadraticTransferFunction {
         out
     }
 
-    /// The two heading slices around β_w and the weight of the second.
-    pub(crate) fn heading_bracket(&self, beta_w_rad: f64) -> (usize, usize, f64) {
-        heading_bracket(&self.headings_rad, beta_w_rad)
-    }
-
     /// The QTF built from a diagonal (mean drift) by the rule that makes the full double sum
     /// identical to Newman's approximation in Standing's single-sum form:
     /// T_ij = √(T⁺_i T⁺_j) − √(T⁻_i T⁻_j), T⁺ = max(T, 0), T⁻ = max(−T, 0) (real).
+    #[cfg(test)]
     pub(crate) fn from_diagonal(
         table: &WaveDriftTable,
         speed_mps: f64,

@@ -360,6 +360,7 @@ pub(crate) fn snnm_added_resistance(
 /// as [`snnm_added_resistance`]; ω̄ ≈ 1 is the peak of the motion part. Exposed for checks
 /// against `waves.md` §6.9 and for diagnostics. Returns 0 where the resistance is zero by
 /// definition (ω ≤ 0, L_pp ≤ 0, B ≤ 0).
+#[cfg(test)]
 pub(crate) fn snnm_omega_bar(
     hull: &HullForm,
     omega_rad_s: f64,
@@ -414,20 +415,12 @@ pub(crate) struct WaveDriftLoads {
 
 impl WaveDriftLoads {
     /// All components zero.
+    #[cfg(test)]
     pub(crate) const ZERO: WaveDriftLoads = WaveDriftLoads {
         surge_n_m2: 0.0,
         sway_n_m2: 0.0,
         yaw_nm_m2: 0.0,
     };
-
-    /// Every component multiplied by `factor` (e.g. ζ_a² or 2 S(ω) Δω).
-    pub(crate) fn scaled(self, factor: f64) -> WaveDriftLoads {
-        WaveDriftLoads {
-            surge_n_m2: self.surge_n_m2 * factor,
-            sway_n_m2: self.sway_n_m2 * factor,
-            yaw_nm_m2: self.yaw_nm_m2 * factor,
-        }
-    }
 }
 
 impl Add for WaveDriftLoads {
@@ -470,8 +463,10 @@ impl AddAssign for WaveDriftLoads {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) enum SpeedTerm {
     /// Zero-speed asymptote only.
+    #[cfg(test)]
     None,
     /// The Faltinsen et al. (1980) term as given in `waves.md` §6.6.
+    #[cfg(test)]
     Faltinsen1980,
     /// The heading-cosine variant of the seed paper's eq. (29) and of SNNM (`waves.md` §6.4,
     /// §6.8); the default, because it stays bounded away from head seas (see above).
@@ -494,7 +489,9 @@ impl ShortWaveDriftParts {
     /// Zero-speed part plus the chosen forward-speed contribution.
     pub(crate) fn total(&self, term: SpeedTerm) -> WaveDriftLoads {
         match term {
+            #[cfg(test)]
             SpeedTerm::None => self.zero_speed,
+            #[cfg(test)]
             SpeedTerm::Faltinsen1980 => self.zero_speed + self.speed_faltinsen1980,
             SpeedTerm::HeadingCosine => self.zero_speed + self.speed_heading_cosine,
         }
@@ -615,11 +612,13 @@ impl Waterline {
     }
 
     /// Number of non-degenerate straight segments.
+    #[cfg(test)]
     pub(crate) fn segment_count(&self) -> usize {
         self.segments.len()
     }
 
     /// Perimeter of the waterline polygon [m].
+    #[cfg(test)]
     pub(crate) fn perimeter_m(&self) -> f64 {
         self.segments.iter().map(|s| s.length).sum()
     }
@@ -701,6 +700,7 @@ impl Waterline {
 /// Faltinsen short-wave drift loads per ζ_a² for `hull`, with the default
 /// ([`SpeedTerm::HeadingCosine`]) forward-speed term. Builds the [`Waterline`] on every call; when evaluating a table, build
 /// it once and call [`Waterline::drift`] instead.
+#[cfg(test)]
 pub(crate) fn short_wave_drift(
     hull: &HullForm,
     omega_rad_s: f64,

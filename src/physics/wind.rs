@@ -376,16 +376,6 @@ impl WindTable {
         Ok(WindTable { angles_rad, rows })
     }
 
-    /// The angles [rad], from 0 to π.
-    pub(crate) fn angles_rad(&self) -> &[f64] {
-        &self.angles_rad
-    }
-
-    /// The rows `[C_X, C_Y, C_K, C_N]`, one per angle.
-    pub(crate) fn rows(&self) -> &[[f64; 4]] {
-        &self.rows
-    }
-
     /// Linear interpolation at `angle` ∈ [0, π] (clamped to the table).
     fn interpolate(&self, angle: f64) -> [f64; 4] {
         // Clamped, and a NaN angle indexes safely and only propagates NaN.
