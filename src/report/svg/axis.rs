@@ -32,6 +32,7 @@ impl Scale {
     }
 
     /// Pixels per data unit (positive, whatever the direction of the axis).
+    #[cfg(test)]
     pub(crate) fn px_per_unit(&self) -> f64 {
         (self.px_max - self.px_min).abs() / (self.max - self.min)
     }
@@ -71,14 +72,9 @@ impl Axis {
     }
 
     /// Fixes the lower end of the range.
+    #[cfg(test)]
     pub(crate) fn min(mut self, min: f64) -> Self {
         self.min = Some(min);
-        self
-    }
-
-    /// Fixes the upper end of the range.
-    pub(crate) fn max(mut self, max: f64) -> Self {
-        self.max = Some(max);
         self
     }
 }

@@ -42,6 +42,7 @@ pub(crate) struct Heatmap {
 
 impl Heatmap {
     /// A 720 × 420 px heatmap whose colour range spans the finite values (0–1 without any).
+    #[cfg(test)]
     pub(crate) fn new(
         title: impl Into<String>,
         x_label: impl Into<String>,
@@ -76,12 +77,14 @@ impl Heatmap {
     }
 
     /// Sets the colour bar label.
+    #[cfg(test)]
     pub(crate) fn value_label(mut self, label: impl Into<String>) -> Self {
         self.value_label = label.into();
         self
     }
 
     /// Sets the colour range.
+    #[cfg(test)]
     pub(crate) fn range(mut self, min: f64, max: f64) -> Self {
         self.min = min;
         self.max = max;
@@ -89,15 +92,9 @@ impl Heatmap {
     }
 
     /// Sets the cell texts `[y][x]`.
+    #[cfg(test)]
     pub(crate) fn annotations(mut self, annotations: Vec<Vec<String>>) -> Self {
         self.annotations = annotations;
-        self
-    }
-
-    /// Sets the size in px.
-    pub(crate) fn size(mut self, width: u32, height: u32) -> Self {
-        self.width = width;
-        self.height = height;
         self
     }
 

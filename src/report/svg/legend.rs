@@ -63,6 +63,7 @@ pub(super) fn draw_legend(
         let cy = y + 0.5 * line_h;
         match *entry {
             LegendEntry::Series(_, style, colour) => match style {
+                #[cfg(test)]
                 Style::Points => {
                     out!(
                         s,

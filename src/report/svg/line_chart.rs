@@ -55,6 +55,7 @@ struct Layout {
 
 impl LineChart {
     /// An empty 720 × 420 px chart.
+    #[cfg(test)]
     pub(crate) fn new(title: impl Into<String>, x: Axis, y: Axis) -> Self {
         LineChart {
             title: title.into(),
@@ -71,30 +72,35 @@ impl LineChart {
     }
 
     /// Adds a series.
+    #[cfg(test)]
     pub(crate) fn series(mut self, series: Series) -> Self {
         self.series.push(series);
         self
     }
 
     /// Adds a band.
+    #[cfg(test)]
     pub(crate) fn band(mut self, band: Band) -> Self {
         self.bands.push(band);
         self
     }
 
     /// Adds a vertical reference line at x = `at`.
+    #[cfg(test)]
     pub(crate) fn vline(mut self, label: impl Into<String>, at: f64) -> Self {
         self.vlines.push(Marker::new(label, at));
         self
     }
 
     /// Adds a horizontal reference line at y = `at`.
+    #[cfg(test)]
     pub(crate) fn hline(mut self, label: impl Into<String>, at: f64) -> Self {
         self.hlines.push(Marker::new(label, at));
         self
     }
 
     /// Sets the size in px.
+    #[cfg(test)]
     pub(crate) fn size(mut self, width: u32, height: u32) -> Self {
         self.width = width;
         self.height = height;
@@ -102,6 +108,7 @@ impl LineChart {
     }
 
     /// Sets [`LineChart::equal_aspect`].
+    #[cfg(test)]
     pub(crate) fn equal_aspect(mut self, equal: bool) -> Self {
         self.equal_aspect = equal;
         self
@@ -112,6 +119,7 @@ impl LineChart {
     }
 
     /// The data-to-pixel maps of the x and y axes as drawn by [`LineChart::to_svg`].
+    #[cfg(test)]
     pub(crate) fn scales(&self) -> (Scale, Scale) {
         let l = self.layout();
         (l.x, l.y)

@@ -59,13 +59,11 @@ mod testing;
 mod text;
 mod ticks;
 
-pub(crate) use axis::{Axis, Scale};
+pub(crate) use axis::Axis;
 pub(crate) use heatmap::Heatmap;
 pub(crate) use line_chart::LineChart;
-pub(crate) use palette::{PALETTE, sequential_colour};
 pub(crate) use series::{Band, Marker, Series, Style};
 pub(crate) use text::escape;
-pub(crate) use ticks::{Ticks, format_tick, nice_ticks};
 
 #[cfg(test)]
 mod tests {

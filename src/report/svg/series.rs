@@ -12,6 +12,7 @@ pub(crate) enum Style {
     /// Solid line through the points in order.
     Line,
     /// A dot per point, no line.
+    #[cfg(test)]
     Points,
     /// Step line: each value holds until the next point's x (an empirical CDF, a running
     /// estimate over runs).
@@ -33,6 +34,7 @@ pub(crate) struct Series {
 
 impl Series {
     /// A series drawn with `style`.
+    #[cfg(test)]
     pub(crate) fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
         Series {
             name: name.into(),
@@ -42,21 +44,25 @@ impl Series {
     }
 
     /// A solid line.
+    #[cfg(test)]
     pub(crate) fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Line)
     }
 
     /// Dots.
+    #[cfg(test)]
     pub(crate) fn points(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Points)
     }
 
     /// A step line.
+    #[cfg(test)]
     pub(crate) fn step(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::Step)
     }
 
     /// A dashed line.
+    #[cfg(test)]
     pub(crate) fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self::new(name, points, Style::LineDashed)
     }
@@ -76,6 +82,7 @@ pub(crate) struct Band {
 
 impl Band {
     /// A band between `lower` and `upper`.
+    #[cfg(test)]
     pub(crate) fn new(
         name: impl Into<String>,
         lower: Vec<(f64, f64)>,
@@ -102,6 +109,7 @@ pub(crate) struct Marker {
 
 impl Marker {
     /// A marker at `at`.
+    #[cfg(test)]
     pub(crate) fn new(label: impl Into<String>, at: f64) -> Self {
         Marker {
             label: label.into(),
@@ -130,6 +138,7 @@ pub(super) fn draw_series(s: &mut String, series: &Series, colour: &str, x: &Sca
         }
     };
     match series.style {
+        #[cfg(test)]
         Style::Points => {
             out!(s, r#"<g fill="{colour}" stroke="none">"#);
             dots(s, &mut runs.iter().flatten(), 2.5);

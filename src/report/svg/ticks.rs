@@ -17,6 +17,7 @@ pub(crate) struct Ticks {
 /// smallest 1-2-5 × 10ᵏ giving at most `max_ticks − 1` intervals over the data, and the range is
 /// rounded out to multiples of the step, so the ticks cover the data. Degenerate input (lo = hi,
 /// lo > hi, non-finite) is widened or swapped first.
+#[cfg(test)]
 pub(crate) fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> Ticks {
     let (lo, hi) = widen(lo, hi, false, false);
     let step = nice_step((hi - lo) / max_ticks.saturating_sub(1).max(1) as f64);
