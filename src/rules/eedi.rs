@@ -233,6 +233,7 @@ pub(crate) struct EediInputs {
 impl EediInputs {
     /// Inputs with the default fuels (main HFO, auxiliaries diesel/gas oil), the rule P_AE,
     /// all correction factors 1 and a computed V_ref.
+    #[cfg(test)]
     pub(crate) fn new(capacity_t: f64, sfc_main_g_per_kwh: f64, sfc_aux_g_per_kwh: f64) -> Self {
         EediInputs {
             capacity_t,
@@ -280,12 +281,6 @@ pub(crate) fn p_me_eexi_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
         Some(lim) => (P_ME_FRACTION_OF_LIMITED_MCR * lim.min(mcr_kw)).min(unlimited),
         None => unlimited,
     }
-}
-
-/// P_ME [kW] as in the brief's interface: the EEXI rule ([`p_me_eexi_kw`]), which without a
-/// limitation is also the EEDI rule ([`p_me_eedi_kw`]).
-pub(crate) fn p_me_kw(mcr_kw: f64, power_limit_kw: Option<f64>) -> f64 {
-    p_me_eexi_kw(mcr_kw, power_limit_kw)
 }
 
 /// P_AE [kW] by the rule (MEPC.364(79) §2.2.5.6; regulation.md §3.1, [M]; the 2.5 % nominal
@@ -1172,7 +1167,6 @@ mod tests {
         assert_eq!(p_me_eexi_kw(29_000.0, None), 21_750.0);
         assert!((p_me_eexi_kw(29_000.0, Some(20_000.0)) - 16_600.0).abs() < 1e-9);
         assert_eq!(p_me_eexi_kw(29_000.0, Some(28_000.0)), 21_750.0);
-        assert_eq!(p_me_kw(29_000.0, Some(20_000.0)), 16_600.0);
         assert_eq!(p_me_eedi_kw(29_000.0), 21_750.0);
     }
 

@@ -561,6 +561,7 @@ fn surge_drift_integral(
 /// `tp_s`, γ and spreading from `config`) coming from `off_bow_rad`, at ship speed
 /// `speed_mps`: R_AW = −2 ∬ S(ω) D(Δθ) T_X(ω, β₀ + Δθ, U) dω dΔθ with the drift table's surge
 /// coefficient T_X = X/ζ_a² (`waves.md` §7).
+#[cfg(test)]
 pub(crate) fn added_resistance_in_waves_n(
     table: &WaveDriftTable,
     hs_m: f64,
