@@ -194,6 +194,7 @@ pub(crate) struct MeanWaveDriftData {
 
 impl MeanWaveDriftData {
     /// The values of one component, row-major `[heading][omega]`.
+    #[cfg(test)]
     pub(crate) fn values(&self, dof: WaveDriftDof) -> &[f64] {
         match dof {
             WaveDriftDof::Surge => &self.surge,
@@ -205,6 +206,7 @@ impl MeanWaveDriftData {
 
     /// The coefficient at heading index `heading` and frequency index `omega`, or `None` when
     /// an index is out of range.
+    #[cfg(test)]
     pub(crate) fn get(&self, heading: usize, omega: usize, dof: WaveDriftDof) -> Option<f64> {
         let n = self.omegas_rad_s.len();
         if heading >= self.headings_rad.len() || omega >= n {
@@ -245,6 +247,7 @@ pub(crate) struct DifferenceQtf {
 
 impl DifferenceQtf {
     /// The values of one component as `[re, im]`, row-major `[heading][i][j]`.
+    #[cfg(test)]
     pub(crate) fn values(&self, dof: WaveDriftDof) -> &[[f64; 2]] {
         match dof {
             WaveDriftDof::Surge => &self.surge,
@@ -256,6 +259,7 @@ impl DifferenceQtf {
 
     /// T(ω_i, ω_j) as `[re, im]` at heading index `heading` and frequency indices `i`, `j`, or
     /// `None` when an index is out of range.
+    #[cfg(test)]
     pub(crate) fn get(
         &self,
         heading: usize,
