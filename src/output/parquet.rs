@@ -99,11 +99,6 @@ impl ColumnValues {
         }
     }
 
-    /// `true` if there are no values.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// The Arrow data type these values are written as.
     pub(crate) fn data_type(&self) -> DataType {
         match self {
@@ -200,11 +195,6 @@ impl Column {
     /// Number of values (rows).
     pub(crate) fn len(&self) -> usize {
         self.values.len()
-    }
-
-    /// `true` if the column has no values.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.values.is_empty()
     }
 
     /// The Arrow field for this column: non-nullable, with `unit` and `description` metadata.

@@ -27,7 +27,9 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 
-use super::stats::{ln_gamma, normal_cdf, normal_quantile};
+#[cfg(test)]
+use super::stats::ln_gamma;
+use super::stats::{normal_cdf, normal_quantile};
 
 /// The distribution of one sampled input.
 ///
@@ -367,6 +369,7 @@ impl Distribution {
     /// The smallest and largest possible values (the closure of the support; may be ±∞), for
     /// callers to range-check an input (e.g. Hs > 0 needs `support().0 > 0`, which an
     /// untruncated normal fails). For a choice, values of zero weight are not possible.
+    #[cfg(test)]
     pub(crate) fn support(&self) -> (f64, f64) {
         match self {
             Distribution::Constant(c) => (*c, *c),
@@ -396,6 +399,7 @@ impl Distribution {
     /// location + scale·Γ(1 + 1/shape); choice Σwᵢxᵢ/Σwᵢ. When Φ(β) − Φ(α) underflows (a
     /// truncation range beyond ~37 sd, which [`Distribution::validate`] rejects) the bound
     /// nearest the mean is returned.
+    #[cfg(test)]
     pub(crate) fn mean(&self) -> f64 {
         match self {
             Distribution::Constant(c) => *c,

@@ -78,7 +78,7 @@ impl EnvironmentModel {
             SeaModel::Distributions { hs_m, tp_s } => {
                 (hs_m.value(u[0]), tp_s.value(u[1]), f64::NAN, -1)
             }
-            SeaModel::Scatter { diagram, .. } => {
+            SeaModel::Scatter { diagram } => {
                 let s = diagram.sample(u[0], u[1], u[2]);
                 if self.spectrum == SpectrumShape::PiersonMoskowitz {
                     gamma = 1.0;

@@ -67,7 +67,6 @@ pub(crate) const SOBOL_MAX_DIMENSIONS: usize = 1 + JOE_KUO.len();
 /// A sampling design of a given size, seed and dimension; see [`Sampler::point`].
 #[derive(Debug, Clone)]
 pub(crate) struct Sampler {
-    design: Design,
     seed: u64,
     dimensions: usize,
     total_runs: u64,
@@ -139,7 +138,6 @@ impl Sampler {
             }
         };
         Ok(Sampler {
-            design,
             seed,
             dimensions,
             total_runs,
@@ -147,19 +145,10 @@ impl Sampler {
         })
     }
 
-    /// The design.
-    pub(crate) fn design(&self) -> Design {
-        self.design
-    }
-
     /// Number of coordinates of every point.
+    #[cfg(test)]
     pub(crate) fn dimensions(&self) -> usize {
         self.dimensions
-    }
-
-    /// The design size N given to [`Sampler::new`].
-    pub(crate) fn total_runs(&self) -> u64 {
-        self.total_runs
     }
 
     /// The point of run `run_index` in [0, 1)^dimensions.
@@ -625,7 +614,6 @@ mod tests {
             let mut out = [0.0; 7];
             a.point_into(17, &mut out);
             assert_eq!(out.to_vec(), a.point(17));
-            assert_eq!(a.design(), design);
             assert_eq!(a.dimensions(), 7);
         }
     }

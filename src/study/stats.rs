@@ -37,11 +37,6 @@ impl Interval {
     pub fn contains(&self, p: f64) -> bool {
         self.low <= p && p <= self.high
     }
-
-    /// high − low.
-    pub(crate) fn width(&self) -> f64 {
-        self.high - self.low
-    }
 }
 
 /// Which binomial confidence interval to report.
@@ -147,34 +142,6 @@ pub fn clopper_pearson(successes: u64, trials: u64, confidence: f64) -> Interval
         beta_quantile(k + 1.0, n - k, 1.0 - alpha / 2.0)
     };
     Interval { low, high }
-}
-
-/// Smallest number of runs n for which the Wilson interval at level `confidence` has a
-/// half-width ≤ `half_width` whatever the outcome (the worst case is p̂ = 1/2).
-///
-/// At p̂ = 1/2 the Wilson half-width is z / (2√(n + z²)), so n = ⌈z²/(4h²) − z²⌉ (at least 1).
-/// `None` if `half_width` is not in (0, 0.5] or `confidence` not in (0, 1), or n overflows u64.
-/// Example: ±0.01 at 95 % needs 9600 runs.
-pub(crate) fn wilson_runs_for_half_width(half_width: f64, confidence: f64) -> Option<u64> {
-    if !(half_width > 0.0 && half_width <= 0.5 && confidence > 0.0 && confidence < 1.0) {
-        return None;
-    }
-    let z = normal_quantile(1.0 - (1.0 - confidence) / 2.0);
-    let z2 = z * z;
-    let n = (z2 / (4.0 * half_width * half_width) - z2).ceil().max(1.0);
-    if n >= u64::MAX as f64 {
-        return None;
-    }
-    let mut n = n as u64;
-    // Guard the ceiling against rounding on either side of an exact boundary.
-    let half = |n: u64| z / (2.0 * (n as f64 + z2).sqrt());
-    while n > 1 && half(n - 1) <= half_width {
-        n -= 1;
-    }
-    while half(n) > half_width {
-        n += 1;
-    }
-    Some(n)
 }
 
 /// Two-sided p-value of the pooled two-proportion z test of H₀: p₁ = p₂.
@@ -827,16 +794,6 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn runs_for_half_width() {
-        let n = wilson_runs_for_half_width(0.01, 0.95).unwrap();
-        let half = |n: u64| wilson(n / 2, n, 0.95).width() / 2.0;
-        assert!(half(n) <= 0.01 + 1e-12 && half(n - 2) > 0.01, "n = {n}");
-        assert_eq!(n, 9600);
-        assert_eq!(wilson_runs_for_half_width(0.0, 0.95), None);
-        assert_eq!(wilson_runs_for_half_width(0.5, 0.95), Some(1));
     }
 
     #[test]

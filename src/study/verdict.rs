@@ -225,16 +225,6 @@ impl Tally {
         self.flush();
     }
 
-    /// Runs counted for variant `v`.
-    pub(crate) fn runs(&self, v: usize) -> u64 {
-        self.variants[v].runs
-    }
-
-    /// Largest run index + 1 seen.
-    pub(crate) fn runs_seen(&self) -> u64 {
-        self.runs_seen
-    }
-
     /// Largest interval half-width over the variants (adaptive stopping).
     pub(crate) fn max_half_width(&self, method: IntervalMethod, confidence: f64) -> f64 {
         self.variants

@@ -97,10 +97,7 @@ pub(super) fn resolve_environment(
             } else {
                 diagram
             };
-            SeaModel::Scatter {
-                diagram,
-                name: table.to_string(),
-            }
+            SeaModel::Scatter { diagram }
         }
         SeaModelKind::Distributions => {
             not_for("table", e.table.is_some())?;

@@ -103,7 +103,6 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
     Ok(Study {
         name,
         description: raw.description.clone(),
-        source: path.to_path_buf(),
         text: text.to_string(),
         seed: raw.seed,
         variants,

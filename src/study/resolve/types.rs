@@ -1,7 +1,5 @@
 //! The validated study the runner sees: every value in SI, every choice resolved.
 
-use std::path::PathBuf;
-
 use crate::config::vocabulary::SpreadingModel;
 use crate::environment::gust::GustSpectrum;
 use crate::environment::scatter::ScatterDiagram;
@@ -48,11 +46,6 @@ impl SampledInput {
             .clamp(self.range.0, self.range.1)
             * self.to_si
     }
-
-    /// Whether the value is the same for every run.
-    pub(crate) fn is_constant(&self) -> bool {
-        matches!(self.distribution, Distribution::Constant(_))
-    }
 }
 
 /// A design variant: one resolved ship.
@@ -87,8 +80,6 @@ pub(crate) enum SeaModel {
     Scatter {
         /// The (conditioned) diagram.
         diagram: ScatterDiagram,
-        /// Name, for reports.
-        name: String,
     },
     /// Independent distributions.
     Distributions {
@@ -240,8 +231,6 @@ pub struct Study {
     pub name: String,
     /// Description.
     pub(crate) description: String,
-    /// The study file.
-    pub(crate) source: PathBuf,
     /// The study file's text (embedded in outputs).
     pub(crate) text: String,
     /// Seed.
