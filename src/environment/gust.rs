@@ -23,8 +23,8 @@ pub(crate) const NPD_EXPONENT: f64 = 0.468;
 /// and a manoeuvring model, whose yaw and sway time constants are tens to hundreds of seconds,
 /// does not respond to them. The part of σ² left out is not small: above 0.5 Hz at z = 10 m
 /// lie 11 %, 14 %, 17 % and 19 % of the NPD variance for U₀ = 10, 20, 30, 40 m/s, and 7 %
-/// (10 %) of the Davenport variance for U₁₀ = 10 (20) m/s (computed with
-/// [`GustSpectrum::variance_in_band`]).
+/// (10 %) of the Davenport variance for U₁₀ = 10 (20) m/s (computed by numerical integration of
+/// the spectrum, as the unit tests do).
 pub(crate) const GUST_BAND_TOP_HZ: f64 = 0.5;
 
 /// Simpson intervals per decade of frequency in the numerical variance integrals. The
@@ -244,7 +244,7 @@ impl GustRealisation {
     /// so the record does not repeat.
     ///
     /// **Amplitudes and phases.** aᵢ = √(2 S(fᵢ) Δfᵢ) with Δfᵢ the bin width, φᵢ ~ U[0, 2π),
-    /// so E[u'²] ≈ ∫ S df over the band ([`GustRealisation::variance`] gives Σ aᵢ²/2).
+    /// so E[u'²] ≈ ∫ S df over the band (the realisation's variance is Σ aᵢ²/2).
     ///
     /// **Draw order (fixed).** For i = 0, 1, …, `component_count` − 1 in increasing
     /// frequency: one `f64` for the position inside bin i, then one `f64` for φᵢ. Exactly

@@ -96,7 +96,7 @@ pub(crate) struct HoltropHull {
     /// Total wetted area of the appendages S_APP \[m²\]; 0 for none.
     pub(crate) appendage_area_m2: f64,
     /// Equivalent appendage form factor (1 + k₂)_eq \[-\], the S-weighted mean of the individual
-    /// 1 + k₂ (see [`equivalent_appendage_form_factor`]; values in the handbook §3.7 table are \[M\];
+    /// 1 + k₂ (Σ(1 + k₂)ᵢ Sᵢ / Σ Sᵢ, handbook §3.7; values in the handbook §3.7 table are \[M\];
     /// note the convention is 1 + k₂, not k₂).
     pub(crate) appendage_form_factor: f64,
     /// Bow-thruster tunnel diameter d \[m\]; 0 for none. Its resistance is part of R_APP
@@ -122,8 +122,8 @@ pub(crate) struct HoltropHull {
 /// Which published form of the form factor 1 + k₁ to use (handbook §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) enum FormFactorVariant {
-    #[cfg(test)]
     /// Holtrop & Mennen (1982): c₁₃{0.93 + c₁₂ (B/L_R)^0.92497 (0.95 − C_P)^−0.521448 …}.
+    #[cfg(test)]
     Holtrop1982,
     /// Holtrop (1984): 0.93 + 0.487118 c₁₄ (B/L)^1.06806 (T/L)^0.46106 ….
     #[default]
@@ -133,8 +133,8 @@ pub(crate) enum FormFactorVariant {
 /// Which published form of the wave resistance R_W to use (handbook §3.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) enum WaveResistanceVariant {
-    #[cfg(test)]
     /// Holtrop & Mennen (1982): one formula with m₂ = c₁₅ C_P² exp(−0.1 Fn^−2), at every Fn.
+    #[cfg(test)]
     Holtrop1982,
     /// Holtrop (1984): m₄ = 0.4 c₁₅ exp(−0.034 Fn^−3.29); R_W-A up to Fn 0.40, R_W-B from
     /// Fn 0.55, linear interpolation in between.
@@ -157,8 +157,8 @@ impl HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1984,
         wave_resistance: WaveResistanceVariant::Holtrop1984,
     };
-    #[cfg(test)]
     /// Holtrop & Mennen (1982) throughout: reproduces the worked example of handbook §3.9.
+    #[cfg(test)]
     pub(crate) const HOLTROP_MENNEN_1982: HoltropOptions = HoltropOptions {
         form_factor: FormFactorVariant::Holtrop1982,
         wave_resistance: WaveResistanceVariant::Holtrop1982,
@@ -481,8 +481,8 @@ pub(crate) fn resistance(hull: &HoltropHull, speed_mps: f64) -> HoltropComponent
     resistance_with(hull, speed_mps, HoltropOptions::HOLTROP_1984)
 }
 
-#[cfg(test)]
 /// As [`resistance`], with the 1982/1984 variant of 1 + k₁ and R_W chosen by `options`.
+#[cfg(test)]
 pub(crate) fn resistance_with(
     hull: &HoltropHull,
     speed_mps: f64,

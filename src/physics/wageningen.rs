@@ -10,7 +10,8 @@
 //! (1975): 39 terms for K_T and 47 terms for K_Q, each term of the form
 //! `C · J^s · (P/D)^t · (A_E/A_0)^u · Z^v`. They hold at the open-water test Reynolds number of the
 //! series, R_n = 2·10⁶. For R_n > 2·10⁶ the Reynolds-number correction ΔK_T, ΔK_Q of the same
-//! paper is available through [`BSeriesPropeller::with_reynolds`].
+//! paper is implemented (`BSeriesPropeller::with_reynolds`) but only the unit tests use it: the
+//! simulation uses the coefficients at R_n = 2·10⁶.
 //!
 //! # Sources
 //!
@@ -30,7 +31,7 @@
 //! ([`BLADES_RANGE`], [`AREA_RATIO_RANGE`], [`PITCH_RATIO_RANGE`]; J up to about 1.5). Not
 //! every (Z, A_E/A_0) pair inside those ranges was tested in the tank (handbook
 //! `propulsion.md` §2.5). Physically the open-water curves end where K_T = 0
-//! ([`BSeriesPropeller::zero_thrust_advance_ratio`]). This module does not reject inputs: the caller
+//! (`BSeriesPropeller::zero_thrust_advance_ratio`, used by the tests). This module does not reject inputs: the caller
 //! checks the geometry with [`validity_issues`] and keeps J inside the regression range. Outside it
 //! the polynomials are still evaluated (they extrapolate), and nothing here panics.
 //!
@@ -289,8 +290,8 @@ pub(crate) fn validity_issues(blades: u32, pitch_ratio: f64, area_ratio: f64) ->
 /// A Wageningen B-series propeller of fixed geometry, with K_T(J) and K_Q(J) precomputed as cubic
 /// polynomials in the advance ratio J.
 ///
-/// Built by [`BSeriesPropeller::new`] at the series Reynolds number R_n = 2·10⁶; a
-/// Reynolds-corrected copy is obtained with [`BSeriesPropeller::with_reynolds`]. Evaluation is a
+/// Built by [`BSeriesPropeller::new`] at the series Reynolds number R_n = 2·10⁶ (the unit tests
+/// also build Reynolds-corrected copies, `with_reynolds`). Evaluation is a
 /// four-coefficient Horner scheme, cheap enough for the inner loop of a time-domain simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BSeriesPropeller {

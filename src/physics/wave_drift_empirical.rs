@@ -3,7 +3,7 @@
 //! - [`snnm_added_resistance`]: the SNNM added resistance R_AW of Liu & Papanikolaou (2020),
 //!   Ocean Eng. 206:107357, as written in handbook `waves.md` §6.4 (surge only, any heading,
 //!   down to zero speed);
-//! - [`Waterline`] and [`short_wave_drift`]: the short-wave asymptotic drift force and yaw
+//! - [`Waterline`]: the short-wave asymptotic drift force and yaw
 //!   moment of Faltinsen, Minsaas, Liapis & Skjørdal (1980) and Faltinsen (1990), *Sea Loads*,
 //!   ch. 5 (`waves.md` §6.6), integrated over a simple waterline model built from [`HullForm`].
 //!

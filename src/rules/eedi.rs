@@ -197,7 +197,7 @@ impl Fuel {
 }
 
 /// The design data of the attained index that the physics does not give. Built by ship-file
-/// resolution (`[eedi]`) or [`EediInputs::new`].
+/// resolution (`[eedi]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub(crate) struct EediInputs {
     /// Capacity [t]: deadweight for cargo ships, 70 % of deadweight for container ships

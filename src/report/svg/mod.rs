@@ -26,7 +26,7 @@
 //! ## Conventions
 //!
 //! * Everything is in plot units; axis labels carry the units (`"brake power P_B [kW]"`).
-//! * Series colours come from the Okabe–Ito colour-blind-safe [`PALETTE`] by series index;
+//! * Series colours come from the Okabe–Ito colour-blind-safe [`palette::PALETTE`] by series index;
 //!   band *i* takes the colour of series *i* (so a band drawn around series 0 matches it).
 //! * Non-finite points (NaN, ±∞) are skipped and break the line; an isolated finite point of a
 //!   line series is drawn as a dot. Empty series draw nothing but keep their legend entry.
