@@ -102,7 +102,7 @@ impl EnvironmentModel {
                 let gamma = given_gamma.unwrap_or_else(|| default_jonswap_gamma(hs_m, tp_s));
                 (hs_m, tp_s, f64::NAN, gamma, -1)
             }
-            SeaModel::Scatter { diagram, .. } => {
+            SeaModel::Scatter { diagram } => {
                 let s = diagram.sample(u[0], u[1], u[2]);
                 let gamma = given_gamma.unwrap_or_else(|| scatter_rule_gamma(s.hs_m, s.tz_s));
                 (

@@ -26,7 +26,7 @@
 //! ## Conventions
 //!
 //! * Everything is in plot units; axis labels carry the units (`"brake power P_B [kW]"`).
-//! * Series colours come from the Okabe–Ito colour-blind-safe [`PALETTE`] by series index;
+//! * Series colours come from the Okabe–Ito colour-blind-safe [`palette::PALETTE`] by series index;
 //!   band *i* takes the colour of series *i* (so a band drawn around series 0 matches it).
 //! * Non-finite points (NaN, ±∞) are skipped and break the line; an isolated finite point of a
 //!   line series is drawn as a dot. Empty series draw nothing but keep their legend entry.
@@ -59,13 +59,11 @@ mod testing;
 mod text;
 mod ticks;
 
-pub(crate) use axis::{Axis, Scale};
+pub(crate) use axis::Axis;
 pub(crate) use heatmap::Heatmap;
 pub(crate) use line_chart::LineChart;
-pub(crate) use palette::{PALETTE, sequential_colour};
 pub(crate) use series::{Band, Marker, Series, Style};
 pub(crate) use text::escape;
-pub(crate) use ticks::{Ticks, format_tick, nice_ticks};
 
 #[cfg(test)]
 mod tests {
