@@ -139,6 +139,23 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// 64-bit FNV-1a of `bytes`, continuing from `state` (start with [`FNV1A_OFFSET`]). Not a
+/// cryptographic hash: used for the study's input digest and the SVG element ids, where it only
+/// has to change when the input does.
+pub(crate) fn fnv1a_continue(state: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(state, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The FNV-1a 64 offset basis.
+pub(crate) const FNV1A_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// 64-bit FNV-1a of `bytes`.
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    fnv1a_continue(FNV1A_OFFSET, bytes)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -218,5 +235,14 @@ mod tests {
         assert!(
             (s - 123_456.789f64.sin()).abs() < 1e-11 && (c - 123_456.789f64.cos()).abs() < 1e-11
         );
+    }
+
+    #[test]
+    fn fnv1a_matches_the_published_test_vectors() {
+        // Fowler, Noll, Vo: FNV-1a 64 test vectors (IETF draft-eastlake-fnv).
+        assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a(b"foobar"), 0x8594_4171_f739_67e8);
+        assert_eq!(fnv1a_continue(fnv1a(b"foo"), b"bar"), fnv1a(b"foobar"));
     }
 }

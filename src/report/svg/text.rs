@@ -116,14 +116,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fnv1a_matches_the_published_test_vectors() {
-        // Fowler, Noll, Vo: FNV-1a 64 of "" and "a" (IETF draft-eastlake-fnv, test vectors).
-        assert_eq!(fnv1a(""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a("a"), 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(fnv1a("foobar"), 0x8594_4171_f739_67e8);
-    }
-
-    #[test]
     fn escape_works() {
         assert_eq!(
             escape(r#"a<b & "c" > 'd'"#),
