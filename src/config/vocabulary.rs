@@ -16,6 +16,7 @@
 //! | engine envelope (ship file) | `engine.envelope` | `continuous`, `transient` | |
 //! | low-speed cross-flow (ship file) | `hull.low_speed.cross_flow` | `yoshimura`, `hoerner` | |
 //! | Blendermann wind ship type (ship file) | `wind.ship_type` (with `model = "blendermann"`) | [`BlendermannShipType`]: `car_carrier`, …, `tender` (required) | |
+//! | ship type (ship file) | `ship.ship_type` | `tanker`, `bulk_carrier`, `combination_carrier`, `container_ship`, `gas_carrier`, `lng_carrier`, `general_cargo`, `refrigerated_cargo`, `other` (optional: without it no Level 1 or EEDI) | |
 //! | EEDI fuel (ship file) | `eedi.fuel` | [`Fuel`]: `mdo`, `lfo`, `hfo`, `lpg_propane`, `lpg_butane`, `ethane`, `lng`, `methanol`, `ethanol` (optional: without it C_F defaults to HFO main, diesel auxiliary) | `mgo` (= `mdo`) |
 //!
 //! The ship file's model choices (`resistance`, `propeller.open_water`, `propeller.wake`,
@@ -36,6 +37,7 @@ use crate::environment::gust::GustSpectrum;
 use crate::physics::engine::EnvelopeLine;
 use crate::physics::waves::WaveDriftMode;
 use crate::physics::wind::BlendermannShipType;
+use crate::rules::ShipType;
 use crate::rules::eedi::Fuel;
 pub(crate) use crate::scenario::ScenarioKind;
 pub(crate) use crate::scenario::criteria::SpeedMeasure;
@@ -242,6 +244,10 @@ impl Word for Fuel {
     ];
 }
 
+impl Word for ShipType {
+    const ALL: &'static [Self] = &ShipType::ALL;
+}
+
 impl Word for ScenarioKind {
     const ALL: &'static [Self] = &[
         ScenarioKind::Escape,
@@ -277,6 +283,7 @@ mod tests {
         round_trips::<CrossFlow>();
         round_trips::<ScenarioKind>();
         round_trips::<SpeedMeasure>();
+        round_trips::<ShipType>();
         round_trips::<BlendermannShipType>();
         round_trips::<Fuel>();
     }

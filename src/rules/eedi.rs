@@ -21,7 +21,8 @@
 //! main engines with different fuels, dual-fuel weighting, and passenger / ro-ro / cruise
 //! ships (capacity in GT, uncertain reference lines, regulation.md §3.2 [M]).
 
-use serde::{Deserialize, Serialize};
+pub(crate) use super::particulars::{EediInputs, Fuel};
+use serde::Serialize;
 
 use super::particulars::{Particulars, ShipType};
 use crate::physics::ship::ShipModel;
@@ -127,108 +128,6 @@ pub(crate) const CONTAINER_CAPACITY_FRACTION: f64 = 0.70;
 
 /// ΣMCR_ME [kW] from which the auxiliary power rule changes (regulation.md §3.1, [M]).
 pub(crate) const AUX_POWER_MCR_THRESHOLD_KW: f64 = 10_000.0;
-
-/// Fuels with a conversion factor C_F (MEPC.364(79) §2.2.1), as the ship file's `eedi.fuel`
-/// names them (read as a `config` word).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub(crate) enum Fuel {
-    /// Diesel / gas oil (ISO 8217 DMX–DMB): `mdo`, also read as `mgo`.
-    #[serde(rename = "mdo", alias = "mgo")]
-    DieselGasOil,
-    /// Light fuel oil: `lfo`.
-    #[serde(rename = "lfo")]
-    LightFuelOil,
-    /// Heavy fuel oil: `hfo`.
-    #[serde(rename = "hfo")]
-    HeavyFuelOil,
-    /// LPG, propane.
-    LpgPropane,
-    /// LPG, butane.
-    LpgButane,
-    /// Ethane.
-    Ethane,
-    /// Liquefied natural gas.
-    Lng,
-    /// Methanol.
-    Methanol,
-    /// Ethanol.
-    Ethanol,
-}
-
-impl Fuel {
-    /// C_F [t CO₂ / t fuel] (MEPC.364(79) §2.2.1 table; regulation.md §3.1, [M]).
-    pub(crate) fn carbon_factor(self) -> f64 {
-        match self {
-            Fuel::DieselGasOil => 3.206,
-            Fuel::LightFuelOil => 3.151,
-            Fuel::HeavyFuelOil => 3.114,
-            Fuel::LpgPropane => 3.000,
-            Fuel::LpgButane => 3.030,
-            Fuel::Ethane => 2.927,
-            Fuel::Lng => 2.750,
-            Fuel::Methanol => 1.375,
-            Fuel::Ethanol => 1.913,
-        }
-    }
-}
-
-/// The design data of the attained index that the physics does not give. Built by ship-file
-/// resolution (`[eedi]`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub(crate) struct EediInputs {
-    /// Capacity [t]: deadweight for cargo ships, 70 % of deadweight for container ships
-    /// ([`capacity_t`]); the ship file may override it.
-    pub(crate) capacity_t: f64,
-    /// C_F of the main-engine fuel [t CO₂/t fuel] (default HFO, 3.114 [M]).
-    pub(crate) cf_main: f64,
-    /// C_F of the auxiliary-engine fuel [t CO₂/t fuel] (default diesel/gas oil, 3.206 [M]).
-    pub(crate) cf_aux: f64,
-    /// SFC of the main engine at 75 % MCR [g/kWh] (NOx Technical File value in practice).
-    pub(crate) sfc_main_g_per_kwh: f64,
-    /// SFC of the auxiliary engines at 50 % of their MCR [g/kWh].
-    pub(crate) sfc_aux_g_per_kwh: f64,
-    /// P_AE [kW], if given; otherwise the rule [`p_ae_kw`] from ΣMCR_ME.
-    pub(crate) aux_power_kw: Option<f64>,
-    /// f_j, ship-specific design elements (ice class, shuttle tankers, …) [-], default 1.
-    pub(crate) f_j: f64,
-    /// f_w, weather factor [-], default 1 (no weather factor claimed).
-    pub(crate) f_w: f64,
-    /// f_i, capacity factor (ice class, voluntary structural enhancement, CSR) [-], default 1.
-    pub(crate) f_i: f64,
-    /// f_c, cubic capacity correction (chemical tankers, gas carriers, …) [-], default 1.
-    pub(crate) f_c: f64,
-    /// f_l, general cargo ships with cranes [-], default 1.
-    pub(crate) f_l: f64,
-    /// f_m, IA Super / IA ice class (1.05, MEPC.314(74) [M]) [-], default 1.
-    pub(crate) f_m: f64,
-    /// V_ref [kn] as given by the designer (e.g. from the speed trial or model test); `None`:
-    /// computed from the ship model (see [`assess`]).
-    pub(crate) reference_speed_kn: Option<f64>,
-}
-
-impl EediInputs {
-    /// Inputs with the default fuels (main HFO, auxiliaries diesel/gas oil), the rule P_AE,
-    /// all correction factors 1 and a computed V_ref.
-    #[cfg(test)]
-    pub(crate) fn new(capacity_t: f64, sfc_main_g_per_kwh: f64, sfc_aux_g_per_kwh: f64) -> Self {
-        EediInputs {
-            capacity_t,
-            cf_main: Fuel::HeavyFuelOil.carbon_factor(),
-            cf_aux: Fuel::DieselGasOil.carbon_factor(),
-            sfc_main_g_per_kwh,
-            sfc_aux_g_per_kwh,
-            aux_power_kw: None,
-            f_j: 1.0,
-            f_w: 1.0,
-            f_i: 1.0,
-            f_c: 1.0,
-            f_l: 1.0,
-            f_m: 1.0,
-            reference_speed_kn: None,
-        }
-    }
-}
 
 /// Capacity [t] by the rule: 70 % of deadweight for container ships, deadweight for the other
 /// cargo ships here (MEPC.364(79) §2.2.3; regulation.md §3.1, [M]). `None` (type unknown or

@@ -330,7 +330,7 @@ mod tests {
             m.contains("test.toml")
                 && m.contains("ship.ship_type")
                 && m.contains("\"ro_ro\"")
-                && m.contains(&crate::rules::ShipType::names()),
+                && m.contains("\"tanker\", \"bulk_carrier\", "),
             "{m}"
         );
     }

@@ -128,13 +128,7 @@ pub(crate) fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, Fi
     };
     let ship_type = match &s.ship_type {
         None => None,
-        Some(t) => Some(ShipType::parse(t).ok_or_else(|| {
-            c.invalid(
-                "ship.ship_type",
-                format!("\"{t}\""),
-                format!("must be one of {}", ShipType::names()),
-            )
-        })?),
+        Some(t) => Some(c.word::<ShipType>("ship.ship_type", t)?),
     };
     let deadweight_t = match s.deadweight_t {
         Some(d) => Some(c.within("ship.deadweight_t", d, 1.0, 1.0e6)?),
