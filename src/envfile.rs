@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::config::check::number;
+use crate::config::check::{TableSource, number};
 use crate::config::vocabulary::{GustModel, SpreadingModel, Word};
 use crate::config::{Check, FileKind, TableError, ranges};
 use crate::environment::gust::{GustRealisation, GustSpectrum};
@@ -441,12 +441,12 @@ fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), TableError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let at = |line: usize, problem: String| TableError::Line {
+    let name = path.display().to_string();
+    let table = TableSource {
         what: WHAT,
-        source_name: path.display().to_string(),
-        line,
-        problem,
+        name: &name,
     };
+    let at = |line: usize, problem: String| table.line(line, problem);
     let (mut omega, mut density) = (vec![], vec![]);
     let mut header = false;
     for (i, line) in text.lines().enumerate() {

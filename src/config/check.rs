@@ -145,6 +145,36 @@ pub enum TableError {
     },
 }
 
+/// Where a table's line and whole-table errors come from: what it holds and its file or label.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TableSource<'a> {
+    /// What the table holds, e.g. `drift table`.
+    pub(crate) what: &'static str,
+    /// The file or label messages name.
+    pub(crate) name: &'a str,
+}
+
+impl TableSource<'_> {
+    /// A problem on 1-based `line`.
+    pub(crate) fn line(&self, line: usize, problem: String) -> TableError {
+        TableError::Line {
+            what: self.what,
+            source_name: self.name.to_string(),
+            line,
+            problem,
+        }
+    }
+
+    /// A problem of the table as a whole.
+    pub(crate) fn whole(&self, problem: String) -> TableError {
+        TableError::Table {
+            what: self.what,
+            source_name: self.name.to_string(),
+            problem,
+        }
+    }
+}
+
 /// The validator of one file: every check returns the value or a [`FileError`] that names the
 /// file and the key.
 #[derive(Debug, Clone, Copy)]

@@ -17,6 +17,7 @@ use std::path::Path;
 
 use super::CaptivePoint;
 use crate::config::TableError;
+use crate::config::check::TableSource;
 
 /// What the messages call these files.
 const WHAT: &str = "captive tests";
@@ -52,17 +53,12 @@ pub fn parse(
     lpp_m: f64,
     draught_m: f64,
 ) -> Result<(Vec<CaptivePoint>, Basis), TableError> {
-    let at = |line: usize, problem: String| TableError::Line {
+    let table = TableSource {
         what: WHAT,
-        source_name: source.to_string(),
-        line,
-        problem,
+        name: source,
     };
-    let whole = |problem: String| TableError::Table {
-        what: WHAT,
-        source_name: source.to_string(),
-        problem,
-    };
+    let at = |line: usize, problem: String| table.line(line, problem);
+    let whole = |problem: String| table.whole(problem);
     let mut basis = None;
     let mut header: Option<Vec<String>> = None;
     let mut points = vec![];

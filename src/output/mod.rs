@@ -2,6 +2,7 @@
 //! series of a manoeuvre.
 
 pub mod parquet;
+pub(crate) mod read;
 pub mod timeseries;
 
 /// Writes `text` to `path` atomically: to a temporary name in the same directory, then renamed

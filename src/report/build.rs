@@ -4,16 +4,15 @@
 //! series of the worst runs in `timeseries/`.
 
 use std::fmt::Write as _;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use arrow_array::{Array, Float64Array, RecordBatch};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use arrow_array::{Float64Array, RecordBatch};
 
 use super::cells::{
     counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
 };
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
+use crate::output::read::{self, ReadError};
 use crate::output::timeseries::{column, meta};
 use crate::output::write_text_atomic;
 use crate::study::verdict::{
@@ -81,55 +80,23 @@ struct RunSeries {
     torque_limit_nm: Option<Vec<f64>>,
 }
 
-/// Why a time-series file cannot be read.
-#[derive(Debug, thiserror::Error)]
-enum SeriesError {
-    /// The file could not be opened.
-    #[error(transparent)]
-    Io(#[from] std::io::Error),
-    /// Not a Parquet file, or a corrupt one.
-    #[error(transparent)]
-    Parquet(#[from] parquet::errors::ParquetError),
-    /// A record batch could not be decoded.
-    #[error(transparent)]
-    Arrow(#[from] arrow_schema::ArrowError),
-    /// A column the plots need is missing (or not Float64).
-    #[error("no column `{0}`")]
-    MissingColumn(String),
-}
-
-fn read_series(path: &Path) -> Result<RunSeries, SeriesError> {
-    let file = File::open(path)?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file)?;
-    let meta: Vec<(String, String)> = builder
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .map(|kv| {
-            kv.iter()
-                .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
-                .collect()
-        })
-        .unwrap_or_default();
+fn read_series(path: &Path) -> Result<RunSeries, ReadError> {
+    let (meta, reader) = read::open(path, 1 << 20)?;
     let get = |k: &str| {
         meta.iter()
             .find(|(key, _)| key == k)
             .map(|(_, v)| v.clone())
             .unwrap_or_default()
     };
-    let reader = builder.with_batch_size(1 << 20).build()?;
     let batches: Vec<RecordBatch> = reader.collect::<Result<_, _>>()?;
-    let column = |name: &str| -> Option<Vec<f64>> {
+    let series = |name: &str| -> Result<Vec<f64>, ReadError> {
         let mut out = Vec::new();
         for b in &batches {
-            let c = b.column_by_name(name)?;
-            let c = c.as_any().downcast_ref::<Float64Array>()?;
+            let c = read::column::<Float64Array>(b, name)?;
             out.extend((0..c.len()).map(|i| c.value(i)));
         }
-        Some(out)
+        Ok(out)
     };
-    let need =
-        |name: &str| column(name).ok_or_else(|| SeriesError::MissingColumn(name.to_string()));
     Ok(RunSeries {
         label: format!(
             "run {} {} ({})",
@@ -142,15 +109,15 @@ fn read_series(path: &Path) -> Result<RunSeries, SeriesError> {
             }
         ),
         variant: get(meta::VARIANT),
-        t_s: need(column::T_S)?,
-        north_m: need(column::X_NORTH_M)?,
-        east_m: need(column::Y_EAST_M)?,
-        psi_rad: need(column::PSI_RAD)?,
-        speed_mps: need(column::SPEED_MPS)?,
-        rudder_rad: need(column::RUDDER_ANGLE_RAD)?,
-        rate_rps: need(column::PROPELLER_RATE_RPS)?,
-        torque_nm: column(column::ENGINE_TORQUE_NM),
-        torque_limit_nm: column(column::ENGINE_TORQUE_LIMIT_NM),
+        t_s: series(column::T_S)?,
+        north_m: series(column::X_NORTH_M)?,
+        east_m: series(column::Y_EAST_M)?,
+        psi_rad: series(column::PSI_RAD)?,
+        speed_mps: series(column::SPEED_MPS)?,
+        rudder_rad: series(column::RUDDER_ANGLE_RAD)?,
+        rate_rps: series(column::PROPELLER_RATE_RPS)?,
+        torque_nm: series(column::ENGINE_TORQUE_NM).ok(),
+        torque_limit_nm: series(column::ENGINE_TORQUE_LIMIT_NM).ok(),
     })
 }
 

@@ -13,6 +13,7 @@
 //! every combination of the listed frequencies, headings and speeds.
 
 use crate::config::TableError;
+use crate::config::check::TableSource;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -38,17 +39,12 @@ const WHAT: &str = "drift table";
 
 /// Parses drift-table text; `source` names it in messages.
 pub fn parse(text: &str, source: &str) -> Result<WaveDriftTable, TableError> {
-    let at = |line: usize, problem: String| TableError::Line {
+    let table = TableSource {
         what: WHAT,
-        source_name: source.to_string(),
-        line,
-        problem,
+        name: source,
     };
-    let whole = |problem: String| TableError::Table {
-        what: WHAT,
-        source_name: source.to_string(),
-        problem,
-    };
+    let at = |line: usize, problem: String| table.line(line, problem);
+    let whole = |problem: String| table.whole(problem);
     let mut header_seen = false;
     // Keys are bit patterns of the grid values (exactly as written), kept sorted by value.
     let mut points: BTreeMap<(u64, u64, u64), [f64; WAVE_DRIFT_DOF]> = BTreeMap::new();

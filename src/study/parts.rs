@@ -3,13 +3,12 @@
 //! not at all. Its content depends only on the study and the part number, never on threads or
 //! shards. Units are in the column names and in each field's `unit` metadata.
 
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use arrow_array::{Array, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use arrow_array::{BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
 
 use crate::output::parquet::{Column, ColumnValues, ParquetOutputError, write_table_atomic};
+use crate::output::read::{self, column as col};
 
 use super::evaluate::{Evaluation, RowStatus, RunRow, SearchResult};
 use super::resolve::Study;
@@ -432,24 +431,7 @@ pub(crate) struct PartReadError {
 }
 
 /// What went wrong reading a part.
-#[derive(Debug, thiserror::Error)]
-pub(crate) enum PartProblem {
-    /// The file could not be opened.
-    #[error(transparent)]
-    Io(#[from] std::io::Error),
-    /// Not a Parquet file, or a corrupt one.
-    #[error(transparent)]
-    Parquet(#[from] parquet::errors::ParquetError),
-    /// A record batch could not be decoded.
-    #[error(transparent)]
-    Arrow(#[from] arrow_schema::ArrowError),
-    /// A column the summary needs is missing.
-    #[error("no column `{0}`")]
-    MissingColumn(String),
-    /// A column has another Arrow type than the run rows write.
-    #[error("column `{0}` has the wrong type")]
-    WrongType(String),
-}
+pub(crate) use crate::output::read::ReadError as PartProblem;
 
 /// Reads the rows of a part file, in order, calling `each` for every row.
 pub(crate) fn read_part(
@@ -460,27 +442,13 @@ pub(crate) fn read_part(
         path: path.to_path_buf(),
         problem,
     };
-    let file = File::open(path).map_err(|e| err(e.into()))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| err(e.into()))?
-        .with_batch_size(65_536)
-        .build()
-        .map_err(|e| err(e.into()))?;
+    let (_, reader) = read::open(path, 65_536).map_err(err)?;
     let mut n = 0;
     for batch in reader {
         let batch = batch.map_err(|e| err(e.into()))?;
         n += read_batch(&batch, &mut each).map_err(err)?;
     }
     Ok(n)
-}
-
-fn col<'a, T: 'static>(batch: &'a RecordBatch, name: &str) -> Result<&'a T, PartProblem> {
-    batch
-        .column_by_name(name)
-        .ok_or_else(|| PartProblem::MissingColumn(name.to_string()))?
-        .as_any()
-        .downcast_ref::<T>()
-        .ok_or_else(|| PartProblem::WrongType(name.to_string()))
 }
 
 fn read_batch(batch: &RecordBatch, each: &mut impl FnMut(RowSummary)) -> Result<u64, PartProblem> {
