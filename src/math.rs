@@ -156,6 +156,14 @@ pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     fnv1a_continue(FNV1A_OFFSET, bytes)
 }
 
+/// Reads a JSON number that may have been written as `null` back as an `f64`: serde_json writes
+/// NaN and ±∞ as `null`, so a file field that can be non-finite reads `null` as NaN (use with
+/// `#[serde(deserialize_with = "crate::math::nan_if_null")]`).
+pub(crate) fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

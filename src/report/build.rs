@@ -15,8 +15,9 @@ use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
 use crate::output::read::{self, ReadError};
 use crate::output::timeseries::{column, meta};
 use crate::output::write_text_atomic;
+use crate::rules::eedi::PhaseCheck;
 use crate::study::verdict::{
-    self, ImoEntry, PhaseEntry, PowerCurvePoint, ScenarioVerdict, VariantVerdict, VerdictError,
+    self, ImoEntry, PowerCurvePoint, ScenarioVerdict, VariantVerdict, VerdictError,
 };
 use crate::units::MPS_PER_KNOT;
 
@@ -413,7 +414,7 @@ fn run_figures(runs: &[RunSeries], variant: &str) -> Vec<(String, String, String
 }
 
 /// The required index of an EEDI phase or the EEXI with its verdict, or why there is none.
-fn phase_cell(p: Option<&PhaseEntry>) -> String {
+fn phase_cell(p: Option<&PhaseCheck>) -> String {
     let Some(p) = p else {
         return "–".to_string();
     };

@@ -22,7 +22,9 @@
 //! ships (capacity in GT, uncertain reference lines, regulation.md §3.2 [M]).
 
 pub(crate) use super::particulars::{EediInputs, Fuel};
-use serde::Serialize;
+use std::borrow::Cow;
+
+use serde::{Deserialize, Serialize};
 
 use super::particulars::{Particulars, ShipType};
 use crate::physics::ship::ShipModel;
@@ -172,25 +174,34 @@ pub(crate) fn p_ae_kw(total_mcr_kw: f64) -> f64 {
 }
 
 /// The attained index and its parts.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub(crate) struct AttainedEedi {
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AttainedEedi {
     /// Attained EEDI (or EEXI) [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) index_g_per_t_nm: f64,
     /// Main-engine term f_j·P_ME·CF_ME·SFC_ME / denominator [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) main_term_g_per_t_nm: f64,
     /// Auxiliary term P_AE·CF_AE·SFC_AE / denominator [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) aux_term_g_per_t_nm: f64,
     /// Main-engine CO₂ f_j·P_ME·CF_ME·SFC_ME [g/h].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) main_co2_g_per_h: f64,
     /// Auxiliary CO₂ P_AE·CF_AE·SFC_AE [g/h].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) aux_co2_g_per_h: f64,
     /// Denominator f_i·f_c·f_l·Capacity·f_w·V_ref·f_m [t·nm/h].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) transport_work_t_nm_per_h: f64,
     /// P_ME used [kW].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) p_me_kw: f64,
     /// P_AE used [kW].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) p_ae_kw: f64,
     /// V_ref used [kn].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) v_ref_kn: f64,
 }
 
@@ -306,20 +317,24 @@ pub(crate) const REFERENCE_LINES: [ReferenceLineParameters; 8] = [
 ];
 
 /// A reference line value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub(crate) struct ReferenceLine {
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceLine {
     /// Ship type.
     pub(crate) ship_type: ShipType,
     /// a.
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) a: f64,
     /// b used [t] (deadweight, capped).
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) b_t: f64,
     /// c.
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) c: f64,
     /// a × b^(−c) [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) value_g_per_t_nm: f64,
     /// Confirmation tag of the line.
-    pub(crate) tag: &'static str,
+    pub(crate) tag: Cow<'static, str>,
 }
 
 /// Reference line value a × b^(−c) [g CO₂/(t·nm)] for `ship_type` at `deadweight_t` [t].
@@ -351,7 +366,7 @@ pub(crate) fn reference_line(
         b_t: b,
         c: p.c,
         value_g_per_t_nm: p.a * b.powf(-p.c),
-        tag: "[S]",
+        tag: Cow::Borrowed("[S]"),
     })
 }
 
@@ -390,8 +405,8 @@ pub(crate) struct ReductionBand {
 }
 
 /// EEDI phases (reg. 24 Table 1; dates in regulation.md §3.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub(crate) enum EediPhase {
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EediPhase {
     /// Phase 0: 1 Jan 2013 – 31 Dec 2014.
     #[serde(rename = "phase_0")]
     Phase0,
@@ -644,20 +659,22 @@ pub(crate) const EEXI_REDUCTION_BANDS: [EexiBand; 22] = {
 };
 
 /// A required EEDI (or EEXI).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub(crate) struct RequiredEedi {
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequiredEedi {
     /// The phase (`None` for the EEXI).
     pub(crate) phase: Option<EediPhase>,
     /// The reference line.
     pub(crate) reference_line: ReferenceLine,
     /// Reduction factor X (EEDI) or y (EEXI) [%].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) reduction_percent: f64,
     /// Required index (1 − X/100) × reference line value [g CO₂/(t·nm)].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) required_g_per_t_nm: f64,
     /// Size band [t]: lower (inclusive) and upper (exclusive, `None` = open).
     pub(crate) band_t: (f64, Option<f64>),
     /// Confirmation tag of the reduction factor.
-    pub(crate) tag: &'static str,
+    pub(crate) tag: Cow<'static, str>,
 }
 
 /// X of a band at `dwt` [%], `None` for "n/a".
@@ -701,14 +718,14 @@ pub(crate) fn required_eedi(
     )?;
     Ok(RequiredEedi {
         phase: Some(phase),
+        required_g_per_t_nm: (1.0 - x / 100.0) * line.value_g_per_t_nm,
         reference_line: line,
         reduction_percent: x,
-        required_g_per_t_nm: (1.0 - x / 100.0) * line.value_g_per_t_nm,
         band_t: (
             band.dwt_min_t,
             band.dwt_max_t.is_finite().then_some(band.dwt_max_t),
         ),
-        tag: if n == 3 { band.tags.1 } else { band.tags.0 },
+        tag: Cow::Borrowed(if n == 3 { band.tags.1 } else { band.tags.0 }),
     })
 }
 
@@ -732,14 +749,14 @@ pub(crate) fn required_eexi(
         .ok_or(EediError::NoRequiredEexi(ship_type))?;
     Ok(RequiredEedi {
         phase: None,
+        required_g_per_t_nm: (1.0 - y / 100.0) * line.value_g_per_t_nm,
         reference_line: line,
         reduction_percent: y,
-        required_g_per_t_nm: (1.0 - y / 100.0) * line.value_g_per_t_nm,
         band_t: (
             band.dwt_min_t,
             band.dwt_max_t.is_finite().then_some(band.dwt_max_t),
         ),
-        tag: "[S]",
+        tag: Cow::Borrowed("[S]"),
     })
 }
 
@@ -760,8 +777,8 @@ pub(crate) fn shaft_efficiency(ship: &ShipModel) -> f64 {
 }
 
 /// Required index of one phase against the attained one.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub(crate) struct PhaseCheck {
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhaseCheck {
     /// The phase (`None` for the EEXI).
     pub(crate) phase: Option<EediPhase>,
     /// The required index, when the phase applies.
@@ -792,9 +809,9 @@ impl PhaseCheck {
 }
 
 /// Where V_ref came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub(crate) enum SpeedSource {
+pub enum SpeedSource {
     /// Computed from the ship model (the caller's calm-water speed at the delivered power).
     Computed,
     /// `eedi.reference_speed_kn` of the ship file.
@@ -804,25 +821,31 @@ pub(crate) enum SpeedSource {
 }
 
 /// EEDI and EEXI of one design at one MCR.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub(crate) struct EediAssessment {
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EediAssessment {
     /// Ship type, if given.
     pub(crate) ship_type: Option<ShipType>,
     /// Deadweight [t].
     pub(crate) deadweight_t: Option<f64>,
     /// Capacity [t].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) capacity_t: f64,
     /// MCR [kW].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) mcr_kw: f64,
     /// Overridable power limitation MCR_lim [kW], if any.
     pub(crate) power_limit_kw: Option<f64>,
     /// Shaft efficiency used for V_ref [-].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) shaft_efficiency: f64,
     /// P_AE [kW] (given or by the rule).
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) p_ae_kw: f64,
     /// P_ME for the EEDI [kW].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) p_me_kw: f64,
     /// V_ref for the EEDI [kn].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) v_ref_kn: f64,
     /// Where V_ref came from.
     pub(crate) v_ref_source: SpeedSource,
@@ -831,8 +854,10 @@ pub(crate) struct EediAssessment {
     /// Required EEDI and verdict for phases 0, 1, 2, 3 (in order).
     pub(crate) phases: Vec<PhaseCheck>,
     /// P_ME for the EEXI [kW] (0.83 × MCR_lim with a limitation).
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) eexi_p_me_kw: f64,
     /// V_ref for the EEXI [kn].
+    #[serde(deserialize_with = "crate::math::nan_if_null")]
     pub(crate) eexi_v_ref_kn: f64,
     /// Where the EEXI V_ref came from.
     pub(crate) eexi_v_ref_source: SpeedSource,
@@ -1172,7 +1197,7 @@ mod tests {
         assert_eq!(a.phases.len(), 4);
         for (k, p) in a.phases.iter().enumerate() {
             assert_eq!(p.phase, Some(EediPhase::ALL[k]));
-            let r = p.required.unwrap();
+            let r = p.required.as_ref().unwrap();
             assert_eq!(
                 p.pass,
                 Some(a.attained_eedi.index_g_per_t_nm <= r.required_g_per_t_nm)

@@ -24,9 +24,8 @@ use super::stats::{IntervalMethod, interval};
 mod schema;
 
 pub use schema::{
-    AttainedIndex, EediEntry, FailureCell, ImoChecks, ImoEntry, Level1Entry, Level2Entry,
-    MinimumPowerStatus, PhaseEntry, PowerCurvePoint, ReferenceLineEntry, RequiredIndex,
-    ScenarioVerdict, VERDICT_FILE, VariantVerdict, Verdict, VerdictError, read,
+    FailureCell, ImoChecks, ImoEntry, Level1Entry, Level2Entry, MinimumPowerStatus,
+    PowerCurvePoint, ScenarioVerdict, VERDICT_FILE, VariantVerdict, Verdict, VerdictError, read,
 };
 
 /// Counts per scenario of one variant.
@@ -343,8 +342,6 @@ pub fn imo_checks(variant: &Variant) -> ImoChecks {
         },
         None => not_assessed("no [engine]".to_string()),
     };
-    // The assessment goes through its own JSON form, so that the verdict's EEDI entry is that
-    // form field for field (the golden test pins it).
     let eedi = match crate::rules::eedi::assess(
         &variant.particulars,
         variant.mcr_w,
@@ -352,9 +349,7 @@ pub fn imo_checks(variant: &Variant) -> ImoChecks {
         crate::rules::eedi::shaft_efficiency(ship),
         |p_d, range| crate::maneuver::calm_water::speed_at_delivered_power_kn(ship, p_d, range),
     ) {
-        Ok(a) => serde_json::to_value(a)
-            .and_then(serde_json::from_value)
-            .map_or_else(|e| not_assessed(e.to_string()), ImoEntry::Assessed),
+        Ok(a) => ImoEntry::Assessed(a),
         Err(e) => not_assessed(e.to_string()),
     };
     ImoChecks {

@@ -9,19 +9,16 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::{Deserialize, Serialize};
 
+use crate::math::nan_if_null;
+use crate::rules::eedi::EediAssessment;
 use crate::scenario::ScenarioKind;
 use crate::study::sampling::Design;
 use crate::study::stats::IntervalMethod;
 
 /// The file name of the verdict inside a study's output folder.
 pub const VERDICT_FILE: &str = "verdict.json";
-
-/// Reads an `f64` that serde_json may have written as `null` (NaN or infinite) as NaN.
-fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
-}
 
 /// The verdict of a finished study (`verdict.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -210,7 +207,7 @@ pub struct ImoChecks {
     /// Simplified assessment (MEPC.1/Circ.850/Rev.3 Level 2).
     pub level2: ImoEntry<Level2Entry>,
     /// EEDI (MARPOL Annex VI reg. 24) and EEXI (reg. 25).
-    pub eedi: ImoEntry<EediEntry>,
+    pub eedi: ImoEntry<EediAssessment>,
 }
 
 /// IMO Level 1: the minimum power line against the available power.
@@ -246,139 +243,6 @@ pub struct Level2Entry {
     /// Propeller speed at the governing case [rpm].
     #[serde(deserialize_with = "nan_if_null")]
     pub(crate) propeller_rpm: f64,
-}
-
-/// EEDI and EEXI of a variant: the JSON form of `rules::eedi::EediAssessment`, field for field
-/// (the rules' words, such as ship types and phases, are kept as written).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EediEntry {
-    /// Ship type as written in the ship file.
-    pub(crate) ship_type: Option<String>,
-    /// Deadweight [t].
-    pub(crate) deadweight_t: Option<f64>,
-    /// Capacity [t].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) capacity_t: f64,
-    /// MCR [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) mcr_kw: f64,
-    /// Overridable power limitation MCR_lim [kW], if any.
-    pub(crate) power_limit_kw: Option<f64>,
-    /// Shaft efficiency used for V_ref [-].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) shaft_efficiency: f64,
-    /// P_AE [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) p_ae_kw: f64,
-    /// P_ME for the EEDI [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) p_me_kw: f64,
-    /// V_ref for the EEDI [kn].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) v_ref_kn: f64,
-    /// Where V_ref came from (`computed`, `ship_file`, `ship_file_scaled`).
-    pub(crate) v_ref_source: String,
-    /// Attained EEDI with its breakdown.
-    pub(crate) attained_eedi: AttainedIndex,
-    /// Required EEDI and verdict for phases 0, 1, 2, 3 (in order).
-    pub(crate) phases: Vec<PhaseEntry>,
-    /// P_ME for the EEXI [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) eexi_p_me_kw: f64,
-    /// V_ref for the EEXI [kn].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) eexi_v_ref_kn: f64,
-    /// Where the EEXI V_ref came from.
-    pub(crate) eexi_v_ref_source: String,
-    /// Attained EEXI with its breakdown.
-    pub(crate) attained_eexi: AttainedIndex,
-    /// Required EEXI and verdict.
-    pub(crate) eexi: PhaseEntry,
-}
-
-/// An attained EEDI or EEXI and its parts (MEPC.364(79) §2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AttainedIndex {
-    /// Attained index [g CO₂/(t·nm)].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) index_g_per_t_nm: f64,
-    /// Main-engine term [g CO₂/(t·nm)].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) main_term_g_per_t_nm: f64,
-    /// Auxiliary term [g CO₂/(t·nm)].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) aux_term_g_per_t_nm: f64,
-    /// Main-engine CO₂ [g/h].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) main_co2_g_per_h: f64,
-    /// Auxiliary CO₂ [g/h].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) aux_co2_g_per_h: f64,
-    /// Transport work, the denominator [t·nm/h].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) transport_work_t_nm_per_h: f64,
-    /// P_ME used [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) p_me_kw: f64,
-    /// P_AE used [kW].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) p_ae_kw: f64,
-    /// V_ref used [kn].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) v_ref_kn: f64,
-}
-
-/// The required index of one EEDI phase (or the EEXI) against the attained one.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PhaseEntry {
-    /// The phase (`phase_0` … `phase_3`; none for the EEXI).
-    pub(crate) phase: Option<String>,
-    /// The required index, when the phase applies.
-    pub(crate) required: Option<RequiredIndex>,
-    /// Why there is no required index.
-    pub(crate) error: Option<String>,
-    /// Attained ≤ required, when there is a required index.
-    pub(crate) pass: Option<bool>,
-}
-
-/// A required EEDI or EEXI (MARPOL Annex VI reg. 24 and 25).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RequiredIndex {
-    /// The phase (none for the EEXI).
-    pub(crate) phase: Option<String>,
-    /// The reference line.
-    pub(crate) reference_line: ReferenceLineEntry,
-    /// Reduction factor X (EEDI) or y (EEXI) [%].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) reduction_percent: f64,
-    /// Required index [g CO₂/(t·nm)].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) required_g_per_t_nm: f64,
-    /// Size band [t]: lower (inclusive) and upper (exclusive, none = open).
-    pub(crate) band_t: (f64, Option<f64>),
-    /// Confirmation tag of the reduction factor.
-    pub(crate) tag: String,
-}
-
-/// A reference line value a × b^(−c) (MARPOL Annex VI reg. 24 Table 2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReferenceLineEntry {
-    /// Ship type.
-    pub(crate) ship_type: String,
-    /// a.
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) a: f64,
-    /// b used [t] (deadweight, capped).
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) b_t: f64,
-    /// c.
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) c: f64,
-    /// a × b^(−c) [g CO₂/(t·nm)].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub(crate) value_g_per_t_nm: f64,
-    /// Confirmation tag of the line.
-    pub(crate) tag: String,
 }
 
 /// A verdict that cannot be read.
