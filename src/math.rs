@@ -22,28 +22,22 @@ pub(crate) fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
     if x >= grid[n - 1] {
         return (n - 2, 1.0);
     }
-    let i = segment_index(n, |k| grid[k] <= x);
+    let i = segment_index(grid, |&g| g <= x);
     (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
 }
 
-/// Index `i ∈ [0, n − 2]` of the last node for which `at_or_below(i)` holds, for a predicate
-/// that is true on a prefix of the nodes (`node ≤ x` on an increasing grid). Clamped into the
-/// segment range, so it never underflows or overflows, whatever the predicate (a NaN `x`
-/// makes every comparison false and gives 0). `n` must be at least 2.
+/// Index `i ∈ [0, n − 2]` of the segment that starts at the last node for which
+/// `at_or_below(node)` holds, for a predicate that is true on a prefix of `nodes` (`node ≤ x` on
+/// an increasing grid; the nodes may be tuples). Clamped into the segment range, so it never
+/// underflows or overflows, whatever the predicate (a NaN `x` makes every comparison false and
+/// gives 0). `nodes` must hold at least 2 nodes.
 #[inline]
-pub(crate) fn segment_index(n: usize, at_or_below: impl Fn(usize) -> bool) -> usize {
-    debug_assert!(n >= 2, "a segment needs two nodes");
-    // Binary search for the first node above x, on indices (the nodes may be tuples).
-    let (mut lo, mut hi) = (0usize, n);
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if at_or_below(mid) {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
-    }
-    lo.saturating_sub(1).min(n.saturating_sub(2))
+pub fn segment_index<T>(nodes: &[T], at_or_below: impl FnMut(&T) -> bool) -> usize {
+    debug_assert!(nodes.len() >= 2, "a segment needs two nodes");
+    nodes
+        .partition_point(at_or_below)
+        .saturating_sub(1)
+        .min(nodes.len().saturating_sub(2))
 }
 
 /// Linear interpolation between `a` (t = 0) and `b` (t = 1).
@@ -195,14 +189,14 @@ mod tests {
             (4.0, 2),
             (7.0, 2),
         ] {
-            assert_eq!(segment_index(g.len(), |k| g[k] <= x), want, "x = {x}");
+            assert_eq!(segment_index(&g, |&v| v <= x), want, "x = {x}");
         }
         let nan = f64::NAN;
-        assert_eq!(segment_index(g.len(), |k| g[k] <= nan), 0);
+        assert_eq!(segment_index(&g, |&v| v <= nan), 0);
         // Same as the standard library's partition point inside the grid.
         for x in [0.2, 1.7, 3.9] {
             assert_eq!(
-                segment_index(g.len(), |k| g[k] <= x),
+                segment_index(&g, |&v| v <= x),
                 g.partition_point(|&v| v <= x) - 1
             );
         }

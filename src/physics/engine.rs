@@ -80,7 +80,7 @@ impl Engine {
         } else if speed_pct >= pts[pts.len() - 1].0 {
             pts[pts.len() - 1].1
         } else {
-            let i = segment_index(pts.len(), |k| pts[k].0 <= speed_pct);
+            let i = segment_index(pts, |p| p.0 <= speed_pct);
             let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
             let exponent = (p1 / p0).ln() / (n1 / n0).ln();
             p0 * (speed_pct / n0).powf(exponent)

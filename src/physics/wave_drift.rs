@@ -51,7 +51,7 @@ pub(crate) fn heading_bracket(h: &[f64], beta: f64) -> (usize, usize, f64) {
         };
         return (n - 1, 0, if span > 0.0 { d / span } else { 0.0 });
     }
-    let i = segment_index(n, |k| h[k] <= b);
+    let i = segment_index(h, |&g| g <= b);
     (i, i + 1, (b - h[i]) / (h[i + 1] - h[i]))
 }
 
