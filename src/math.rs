@@ -146,7 +146,7 @@ pub(crate) fn fnv1a_continue(state: u64, bytes: &[u8]) -> u64 {
 pub(crate) const FNV1A_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// 64-bit FNV-1a of `bytes`.
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     fnv1a_continue(FNV1A_OFFSET, bytes)
 }
 

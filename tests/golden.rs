@@ -152,13 +152,6 @@ fn canonical_json(value: &Value, path: &str, lines: &mut Vec<String>) {
     }
 }
 
-/// 64-bit FNV-1a.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
 #[test]
 fn tiny_study_results_match_the_committed_digest() {
     let dir = temp_dir("tiny");
@@ -191,7 +184,11 @@ fn tiny_study_results_match_the_committed_digest() {
         writeln!(text, "{line}").unwrap();
     }
 
-    let actual = format!("{} {:016x}", text.len(), fnv1a(text.as_bytes()));
+    let actual = format!(
+        "{} {:016x}",
+        text.len(),
+        weatherly::math::fnv1a(text.as_bytes())
+    );
     let expected = std::fs::read_to_string(common::repo_path(DIGEST_FILE))
         .unwrap_or_else(|e| panic!("{DIGEST_FILE}: {e}"));
     let expected = expected

@@ -86,11 +86,7 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
             if result.pass { "PASS" } else { "FAIL" }
         )?;
     }
-    Ok(if result.pass {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(check_exit(result.pass))
 }
 
 fn run_level2(a: &Level1Args) -> Result<ExitCode> {
@@ -122,9 +118,14 @@ fn run_level2(a: &Level1Args) -> Result<ExitCode> {
             if result.pass { "PASS" } else { "FAIL" }
         )?;
     }
-    Ok(if result.pass {
+    Ok(check_exit(result.pass))
+}
+
+/// The exit code of an IMO check: 0 when it passes, 1 when it fails.
+fn check_exit(pass: bool) -> ExitCode {
+    if pass {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    })
+    }
 }

@@ -215,14 +215,17 @@ pub(crate) fn resolve(
             // Moments about midship: N_mid = N_o + x_o·Y, K_mid = K_o − z_o·Y.
             let to_midship =
                 |v: [f64; WAVE_DRIFT_DOF]| [v[0], v[1], v[2] - z_o * v[1], v[3] + x_o * v[1]];
-            let mean = wamit::read_mean_drift(&beside(mean_file), &scaling).map_err(|e| {
+            // What is wrong with the mean-drift file, reading it or in its grid.
+            let bad_mean_file = |e: &dyn std::fmt::Display| {
                 invalid(
                     path,
                     "drift.mean_file",
                     format!("\"{mean_file}\""),
                     &e.to_string(),
                 )
-            })?;
+            };
+            let mean = wamit::read_mean_drift(&beside(mean_file), &scaling)
+                .map_err(|e| bad_mean_file(&e))?;
             let (nh, no) = (mean.headings_rad.len(), mean.omegas_rad_s.len());
             let mut values = Vec::with_capacity(nh * no);
             for h in 0..nh {
@@ -242,14 +245,7 @@ pub(crate) fn resolve(
                 omegas_rad_s: mean.omegas_rad_s.clone(),
                 values,
             };
-            table.validate().map_err(|e| {
-                invalid(
-                    path,
-                    "drift.mean_file",
-                    format!("\"{mean_file}\""),
-                    &e.to_string(),
-                )
-            })?;
+            table.validate().map_err(|e| bad_mean_file(&e))?;
             let qtf = match qtf_file {
                 None => None,
                 Some(file) => {
