@@ -237,7 +237,8 @@ pub enum Spectrum {
         gamma: f64,
         /// Factor multiplying S_PM·γ^r: the exact [`jonswap_normaliser`] from
         /// [`Spectrum::jonswap`] (m₀ = H_s²/16), or A_γ = 1 − 0.287 ln γ from
-        /// `Spectrum::jonswap_dnv` (tests only: the handbook formula, H_m0 off by up to 0.9 %).
+        /// `Spectrum::jonswap_dnv` (tests only: the DNV-RP-C205 §3.5.5 approximation, H_m0 off by up
+        /// to 0.9 %).
         normaliser: f64,
     },
     /// Pierson–Moskowitz in (H_s, T_p), DNV-RP-C205 form (`waves.md` §2.1):

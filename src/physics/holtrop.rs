@@ -7,9 +7,8 @@
 //! The two papers differ in the form factor 1 + k₁ and in the wave resistance R_W, and the two
 //! forms are **not interchangeable** (handbook §3.3: 1.156 vs 1.185 for the 1982 example ship).
 //! The simulation ([`PreparedHoltrop`]) uses the 1984 forms of both; the 1982 forms are compiled
-//! for the unit tests only, which reproduce the worked example of handbook §3.9 with them (it is
-//! only reproduced with the 1982 forms). Which paper each part comes from, as the handbook
-//! documents it:
+//! for the unit tests only, which reproduce the worked example of Holtrop & Mennen (1982) with
+//! them (it is only reproduced with the 1982 forms). Which paper each part comes from:
 //!
 //! | Part | Form used | Handbook | Tag |
 //! |---|---|---|---|
@@ -29,8 +28,8 @@
 //! factor V², so R(0) = 0 exactly, and every component is finite for every finite speed ≥ 0.
 //!
 //! Nothing here validates the hull: a hull outside the method's range still gives finite numbers
-//! (bases of fractional powers are clamped, see [`HoltropHull`]); nothing checks the handbook's
-//! regression ranges (§3.8).
+//! (bases of fractional powers are clamped, see [`HoltropHull`]); nothing checks it against the
+//! ranges of the ships the regression was fitted to (Holtrop & Mennen 1982).
 
 use crate::physics::friction::ittc1957_friction;
 
@@ -96,8 +95,8 @@ pub(crate) struct HoltropHull {
     /// Total wetted area of the appendages S_APP \[m²\]; 0 for none.
     pub(crate) appendage_area_m2: f64,
     /// Equivalent appendage form factor (1 + k₂)_eq \[-\], the S-weighted mean of the individual
-    /// 1 + k₂ (Σ(1 + k₂)ᵢ Sᵢ / Σ Sᵢ, handbook §3.7; values in the handbook §3.7 table are \[M\];
-    /// note the convention is 1 + k₂, not k₂).
+    /// 1 + k₂ (Σ(1 + k₂)ᵢ Sᵢ / Σ Sᵢ, Holtrop & Mennen 1982; their table of 1 + k₂ values is not
+    /// confirmed against the paper here; note the convention is 1 + k₂, not k₂).
     pub(crate) appendage_form_factor: f64,
     /// Bow-thruster tunnel diameter d \[m\]; 0 for none. Its resistance is part of R_APP
     /// (handbook §3.7, \[M\]).

@@ -29,8 +29,8 @@
 //!
 //! The regression covers 2 ≤ Z ≤ 7, 0.30 ≤ A_E/A_0 ≤ 1.05, 0.50 ≤ P/D ≤ 1.40 and J ≥ 0
 //! ([`BLADES_RANGE`], [`AREA_RATIO_RANGE`], [`PITCH_RATIO_RANGE`]; J up to about 1.5). Not
-//! every (Z, A_E/A_0) pair inside those ranges was tested in the tank (handbook
-//! `propulsion.md` §2.5). Physically the open-water curves end where K_T = 0
+//! every (Z, A_E/A_0) pair inside those ranges was tested in the tank (Oosterveld & van
+//! Oossanen 1975). Physically the open-water curves end where K_T = 0
 //! (`BSeriesPropeller::zero_thrust_advance_ratio`, used by the tests). This module does not reject inputs: the caller
 //! checks the geometry with [`validity_issues`] and keeps J inside the regression range. Outside it
 //! the polynomials are still evaluated (they extrapolate), and nothing here panics.

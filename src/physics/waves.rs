@@ -8,10 +8,12 @@
 //! follows from the ship's own motion, and its relative heading β_i = θ_i − ψ changes as the
 //! ship turns. Three levels:
 //!
-//! - [`WaveDriftMode::Mean`]: F = Σ a_i² T(ω_i, β_i, U), the mean drift (waves.md §7), at the
+//! - [`WaveDriftMode::Mean`]: F = Σ a_i² T(ω_i, β_i, U), the mean drift in irregular seas
+//!   (Faltinsen 1990, *Sea Loads on Ships and Offshore Structures*, ch. 5), at the
 //!   instantaneous heading and speed;
 //! - [`WaveDriftMode::Newman`]: Newman's approximation in Standing's single-sum form,
-//!   F = |Σ a_i √T⁺_i e^{iϑ_i}|² − |Σ a_i √T⁻_i e^{iϑ_i}|², T± = max(±T, 0) (waves.md §8.3):
+//!   F = |Σ a_i √T⁺_i e^{iϑ_i}|² − |Σ a_i √T⁻_i e^{iϑ_i}|², T± = max(±T, 0) (Standing,
+//!   Brendling & Wilson 1987):
 //!   difference frequencies only, its time mean is the mean drift, and it equals the full
 //!   double sum with T_ij = √(T⁺_i T⁺_j) − √(T⁻_i T⁻_j);
 //! - [`WaveDriftMode::FullQtf`]: F = Σ_i Σ_j a_i a_j Re[T_ij e^{i(ϑ_i − ϑ_j)}] with the

@@ -978,8 +978,8 @@ mod tests {
 
     #[test]
     fn direction_conventions() {
-        // model.md §1.1 / physics/wave_drift.rs: β_w = ±π is a head sea, +π/2 travels to starboard
-        // (comes from port). A head sea (χ = 0) must be β_w = π; a sea from the starboard bow
+        // The wave-drift tables' convention (physics/wave_drift.rs module docs): β_w = ±π is a
+        // head sea, +π/2 travels to starboard (comes from port). A head sea (χ = 0) must be β_w = π; a sea from the starboard bow
         // travels towards port, β_w < 0.
         assert_eq!(mean_wave_direction_relative(0.0), PI);
         let b = mean_wave_direction_relative(30f64.to_radians());
