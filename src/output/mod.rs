@@ -1,6 +1,7 @@
 //! Output files: Parquet tables with units in column names and field metadata, and the time
 //! series of a manoeuvre.
 
+pub mod names;
 pub mod parquet;
 pub(crate) mod read;
 pub mod timeseries;

@@ -26,6 +26,7 @@ pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
 pub use types::*;
 
 use crate::config::{Check, FileKind};
+use crate::output::names;
 
 /// Everything that can be wrong with a study file: the one input-file error.
 pub(crate) use crate::config::FileError;
@@ -117,18 +118,8 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
 
 /// Names become folder and file names: keep them to a portable character set.
 fn check_name(ctx: &Check, key: &str, name: &str) -> Result<(), FileError> {
-    if name.is_empty()
-        || name.len() > 100
-        || !name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-        || name.starts_with('.')
-    {
-        return Err(ctx.invalid(
-            key,
-            format!("\"{name}\""),
-            "1 to 100 letters, digits, '-', '_' and '.', not starting with '.' (it names files)",
-        ));
+    if !names::is_portable_name(name) {
+        return Err(ctx.invalid(key, format!("\"{name}\""), names::PORTABLE_NAME_RULE));
     }
     Ok(())
 }

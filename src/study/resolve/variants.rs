@@ -3,7 +3,7 @@
 
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
-use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant};
+use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name};
 use crate::config::{Check, ranges};
 use crate::shipfile;
 use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
@@ -32,12 +32,9 @@ pub(super) fn resolve_variants(
     let mut out: Vec<Variant> = Vec::new();
     for (i, v) in raw_variants.iter().enumerate() {
         let key = |k: &str| format!("variants[{i}].{k}");
-        if v.name.is_empty() || out.iter().any(|o| o.name == v.name) {
-            return Err(ctx.invalid(
-                &key("name"),
-                &v.name,
-                "variant names must be unique and non-empty",
-            ));
+        check_name(ctx, &key("name"), &v.name)?;
+        if out.iter().any(|o| o.name == v.name) {
+            return Err(ctx.invalid(&key("name"), &v.name, "variant names must be unique"));
         }
         let ship_name = v.ship.as_ref().or(raw.ship.as_ref()).ok_or_else(|| {
             ctx.invalid(
