@@ -12,6 +12,7 @@ use super::cells::{
     counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
 };
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
+use crate::output::names::{self, PORTABLE_NAME_RULE, is_portable_name};
 use crate::output::read::{self, ReadError};
 use crate::output::timeseries::{column, meta};
 use crate::output::write_text_atomic;
@@ -432,6 +433,32 @@ fn phase_cell(p: Option<&PhaseCheck>) -> String {
     }
 }
 
+/// Refuses a verdict whose variant or scenario names are not portable names: the report's
+/// figure files are named after them, and a hand-edited `verdict.json` could otherwise name a
+/// file outside the study folder (`../../x`, an absolute path).
+fn check_names(v: &verdict::Verdict, file: &Path) -> Result<(), String> {
+    let bad = |key: String, name: &str| {
+        format!(
+            "`{}`: key `{key}` = \"{name}\": {PORTABLE_NAME_RULE}",
+            file.display()
+        )
+    };
+    for (i, var) in v.variants.iter().enumerate() {
+        if !is_portable_name(&var.variant) {
+            return Err(bad(format!("variants[{i}].variant"), &var.variant));
+        }
+        for (j, s) in var.scenarios.iter().enumerate() {
+            if !is_portable_name(&s.scenario) {
+                return Err(bad(
+                    format!("variants[{i}].scenarios[{j}].scenario"),
+                    &s.scenario,
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Builds the report of the study in `dir`.
 pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
     let err = |message: String| ReportError {
@@ -442,6 +469,7 @@ pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
         e @ VerdictError::Read { .. } => err(format!("{e} (run the study first)")),
         e => err(e.to_string()),
     })?;
+    check_names(&v, &dir.join(verdict::VERDICT_FILE)).map_err(err)?;
     let mut runs = Vec::new();
     if let Ok(entries) = std::fs::read_dir(dir.join("timeseries")) {
         let mut files: Vec<PathBuf> = entries
@@ -742,7 +770,10 @@ pub fn write(dir: &Path) -> Result<(PathBuf, PathBuf), ReportError> {
     let figures = dir.join("report-files");
     std::fs::create_dir_all(&figures).map_err(|e| err(&figures, e))?;
     for (name, svg) in files {
-        let p = figures.join(name);
+        let p = names::file_in(&figures, &name).map_err(|e| ReportError {
+            dir: dir.to_path_buf(),
+            message: e.to_string(),
+        })?;
         write_text_atomic(&p, &svg).map_err(|e| err(&p, e))?;
     }
     let md_path = dir.join("report.md");

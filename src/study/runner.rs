@@ -17,6 +17,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::output::names;
 use crate::output::parquet::write_table_atomic;
 use crate::output::timeseries::{self, meta};
 use crate::output::write_text_atomic;
@@ -522,9 +523,11 @@ fn write_timeseries(study: &Study, out: &Path, tally: &Tally) -> Result<(), RunE
             &result.trajectory,
             study.output.timeseries_step_s,
         );
-        let path = out
-            .join("timeseries")
-            .join(format!("{}-run{r:06}-{}.parquet", variant.name, sc.name));
+        let path = names::file_in(
+            &out.join("timeseries"),
+            &format!("{}-run{r:06}-{}.parquet", variant.name, sc.name),
+        )
+        .map_err(|e| RunError::Io(e.to_string()))?;
         let metadata = vec![
             (
                 meta::VERSION.to_string(),
