@@ -11,7 +11,7 @@ use std::process::Command;
 use std::path::{Path, PathBuf};
 
 use common::browser::{render, static_references};
-use common::tiny_study;
+use common::{repo_path, tiny_study};
 
 /// Runs the tiny study into a fresh folder named `name`; returns the output folder.
 fn tiny_report(name: &str) -> PathBuf {
@@ -114,4 +114,84 @@ fn report_renders_in_a_browser_and_loads_nothing() {
         "non-background {}",
         shot.non_background_fraction
     );
+}
+
+/// The Markdown structure of `md`: its heading lines, and for every table (a run of lines
+/// starting with `|`) the number of unescaped `|` on each of its lines.
+fn markdown_structure(md: &str) -> (Vec<&str>, Vec<Vec<usize>>) {
+    let headings = md.lines().filter(|l| l.starts_with('#')).collect();
+    let pipes = |l: &str| {
+        let b = l.as_bytes();
+        (0..b.len())
+            .filter(|&i| b[i] == b'|' && (i == 0 || b[i - 1] != b'\\'))
+            .count()
+    };
+    let mut tables: Vec<Vec<usize>> = Vec::new();
+    let mut in_table = false;
+    for l in md.lines() {
+        if l.starts_with('|') {
+            if !in_table {
+                tables.push(Vec::new());
+            }
+            tables.last_mut().unwrap().push(pipes(l));
+        }
+        in_table = l.starts_with('|');
+    }
+    (headings, tables)
+}
+
+#[test]
+fn hostile_text_cannot_change_the_markdown_structure() {
+    // Study name, description, ship name and file, an IMO reason and count keys that hold
+    // `|`, `<script>`, a newline followed by `# Heading`, emphasis, a link and an escape
+    // sequence (the corpus case report-markdown-injection runs the same verdict).
+    let fixture = repo_path("tests/corpus/report-markdown-injection/hostile/verdict.json");
+    let dir = std::env::temp_dir().join(format!("weatherly-report-hostile-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&fixture, dir.join("verdict.json")).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_weatherly"))
+        .args(["report", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let verdict = weatherly::study::verdict::read(&dir).unwrap();
+    weatherly::report::verdict_md::write(&dir, &verdict).unwrap();
+    for (file, headings) in [
+        // The title and one heading per variant.
+        ("verdict.md", 2),
+        // The title, "Verdict", "Design variants", one per variant.
+        ("report.md", 4),
+    ] {
+        let md = std::fs::read_to_string(dir.join(file)).unwrap();
+        for raw in ["<script", "<img", "<b>", "\u{1b}", "*bold*", "`code`"] {
+            assert!(!md.contains(raw), "{file} holds raw `{raw}`:\n{md}");
+        }
+        // The only links are the report's own figures.
+        for (i, _) in md.match_indices("](") {
+            assert!(
+                md[..i].ends_with('\\') || md[i..].starts_with("](report-files/"),
+                "{file} holds a link: {}\n{md}",
+                &md[i.saturating_sub(20)..]
+            );
+        }
+        let (heads, tables) = markdown_structure(&md);
+        assert_eq!(heads.len(), headings, "{file} headings: {heads:#?}\n{md}");
+        assert!(!tables.is_empty());
+        for t in &tables {
+            assert!(
+                t.iter().all(|&n| n == t[0]),
+                "{file}: a row with another column count: {t:?}\n{md}"
+            );
+        }
+        // The user's text is still there, escaped.
+        assert!(md.contains("&lt;script&gt;"), "{file}:\n{md}");
+    }
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(!html.contains("<script") && !html.contains("<img"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,6 +11,7 @@ use arrow_array::{Float64Array, RecordBatch};
 use super::cells::{
     counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
 };
+use super::markdown::cell;
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
 use crate::output::names::{self, PORTABLE_NAME_RULE, is_portable_name};
 use crate::output::read::{self, ReadError};
@@ -669,17 +670,19 @@ pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
 }
 
 /// The report as Markdown, and its figures as (file name, SVG) to write into `report-files/`.
+/// The document holds plain text (study and ship names, descriptions, reasons and file paths
+/// among it), so every string is written escaped ([`super::markdown::text`]): none can add a table
+/// column, a heading or markup.
 pub(crate) fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
-    let mut md = format!("# {}\n\n", doc.title);
+    let mut md = format!("# {}\n\n", cell(&doc.title));
     let mut files = Vec::new();
-    let cell = |s: &str| s.replace('|', "\\|");
     for b in &doc.blocks {
         match b {
             Block::Heading(level, text) => {
-                let _ = writeln!(md, "{} {text}\n", "#".repeat(usize::from(*level)));
+                let _ = writeln!(md, "{} {}\n", "#".repeat(usize::from(*level)), cell(text));
             }
             Block::Paragraph(text) => {
-                let _ = writeln!(md, "{text}\n");
+                let _ = writeln!(md, "{}\n", cell(text));
             }
             Block::Table { header, rows } => {
                 let _ = writeln!(
@@ -703,6 +706,7 @@ pub(crate) fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
             }
             Block::Figure { name, caption, svg } => {
                 let file = format!("{name}.svg");
+                let caption = cell(caption);
                 let _ = writeln!(md, "![{caption}](report-files/{file})\n\n*{caption}*\n");
                 files.push((file, svg.clone()));
             }

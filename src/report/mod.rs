@@ -4,5 +4,6 @@
 
 pub mod build;
 pub mod cells;
+pub(crate) mod markdown;
 pub mod svg;
 pub mod verdict_md;

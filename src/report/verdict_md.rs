@@ -7,18 +7,21 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::cells::{counts_cell, imo_cell, minimum_power_cell, number_cell as num, word};
+use super::markdown::text as md_text;
 use crate::output::write_text_atomic;
 use crate::study::verdict::Verdict;
 
 /// The file name of the Markdown verdict inside a study's output folder.
 pub(crate) const VERDICT_MD_FILE: &str = "verdict.md";
 
-/// The verdict as Markdown.
+/// The verdict as Markdown. Every string that comes from the study or the verdict file (names,
+/// description, reasons, count keys) goes through [`md_text`], so it cannot add a column, a
+/// heading or markup.
 pub(crate) fn markdown(v: &Verdict) -> String {
     let mut md = String::new();
-    let _ = writeln!(md, "# Verdict: {}\n", v.study);
+    let _ = writeln!(md, "# Verdict: {}\n", md_text(&v.study));
     if !v.description.is_empty() {
-        let _ = writeln!(md, "{}\n", v.description);
+        let _ = writeln!(md, "{}\n", md_text(&v.description));
     }
     let _ = writeln!(
         md,
@@ -44,7 +47,7 @@ pub(crate) fn markdown(v: &Verdict) -> String {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | [{}, {}] | {} | {} | {} |",
-            var.variant,
+            md_text(&var.variant),
             num(var.mcr_kw, 0),
             num(var.power_limit_kw, 0),
             var.runs,
@@ -52,12 +55,12 @@ pub(crate) fn markdown(v: &Verdict) -> String {
             num(var.ci_low, 3),
             num(var.ci_high, 3),
             minimum_power_cell(var),
-            imo_cell(&var.imo.level1),
-            imo_cell(&var.imo.level2),
+            md_text(&imo_cell(&var.imo.level1)),
+            md_text(&imo_cell(&var.imo.level2)),
         );
     }
     for var in &v.variants {
-        let _ = writeln!(md, "\n## {}\n", var.variant);
+        let _ = writeln!(md, "\n## {}\n", md_text(&var.variant));
         let _ = writeln!(
             md,
             "| scenario | runs | pass probability | interval | minimum power [kW] | statuses | failed criteria |"
@@ -67,14 +70,14 @@ pub(crate) fn markdown(v: &Verdict) -> String {
             let _ = writeln!(
                 md,
                 "| {} | {} | {} | [{}, {}] | {} | {} | {} |",
-                s.scenario,
+                md_text(&s.scenario),
                 s.runs,
                 num(s.pass_probability, 3),
                 num(s.ci_low, 3),
                 num(s.ci_high, 3),
                 num(s.minimum_power_kw, 0),
-                counts_cell(&s.status_counts),
-                counts_cell(&s.failed_criteria_counts),
+                md_text(&counts_cell(&s.status_counts)),
+                md_text(&counts_cell(&s.failed_criteria_counts)),
             );
         }
         let mut worst: Vec<(f64, String)> = Vec::new();
@@ -86,7 +89,7 @@ pub(crate) fn markdown(v: &Verdict) -> String {
                         k,
                         format!(
                             "{}: Tp {}–{} s, weather {}–{}° on the bow: {k} of {n} failed",
-                            s.scenario,
+                            md_text(&s.scenario),
                             num(c.tp_s[0], 1),
                             num(c.tp_s[1], 1),
                             num(c.initial_weather_on_bow_deg[0], 0),
