@@ -18,8 +18,13 @@ fn main() -> ExitCode {
         {
             ExitCode::SUCCESS
         }
+        // Messages echo file names and values from the user; their control characters (an
+        // escape sequence in a ship name) are printed escaped, never obeyed by the terminal.
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!(
+                "error: {}",
+                weatherly::config::display::printable_lines(&format!("{e:#}"))
+            );
             ExitCode::from(2)
         }
     }

@@ -6,6 +6,8 @@ use std::process::ExitCode;
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
+use super::shown;
+use weatherly::config::display::printable;
 use weatherly::shipfile;
 
 /// Runs `drift ...`.
@@ -38,6 +40,8 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
     let Some(drift) = &ship.wave_drift else {
         bail!("ship file `{}` has no [drift] section", a.ship.display());
     };
+    // The comment is one line of the CSV: a ship name's control characters (a line break)
+    // are written escaped.
     let comment = format!(
         "weatherly {} mean wave drift table of {} ({}), source: {}",
         env!("CARGO_PKG_VERSION"),
@@ -45,10 +49,11 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
         a.ship.display(),
         drift.source
     );
+    let comment = printable(&comment);
     shipfile::wave_drift_csv::write(&a.out, &drift.table, &comment)?;
     eprintln!(
         "wrote {} ({} speeds × {} headings × {} frequencies)",
-        a.out.display(),
+        shown(&a.out),
         drift.table.speeds_mps.len(),
         drift.table.headings_rad.len(),
         drift.table.omegas_rad_s.len()

@@ -9,7 +9,7 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 
-use super::check_flag;
+use super::{check_flag, shown};
 use weatherly::fit;
 use weatherly::shipfile;
 
@@ -174,7 +174,7 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
         shipfile::parse_and_resolve(&edited, path)?;
         weatherly::output::write_text_atomic(path, &edited)
             .map_err(|e| anyhow::anyhow!("cannot write `{}`: {e}", path.display()))?;
-        eprintln!("wrote {} ({} coefficients)", path.display(), values.len());
+        eprintln!("wrote {} ({} coefficients)", shown(path), values.len());
     }
     Ok(ExitCode::SUCCESS)
 }

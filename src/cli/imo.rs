@@ -9,6 +9,7 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 use serde_json::json;
 
+use weatherly::config::display::printable;
 use weatherly::shipfile;
 
 /// Runs `imo ...`; the exit code is 1 if the check fails.
@@ -78,7 +79,7 @@ fn run_level1(a: &Level1Args) -> Result<ExitCode> {
         writeln!(
             out,
             "IMO Level 1 minimum power line, {}: {:.4} kW/t × {:.0} t + {:.1} kW = {:.0} kW required; {available}: {}",
-            model.name,
+            printable(&model.name),
             result.line.a_kw_per_t,
             l1.deadweight_t,
             result.line.b_kw,
@@ -108,7 +109,7 @@ fn run_level2(a: &Level1Args) -> Result<ExitCode> {
             "IMO Level 2 (Rev.3 minimum power assessment), {}: {:.0} kW required at {:.1} rpm \
              (Tp {:.1} s, {:.0} deg off the bow; resistance {:.0} kN), {:.0} kW available at that \
              speed: {}",
-            ship.name,
+            printable(&ship.name),
             result.required_power_kw,
             result.propeller_rpm,
             result.tp_s,

@@ -10,6 +10,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
+use weatherly::config::display::printable;
 use weatherly::config::ranges;
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{
@@ -372,7 +373,7 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
          steady drift       {drift:8.2} deg\n\
          max heel           {heel}\n\
          {status}\n",
-        ship = p.ship.name,
+        ship = printable(&p.ship.name),
         rudder = a.rudder_deg,
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
@@ -456,7 +457,7 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
          {status}\n",
         rd = a.rudder_deg,
         sw = a.switch_deg,
-        ship = p.ship.name,
+        ship = printable(&p.ship.name),
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
         src = p.rate_source(),

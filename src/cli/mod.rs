@@ -14,6 +14,7 @@ use serde_json::Value;
 
 use weatherly::config::Range;
 use weatherly::config::check::number;
+use weatherly::config::display::printable;
 use weatherly::maneuver::simulate::Trajectory;
 use weatherly::output::{parquet, timeseries};
 use weatherly::physics::ship::ShipModel;
@@ -152,6 +153,12 @@ fn write_timeseries(
         ("weatherly.result".to_string(), result.to_string()),
     ];
     parquet::write_table_atomic(path, &columns, &metadata).map_err(anyhow::Error::new)
+}
+
+/// A path as the terminal may show it: a file name from the user with control characters
+/// (an escape sequence) is printed with them escaped, never obeyed.
+fn shown(path: &Path) -> String {
+    printable(&path.display().to_string()).into_owned()
 }
 
 /// A time [s] for a summary, or "not reached".

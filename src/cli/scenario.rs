@@ -10,6 +10,7 @@ use clap::{Args, Subcommand};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
+use weatherly::config::display::printable;
 use weatherly::config::ranges;
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
@@ -284,7 +285,7 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
              engine           {load}\n\
              verdict          {verdict}",
             kind = s.kind,
-            ship = ship.name,
+            ship = printable(&ship.name),
             v0 = mps_to_knots(s.initial_speed_mps),
             h0 = rad_to_deg(result.initial_heading_rad),
             h1 = rad_to_deg(result.target_heading_rad),

@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
 
+use super::shown;
 use weatherly::study::resolve::{self, EMBEDDED_DEFAULT_STUDY, RunCount, Study};
 use weatherly::study::runner::{self, RunOptions, Shard};
 use weatherly::study::slurm::{self, SlurmPlan};
@@ -90,8 +91,8 @@ pub fn report(a: &ReportArgs) -> Result<ExitCode> {
     writeln!(
         std::io::stdout(),
         "wrote {} and {}",
-        html.display(),
-        md.display()
+        shown(&html),
+        shown(&md)
     )?;
     Ok(ExitCode::SUCCESS)
 }
@@ -276,7 +277,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             } else {
                 format!(", shard {}/{}", shard.index, shard.count)
             },
-            out.display()
+            shown(&out)
         )?;
     }
     let summary = pool.install(|| runner::run(&study, &opts, &stop))?;
@@ -294,7 +295,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
         let md = weatherly::report::verdict_md::write(&out, &verdict)?;
         if !a.no_report {
             let (_, html) = weatherly::report::build::write(&out)?;
-            writeln!(stdout, "report: {}", html.display())?;
+            writeln!(stdout, "report: {}", shown(&html))?;
         }
         writeln!(
             stdout,
@@ -302,7 +303,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             summary.parts_written,
             summary.parts_skipped,
             summary.verdict_runs,
-            md.display()
+            shown(&md)
         )?;
         for v in &verdict.variants {
             let status = weatherly::report::cells::word(&v.minimum_power_status);
@@ -328,7 +329,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             shard.count,
             summary.parts_written,
             summary.parts_skipped,
-            out.display()
+            shown(&out)
         )?;
     }
     Ok(ExitCode::SUCCESS)
@@ -356,8 +357,8 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
         std::io::stdout(),
         "merged {runs} runs of study `{}`: {} and {}",
         study.name,
-        md.display(),
-        html.display()
+        shown(&md),
+        shown(&html)
     )?;
     Ok(ExitCode::SUCCESS)
 }
@@ -410,7 +411,7 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
     writeln!(
         std::io::stdout(),
         "wrote {0}/study.sbatch ({1} array tasks), {0}/merge.sbatch and {0}/submit.sh; submit with `{0}/submit.sh` (add --wait to wait for the merge)",
-        dir.display(),
+        shown(&dir),
         a.shards
     )?;
     Ok(ExitCode::SUCCESS)
@@ -427,7 +428,13 @@ fn diff(a: &DiffArgs) -> Result<ExitCode> {
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&d)?)?;
     } else {
-        writeln!(out, "{}", weatherly::study::diff::text(&d))?;
+        // Names come from the two verdict files: their control characters are shown escaped.
+        let text = weatherly::study::diff::text(&d);
+        writeln!(
+            out,
+            "{}",
+            weatherly::config::display::printable_lines(&text)
+        )?;
     }
     Ok(if d.any_flip {
         ExitCode::from(1)

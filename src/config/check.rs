@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 pub use super::format::number;
 pub(crate) use super::format::{list, optional, rounded};
 
+use super::display::{printable, printable_lines};
 use super::ranges::Range;
 use super::vocabulary::Word;
 
@@ -213,16 +214,19 @@ impl<'a> Check<'a> {
         toml::from_str(text).map_err(|e| self.parse_error(&e))
     }
 
-    /// A parse error with `message` (trailing whitespace trimmed).
+    /// A parse error with `message` (trailing whitespace trimmed). The parser quotes the
+    /// offending line, so control characters in it are escaped ([`printable_lines`]).
     pub(crate) fn parse_error(&self, message: &dyn fmt::Display) -> FileError {
         FileError::Parse {
             kind: self.kind,
             path: self.path.to_path_buf(),
-            message: message.to_string().trim_end().to_string(),
+            message: printable_lines(message.to_string().trim_end()).into_owned(),
         }
     }
 
-    /// An invalid value of `key`: `value` as written, `allowed` what would be accepted.
+    /// An invalid value of `key`: `value` as written (control characters escaped, so an
+    /// escape sequence in the file is shown, not obeyed: [`printable`]), `allowed` what would
+    /// be accepted.
     pub(crate) fn invalid(
         &self,
         key: &str,
@@ -233,7 +237,7 @@ impl<'a> Check<'a> {
             kind: self.kind,
             path: self.path.to_path_buf(),
             key: key.to_string(),
-            value: value.to_string(),
+            value: printable(&value.to_string()).into_owned(),
             allowed: allowed.to_string(),
         }
     }
@@ -320,6 +324,22 @@ mod tests {
         assert_eq!(
             e,
             "ship file `a.toml`: key `engine.mcr_kw` = 1e300: allowed range is 1 to 200000"
+        );
+    }
+
+    #[test]
+    fn echoed_values_show_control_characters_escaped() {
+        let c = Check::new(FileKind::Ship, Path::new("a.toml"));
+        let e = c
+            .word::<crate::rules::ShipType>("ship.ship_type", "tank\u{1b}[31mer")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"tank\\u{1b}[31mer\""), "{e}");
+        assert!(!e.contains('\u{1b}'), "{e}");
+        let p = c.parse_error(&"line 3\n  | name = \"\u{1b}[2J\"\n");
+        assert_eq!(
+            p.to_string(),
+            "ship file `a.toml`: line 3\n  | name = \"\\u{1b}[2J\""
         );
     }
 }
