@@ -231,15 +231,22 @@ fn shard_from(flag: Option<&str>) -> Result<Shard> {
     }
 }
 
-fn default_out(study: &Study, out: Option<&Path>) -> PathBuf {
-    out.map(Path::to_path_buf)
-        .unwrap_or_else(|| Path::new("reports").join(&study.name))
+/// `--out`, or `reports/<study name>` (placed by `output::names::file_in`, like every path
+/// built from a name).
+fn default_out(study: &Study, out: Option<&Path>) -> Result<PathBuf> {
+    match out {
+        Some(out) => Ok(out.to_path_buf()),
+        None => Ok(weatherly::output::names::file_in(
+            Path::new("reports"),
+            &study.name,
+        )?),
+    }
 }
 
 fn run_study(a: &RunArgs) -> Result<ExitCode> {
     let (study, study_file) = load(a.file.as_deref())?;
     let shard = shard_from(a.shard.as_deref())?;
-    let out = default_out(&study, a.out.as_deref());
+    let out = default_out(&study, a.out.as_deref())?;
     let threads = match a.threads {
         Some(0) => bail!("--threads = 0: need at least 1"),
         Some(n) => n,
@@ -381,7 +388,7 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
             a.time
         );
     }
-    let out = std::path::absolute(default_out(&study, a.out.as_deref()))?;
+    let out = std::path::absolute(default_out(&study, a.out.as_deref())?)?;
     let binary = std::env::current_exe().context("locating the weatherly binary")?;
     let study_file = std::path::absolute(&a.file)?;
     let plan = SlurmPlan {
