@@ -5,7 +5,7 @@
 //! Every error names the file, the key, the value and what is allowed. The format is documented
 //! in the README ("Ship file format") and by the shipped files in `studies/ships/`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::physics::ship::ShipModel;
 use crate::rules::Particulars;
@@ -54,24 +54,48 @@ pub fn parse_and_resolve(text: &str, path: &Path) -> Result<ShipModel, FileError
     parse_and_resolve_ship(text, path).map(|s| s.model)
 }
 
+/// A file that a ship file names and that resolving it read (a drift table, a WAMIT file),
+/// with the digest of the text that was parsed, so that a study's input digest covers it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct InputFile {
+    /// The file, as named relative to the ship file.
+    pub(crate) path: PathBuf,
+    /// 64-bit FNV-1a ([`crate::math::fnv1a`]) of the text parsed.
+    pub(crate) digest: u64,
+}
+
+impl InputFile {
+    /// The record of `text`, read from `path`.
+    pub(crate) fn of(path: &Path, text: &str) -> InputFile {
+        InputFile {
+            path: path.to_path_buf(),
+            digest: crate::math::fnv1a(text.as_bytes()),
+        }
+    }
+}
+
 /// Parses ship-file text, merges `overrides` into it (tables merge key by key, any other value
 /// replaces), and resolves the result; `path` is used in messages and for files named relative
-/// to the ship file. With empty overrides this is [`parse_and_resolve_ship`].
+/// to the ship file. With empty overrides this is [`parse_and_resolve_ship`]. Besides the ship,
+/// the files the ship file made it read, in the order read.
 pub(crate) fn parse_and_resolve_with_overrides(
     text: &str,
     path: &Path,
     overrides: &toml::Table,
-) -> Result<ResolvedShip, FileError> {
-    if overrides.is_empty() {
-        return parse_and_resolve_ship(text, path);
-    }
+) -> Result<(ResolvedShip, Vec<InputFile>), FileError> {
     let c = Check::new(FileKind::Ship, path);
-    let mut table: toml::Table = c.parse(text)?;
-    merge_tables(&mut table, overrides);
-    let raw: raw::RawShipFile = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| c.parse_error(&format_args!("with overrides: {e}")))?;
-    resolve::resolve(&raw, path)
+    let raw: raw::RawShipFile = if overrides.is_empty() {
+        c.parse(text)?
+    } else {
+        let mut table: toml::Table = c.parse(text)?;
+        merge_tables(&mut table, overrides);
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| c.parse_error(&format_args!("with overrides: {e}")))?
+    };
+    let mut read = Vec::new();
+    let ship = resolve::resolve_reading(&raw, path, &mut read)?;
+    Ok((ship, read))
 }
 
 /// Deep merge: a table in `overrides` merges into the table of the same key in `base`;

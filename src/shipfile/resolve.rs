@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use super::ResolvedShip;
 use super::raw::*;
+use super::{InputFile, ResolvedShip};
 use crate::config::check::{number, optional};
 use crate::config::vocabulary::CrossFlow;
 use crate::config::{Check, FileError, FileKind, ranges};
@@ -27,6 +27,15 @@ use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 /// Resolves a parsed ship file into the physics' ship model and the rules' particulars.
 /// `path` is used in error messages.
 pub(crate) fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, FileError> {
+    resolve_reading(raw, path, &mut Vec::new())
+}
+
+/// [`resolve`], recording in `read` every file the ship file names and resolving it read.
+pub(crate) fn resolve_reading(
+    raw: &RawShipFile,
+    path: &Path,
+    read: &mut Vec<InputFile>,
+) -> Result<ResolvedShip, FileError> {
     let c = Check::new(FileKind::Ship, path);
     let s = &raw.ship;
     if s.name.trim().is_empty() {
@@ -120,6 +129,7 @@ pub(crate) fn resolve(raw: &RawShipFile, path: &Path) -> Result<ResolvedShip, Fi
                 pitch_gyration_lpp: k_yy / lpp,
                 density_kg_m3: rho,
             },
+            read,
         )?),
     };
     let wind = match &raw.wind {

@@ -396,7 +396,9 @@ pub(crate) enum WamitError {
     },
 }
 
-/// Reads a WAMIT `.8`/`.9` mean drift file; see [`parse_mean_drift`].
+/// Reads a WAMIT `.8`/`.9` mean drift file; see [`parse_mean_drift`]. (The ship files read
+/// through [`read_text`] and the parser, so that the study digest covers the text parsed.)
+#[cfg(test)]
 pub(crate) fn read_mean_drift(
     path: &Path,
     scaling: &WamitScaling,
@@ -407,6 +409,7 @@ pub(crate) fn read_mean_drift(
 
 /// Reads a WAMIT `.12d` (or `.10d`/`.11d`) difference-frequency QTF file; see
 /// [`parse_difference_qtf`].
+#[cfg(test)]
 pub(crate) fn read_difference_qtf(
     path: &Path,
     scaling: &WamitScaling,
@@ -415,7 +418,8 @@ pub(crate) fn read_difference_qtf(
     parse_difference_qtf(&text, &path.display().to_string(), scaling)
 }
 
-fn read_text(path: &Path) -> Result<String, WamitError> {
+/// The text of a WAMIT file, unparsed (for [`parse_mean_drift`] and [`parse_difference_qtf`]).
+pub(crate) fn read_text(path: &Path) -> Result<String, WamitError> {
     std::fs::read_to_string(path).map_err(|source| WamitError::Read {
         path: path.to_path_buf(),
         source,

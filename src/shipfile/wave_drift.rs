@@ -11,7 +11,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::{wamit, wave_drift_csv};
+use super::{InputFile, wamit, wave_drift_csv};
 use crate::config::{Check, FileError, FileKind};
 use crate::physics::wave_drift::{
     QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftData, WaveDriftTable,
@@ -159,11 +159,12 @@ pub(crate) fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftT
     }
 }
 
-/// Resolves `[drift]` for the ship file at `path`.
+/// Resolves `[drift]` for the ship file at `path`, recording in `read` the files it reads.
 pub(crate) fn resolve(
     raw: &RawWaveDrift,
     path: &Path,
     hull: &HullParticulars,
+    read: &mut Vec<InputFile>,
 ) -> Result<WaveDriftData, FileError> {
     let beside = |file: &str| path.parent().unwrap_or(Path::new(".")).join(file);
     match raw {
@@ -191,8 +192,12 @@ pub(crate) fn resolve(
         }
         RawWaveDrift::Table { file } => {
             let full = beside(file);
-            let table = wave_drift_csv::read(&full)
-                .map_err(|e| invalid(path, "drift.file", format!("\"{file}\""), &e.to_string()))?;
+            let bad = |e: crate::config::TableError| {
+                invalid(path, "drift.file", format!("\"{file}\""), &e.to_string())
+            };
+            let text = wave_drift_csv::read_text(&full).map_err(bad)?;
+            read.push(InputFile::of(&full, &text));
+            let table = wave_drift_csv::parse(&text, &full.display().to_string()).map_err(bad)?;
             Ok(WaveDriftData {
                 table,
                 qtf: None,
@@ -224,7 +229,10 @@ pub(crate) fn resolve(
                     &e.to_string(),
                 )
             };
-            let mean = wamit::read_mean_drift(&beside(mean_file), &scaling)
+            let mean_path = beside(mean_file);
+            let text = wamit::read_text(&mean_path).map_err(|e| bad_mean_file(&e))?;
+            read.push(InputFile::of(&mean_path, &text));
+            let mean = wamit::parse_mean_drift(&text, &mean_path.display().to_string(), &scaling)
                 .map_err(|e| bad_mean_file(&e))?;
             let (nh, no) = (mean.headings_rad.len(), mean.omegas_rad_s.len());
             let mut values = Vec::with_capacity(nh * no);
@@ -249,14 +257,23 @@ pub(crate) fn resolve(
             let qtf = match qtf_file {
                 None => None,
                 Some(file) => {
-                    let q = wamit::read_difference_qtf(&beside(file), &scaling).map_err(|e| {
+                    let bad_qtf_file = |e: wamit::WamitError| {
                         invalid(
                             path,
                             "drift.qtf_file",
                             format!("\"{file}\""),
                             &e.to_string(),
                         )
-                    })?;
+                    };
+                    let qtf_path = beside(file);
+                    let text = wamit::read_text(&qtf_path).map_err(bad_qtf_file)?;
+                    read.push(InputFile::of(&qtf_path, &text));
+                    let q = wamit::parse_difference_qtf(
+                        &text,
+                        &qtf_path.display().to_string(),
+                        &scaling,
+                    )
+                    .map_err(bad_qtf_file)?;
                     let n = q.omegas_rad_s.len();
                     let values = (0..q.headings_rad.len() * n * n)
                         .map(|i| {

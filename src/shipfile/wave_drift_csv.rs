@@ -26,12 +26,16 @@ pub(crate) const HEADER: &str =
 
 /// Reads a drift table file; errors name the file and line.
 pub fn read(path: &Path) -> Result<WaveDriftTable, TableError> {
-    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+    parse(&read_text(path)?, &path.display().to_string())
+}
+
+/// The text of a drift table file, unparsed (for [`parse`]).
+pub(crate) fn read_text(path: &Path) -> Result<String, TableError> {
+    std::fs::read_to_string(path).map_err(|source| TableError::Read {
         what: WHAT,
         path: path.to_path_buf(),
         source,
-    })?;
-    parse(&text, &path.display().to_string())
+    })
 }
 
 /// What the messages call this table.

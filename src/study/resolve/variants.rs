@@ -84,16 +84,26 @@ pub(super) fn resolve_variants(
         short("rudder", "area_m2", v.rudder_area_m2)?;
         digest.add(ship_text.as_bytes());
         digest.add(toml::to_string(&overrides).unwrap_or_default().as_bytes());
-        let shipfile::ResolvedShip {
-            model: ship,
-            particulars,
-        } = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
+        let (
+            shipfile::ResolvedShip {
+                model: ship,
+                particulars,
+            },
+            read,
+        ) = shipfile::parse_and_resolve_with_overrides(&ship_text, &ship_path, &overrides)
             .map_err(|source| FileError::Variant {
                 kind: ctx.kind(),
                 path: ctx.path().to_path_buf(),
                 variant: v.name.clone(),
                 source: Box::new(source),
             })?;
+        // The files the ship file names (drift tables, WAMIT files) are inputs too: a table
+        // edited between two shards, or before a resume, must not mix old and new parts. Their
+        // content counts, not their path, so shards on nodes that mount the files elsewhere agree.
+        digest.add(&(read.len() as u64).to_le_bytes());
+        for file in &read {
+            digest.add(&file.digest.to_le_bytes());
+        }
         let engine = ship.engine.as_ref().ok_or_else(|| {
             ctx.invalid(
                 &key("ship"),
@@ -208,4 +218,62 @@ pub(super) fn resolve_search_target(
         steps,
         target_pass_probability: target,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    use super::super::{FileSource, resolve_text};
+
+    /// A folder with a ship file whose drift comes from `drift.csv` beside it, and a study of it.
+    fn study_with_drift_table(dir: &Path, table: &str) -> String {
+        let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let kvlcc2 = std::fs::read_to_string(repo.join("studies/ships/kvlcc2.toml")).unwrap();
+        let start = kvlcc2.find("[drift]\n").unwrap();
+        let end = start + kvlcc2[start..].find("\n\n").unwrap();
+        let ship = format!(
+            "{}[drift]\nmodel = \"table\"\nfile = \"drift.csv\"{}",
+            &kvlcc2[..start],
+            &kvlcc2[end..]
+        );
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(dir.join("ship.toml"), ship).unwrap();
+        std::fs::write(dir.join("drift.csv"), table).unwrap();
+        let study = std::fs::read_to_string(repo.join("studies/nightly.toml")).unwrap();
+        let digest = |s: &str| {
+            resolve_text(s, Path::new("t.toml"), &FileSource::Disk(dir.to_path_buf()))
+                .unwrap()
+                .input_digest
+        };
+        let text = study
+            .lines()
+            .map(|l| {
+                if l.starts_with("ship = ") {
+                    "ship = \"ship.toml\"".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        digest(&text)
+    }
+
+    #[test]
+    fn the_digest_covers_the_drift_table_a_ship_file_names() {
+        let dir = std::env::temp_dir().join(format!("weatherly-digest-{}", std::process::id()));
+        let table = "omega_rad_s,heading_deg,speed_mps,surge_n_m2,sway_n_m2,roll_nm_m2,yaw_nm_m2\n\
+                     0.2,0,0,1000,0,0,0\n0.2,180,0,2000,0,0,0\n\
+                     1.0,0,0,3000,0,0,0\n1.0,180,0,4000,0,0,0\n";
+        let a = study_with_drift_table(&dir, table);
+        assert_eq!(
+            a,
+            study_with_drift_table(&dir, table),
+            "same files, same digest"
+        );
+        let b = study_with_drift_table(&dir, &table.replace("4000", "8000"));
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_ne!(a, b, "an edited drift table changes the digest");
+    }
 }
