@@ -681,3 +681,104 @@ fn adaptive_stopping_is_the_same_in_one_process_and_in_shards() {
         );
     }
 }
+
+/// A study of `runs` short runs of one variant in one scenario, one run per part: its parts
+/// take a fraction of a second each, a whole run a few seconds more (the IMO checks).
+fn small_study(dir: &Path, runs: u64) -> PathBuf {
+    let text = std::fs::read_to_string(repo_path(
+        "tests/corpus/truncated-part-is-trusted/study.toml",
+    ))
+    .unwrap()
+    .replace("@REPO@", env!("CARGO_MANIFEST_DIR"))
+    .replace("runs = 2\n", &format!("runs = {runs}\n"));
+    let path = dir.join("small.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn spawn(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_weatherly"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn one_process_per_output_folder_and_shards_share_it() {
+    let dir = temp_dir("lock");
+    let study = small_study(&dir, 4);
+    let s = study.to_str().unwrap();
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let first = spawn(&["study", "run", s, "--out", o, "--threads", "1", "--quiet"]);
+    let pid = first.id().to_string();
+    let lock = out.join("weatherly.lock");
+    assert!(
+        wait_for(
+            || std::fs::read_to_string(&lock).is_ok_and(|t| t.contains(&pid)),
+            Duration::from_secs(60)
+        ),
+        "the running study records itself in its lock file"
+    );
+    // A second study into the same folder, plain or resuming, is turned away naming the
+    // holder; the resume in particular must not delete the running study's temporary files.
+    for extra in [None, Some("--resume")] {
+        let mut args = vec!["study", "run", s, "--out", o, "--quiet", "--no-report"];
+        args.extend(extra);
+        let second = weatherly(&args);
+        let stderr = String::from_utf8_lossy(&second.stderr);
+        assert_eq!(second.status.code(), Some(2), "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains("in use") && stderr.contains(&format!("pid {pid} on host")),
+            "{extra:?}: {stderr}"
+        );
+    }
+    let merge = weatherly(&["study", "merge", o]);
+    assert_eq!(merge.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&merge.stderr).contains(&format!("pid {pid}")));
+    let first = first.wait_with_output().unwrap();
+    assert!(
+        first.status.success(),
+        "the first study is undisturbed: {}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert_eq!(part_count(&out), 4);
+    assert!(out.join("verdict.json").exists());
+
+    // The shards of a job array share one folder, and run at the same time.
+    let sharded = dir.join("sharded");
+    let so = sharded.to_str().unwrap();
+    let shards: Vec<_> = (0..2)
+        .map(|k| {
+            let shard = format!("{k}/2");
+            spawn(&[
+                "study",
+                "run",
+                s,
+                "--out",
+                so,
+                "--shard",
+                &shard,
+                "--threads",
+                "1",
+                "--quiet",
+            ])
+        })
+        .collect();
+    for child in shards {
+        let done = child.wait_with_output().unwrap();
+        assert!(
+            done.status.success(),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+    }
+    run_ok(&["study", "merge", so]);
+    assert!(
+        parts(&out) == parts(&sharded),
+        "sharded parts equal the whole run's"
+    );
+    assert_eq!(verdict(&out), verdict(&sharded));
+}

@@ -59,7 +59,7 @@ pub struct RunArgs {
     /// Output folder. Default: `reports/<study name>`.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads. Default: all cores.
+    /// Worker threads, 1 to 1024. Default: all cores.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Continue a study: keep the parts already written and run the rest.
@@ -171,7 +171,7 @@ fn describe(study: &Study) -> String {
         .collect();
     let scenarios: Vec<&str> = study.scenarios.iter().map(|s| s.name.as_str()).collect();
     format!(
-        "study `{}`: {runs}, {} design, seed {}; variants: {}; scenarios: {}{}",
+        "study `{}`: {runs}, {} design, seed {}; variants: {}; scenarios: {}{}; at most {}",
         study.name,
         serde_json::to_value(study.sampling.design)
             .ok()
@@ -186,7 +186,8 @@ fn describe(study: &Study) -> String {
                 p.target_pass_probability, p.steps
             ),
             None => String::new(),
-        }
+        },
+        study.cost().describe()
     )
 }
 
@@ -235,21 +236,14 @@ fn default_out(study: &Study, out: Option<&Path>) -> PathBuf {
         .unwrap_or_else(|| Path::new("reports").join(&study.name))
 }
 
+/// Worker threads of `study run` at most (as `study slurm --threads`): more than a node has
+/// cores only adds memory and scheduling, not speed.
+const MAX_THREADS: usize = 1024;
+
 fn run_study(a: &RunArgs) -> Result<ExitCode> {
-    let (study, study_file) = load(a.file.as_deref())?;
-    let shard = shard_from(a.shard.as_deref())?;
-    let out = default_out(&study, a.out.as_deref());
-    let threads = match a.threads {
-        Some(0) => bail!("--threads = 0: need at least 1"),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the worker threads")?;
     // The first Ctrl-C (or SIGTERM, which Slurm sends before it kills a job) stops new parts
-    // and lets the running ones finish; a second one exits at once.
+    // and lets the running ones finish; a second one exits at once. Installed first, so that
+    // a signal during start-up (reading the inputs, listing the parts) is honoured too.
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register_conditional_shutdown(signal, 130, stop.clone())
@@ -257,6 +251,30 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
         signal_hook::flag::register(signal, stop.clone())
             .context("installing the interrupt handler")?;
     }
+    let threads = match a.threads {
+        Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+        Some(n) => bail!("--threads = {n}: must be in [1, {MAX_THREADS}]"),
+        None => std::thread::available_parallelism().map_or(1, |n| n.get().min(MAX_THREADS)),
+    };
+    let shard = shard_from(a.shard.as_deref())?;
+    let (study, study_file) = load(a.file.as_deref())?;
+    let out = default_out(&study, a.out.as_deref());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
+    let interrupted = |err: &mut std::io::Stderr, written: u64, skipped: u64| {
+        writeln!(
+            err,
+            "interrupted: {written} parts written this time ({skipped} were already there); every finished part is kept: continue with --resume"
+        )
+        .map(|_| ExitCode::from(130))
+    };
+    if stop.load(Ordering::Relaxed) {
+        return Ok(interrupted(&mut std::io::stderr(), 0, 0)?);
+    }
+    // Held until the reports are written: one process per output folder.
+    let lock = runner::OutputLock::acquire(&out, shard)?;
     let opts = RunOptions {
         out: out.clone(),
         resume: a.resume,
@@ -279,14 +297,20 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             out.display()
         )?;
     }
-    let summary = pool.install(|| runner::run(&study, &opts, &stop))?;
-    if summary.interrupted || stop.load(Ordering::Relaxed) {
+    let summary = pool.install(|| runner::run_locked(&study, &opts, &stop, &lock))?;
+    for path in &summary.parts_recomputed {
         writeln!(
             err,
-            "interrupted: {} parts written this time ({} were already there); every finished part is kept: continue with --resume",
-            summary.parts_written, summary.parts_skipped
+            "note: run part `{}` could not be read (truncated or corrupt): recomputed",
+            path.display()
         )?;
-        return Ok(ExitCode::from(130));
+    }
+    if summary.interrupted || stop.load(Ordering::Relaxed) {
+        return Ok(interrupted(
+            &mut err,
+            summary.parts_written,
+            summary.parts_skipped,
+        )?);
     }
     let mut stdout = std::io::stdout().lock();
     if shard == Shard::WHOLE {
@@ -348,7 +372,8 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
             None => resolve::load(Path::new(&manifest.study_file))?,
         },
     };
-    let runs = runner::merge(&study, &a.dir)?;
+    let lock = runner::OutputLock::acquire(&a.dir, Shard::WHOLE)?;
+    let runs = runner::merge(&study, &a.dir, &lock)?;
     let md =
         weatherly::report::verdict_md::write(&a.dir, &weatherly::study::verdict::read(&a.dir)?)?;
     let (_, html) = weatherly::report::build::write(&a.dir)?;

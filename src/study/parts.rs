@@ -2,7 +2,13 @@
 //! (`runs/part-NNNNN.parquet`), written atomically, so that a part either exists complete or
 //! not at all. Its content depends only on the study and the part number, never on threads or
 //! shards. Units are in the column names and in each field's `unit` metadata.
+//!
+//! Each part records whose it is (the study's input digest, the weatherly and layout versions)
+//! and where it belongs (its part number and run range) in its file metadata; every reader
+//! checks them ([`PartIdentity`]), so a part of another study, or a part copied over another,
+//! is refused by name instead of counted.
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use arrow_array::{BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
@@ -22,6 +28,106 @@ pub(crate) const RUNS_DIR: &str = "runs";
 /// Path of part `part` in `out`.
 pub(crate) fn part_path(out: &Path, part: u64) -> PathBuf {
     out.join(RUNS_DIR).join(format!("part-{part:05}.parquet"))
+}
+
+/// The part number of a part file's name (`part-NNNNN.parquet`), if it is one.
+fn part_number(file_name: &str) -> Option<u64> {
+    let digits = file_name.strip_prefix("part-")?.strip_suffix(".parquet")?;
+    if digits.len() < 5 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+/// The part number of a temporary file a writer of part files leaves
+/// (`part-NNNNN.parquet.tmp-<id>`), if it is one.
+fn temporary_part_number(file_name: &str) -> Option<u64> {
+    let (name, _) = file_name.split_once(".tmp-")?;
+    part_number(name)
+}
+
+/// The part files in `runs/`, from one listing of the folder: start-up costs one directory
+/// read however many parts the study has, instead of one file-system call per part.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PartsOnDisk {
+    /// Part numbers with a file.
+    pub(crate) parts: BTreeSet<u64>,
+    /// Temporary files of part writers, with their part numbers.
+    pub(crate) temporaries: Vec<(u64, PathBuf)>,
+}
+
+impl PartsOnDisk {
+    /// Lists `out/runs/` (empty if it does not exist).
+    pub(crate) fn list(out: &Path) -> std::io::Result<PartsOnDisk> {
+        let mut found = PartsOnDisk::default();
+        let entries = match std::fs::read_dir(out.join(RUNS_DIR)) {
+            Ok(entries) => entries,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(found),
+            Err(e) => return Err(e),
+        };
+        for entry in entries {
+            let entry = entry?;
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            if let Some(p) = part_number(&name) {
+                found.parts.insert(p);
+            } else if let Some(p) = temporary_part_number(&name) {
+                found.temporaries.push((p, entry.path()));
+            }
+        }
+        Ok(found)
+    }
+
+    /// Whether part `part` has a file.
+    pub(crate) fn has(&self, part: u64) -> bool {
+        self.parts.contains(&part)
+    }
+}
+
+/// Metadata keys of a part file.
+mod key {
+    pub(super) const VERSION: &str = "weatherly.version";
+    pub(super) const SCHEMA_VERSION: &str = "weatherly.schema_version";
+    pub(super) const STUDY: &str = "weatherly.study";
+    pub(super) const SEED: &str = "weatherly.seed";
+    pub(super) const INPUT_DIGEST: &str = "weatherly.input_digest";
+    pub(super) const PART: &str = "weatherly.part";
+    /// First run index of the part.
+    pub(super) const FIRST_RUN: &str = "weatherly.first_run";
+    /// One past the last run index of the part.
+    pub(super) const END_RUN: &str = "weatherly.end_run";
+    pub(super) const STUDY_TOML: &str = "weatherly.study_toml";
+}
+
+/// Whose a part is and where it belongs: what a part file must record to be counted.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct PartIdentity {
+    /// The study's name (for messages).
+    pub(crate) study: String,
+    /// The study's input digest.
+    pub(crate) input_digest: String,
+    /// Part number.
+    pub(crate) part: u64,
+    /// Its run indices.
+    pub(crate) runs: std::ops::Range<u64>,
+    /// Nominal rows it holds: one per run, variant and scenario.
+    pub(crate) nominal_rows: u64,
+}
+
+impl PartIdentity {
+    /// Part `part` of `study` with `total_runs` runs.
+    pub(crate) fn of(study: &Study, part: u64, total_runs: u64) -> PartIdentity {
+        let runs = part_runs(study, part, total_runs);
+        PartIdentity {
+            study: study.name.clone(),
+            input_digest: study.input_digest.clone(),
+            part,
+            nominal_rows: (runs.end - runs.start)
+                * study.variants.len() as u64
+                * study.scenarios.len() as u64,
+            runs,
+        }
+    }
 }
 
 /// The run indices of part `part`.
@@ -372,23 +478,21 @@ pub fn write_part(
     part: u64,
     rows: &[RunRow],
 ) -> Result<(), ParquetOutputError> {
+    let total_runs = study.sampling.runs.max();
+    let runs = part_runs(study, part, total_runs);
     let metadata = vec![
         (
-            "weatherly.version".to_string(),
+            key::VERSION.to_string(),
             env!("CARGO_PKG_VERSION").to_string(),
         ),
-        (
-            "weatherly.schema_version".to_string(),
-            SCHEMA_VERSION.to_string(),
-        ),
-        ("weatherly.study".to_string(), study.name.clone()),
-        ("weatherly.seed".to_string(), study.seed.to_string()),
-        (
-            "weatherly.input_digest".to_string(),
-            study.input_digest.clone(),
-        ),
-        ("weatherly.part".to_string(), part.to_string()),
-        ("weatherly.study_toml".to_string(), study.text.clone()),
+        (key::SCHEMA_VERSION.to_string(), SCHEMA_VERSION.to_string()),
+        (key::STUDY.to_string(), study.name.clone()),
+        (key::SEED.to_string(), study.seed.to_string()),
+        (key::INPUT_DIGEST.to_string(), study.input_digest.clone()),
+        (key::PART.to_string(), part.to_string()),
+        (key::FIRST_RUN.to_string(), runs.start.to_string()),
+        (key::END_RUN.to_string(), runs.end.to_string()),
+        (key::STUDY_TOML.to_string(), study.text.clone()),
     ];
     write_table_atomic(&part_path(out, part), &columns(study, rows), &metadata)
 }
@@ -420,33 +524,168 @@ pub(crate) struct RowSummary {
     pub(crate) min_passing_mcr_kw: f64,
 }
 
-/// An error reading a part.
+/// Why a part file cannot be counted.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot read run part `{path}`: {problem}")]
-pub(crate) struct PartReadError {
-    /// The part.
-    pub(crate) path: PathBuf,
-    /// What went wrong.
-    pub(crate) problem: PartProblem,
+pub(crate) enum PartError {
+    /// Truncated, corrupt, or not a part file at all.
+    #[error(
+        "run part `{}` cannot be read ({problem}): it is truncated or corrupt; delete it and run `weatherly study run --resume` to compute it again",
+        path.display()
+    )]
+    Unreadable {
+        /// The part.
+        path: PathBuf,
+        /// What went wrong.
+        problem: String,
+    },
+    /// A part of another study, or written by another weatherly.
+    #[error(
+        "run part `{}` belongs to another study ({found}; this study `{study}` has input digest {digest}, weatherly {version}, layout {SCHEMA_VERSION}): it was copied in from elsewhere; delete it and run `weatherly study run --resume`",
+        path.display(),
+        version = env!("CARGO_PKG_VERSION")
+    )]
+    Foreign {
+        /// The part.
+        path: PathBuf,
+        /// Whose it says it is.
+        found: String,
+        /// This study's name.
+        study: String,
+        /// This study's input digest.
+        digest: String,
+    },
+    /// A part of this study under another part's name, or holding other runs.
+    #[error(
+        "run part `{}` is {found} of this study, expected part {} (runs {}..{}): a part was copied or renamed; delete it and run `weatherly study run --resume`",
+        path.display(),
+        expected.part,
+        expected.runs.start,
+        expected.runs.end
+    )]
+    Misplaced {
+        /// The part.
+        path: PathBuf,
+        /// What it holds.
+        found: String,
+        /// What the name says it should hold.
+        expected: PartIdentity,
+    },
 }
 
-/// What went wrong reading a part.
+impl PartError {
+    /// Whether computing the part again is the remedy (rather than a decision of the user's:
+    /// a part of another study or in the wrong place may be someone's result).
+    pub(crate) fn is_unreadable(&self) -> bool {
+        matches!(self, PartError::Unreadable { .. })
+    }
+}
+
+/// What went wrong reading a part's table.
 pub(crate) use crate::output::read::ReadError as PartProblem;
 
-/// Reads the rows of a part file, in order, calling `each` for every row.
-pub(crate) fn read_part(
+/// Checks the file metadata of the part at `path` against `expected`.
+fn check_metadata(
     path: &Path,
-    mut each: impl FnMut(RowSummary),
-) -> Result<u64, PartReadError> {
-    let err = |problem: PartProblem| PartReadError {
+    metadata: &[(String, String)],
+    expected: &PartIdentity,
+) -> Result<(), PartError> {
+    let get = |k: &str| {
+        metadata
+            .iter()
+            .find(|(key, _)| key == k)
+            .map(|(_, v)| v.as_str())
+    };
+    let unreadable = |problem: String| PartError::Unreadable {
         path: path.to_path_buf(),
         problem,
     };
-    let (_, reader) = read::open(path, 65_536).map_err(err)?;
+    let version = get(key::VERSION).unwrap_or("(none)");
+    let schema = get(key::SCHEMA_VERSION).unwrap_or("(none)");
+    let digest = get(key::INPUT_DIGEST).unwrap_or("(none)");
+    if digest != expected.input_digest
+        || version != env!("CARGO_PKG_VERSION")
+        || schema != SCHEMA_VERSION
+    {
+        return Err(PartError::Foreign {
+            path: path.to_path_buf(),
+            found: format!(
+                "study `{}`, input digest {digest}, weatherly {version}, layout {schema}",
+                get(key::STUDY).unwrap_or("(none)")
+            ),
+            study: expected.study.clone(),
+            digest: expected.input_digest.clone(),
+        });
+    }
+    let number = |k: &str| -> Result<u64, PartError> {
+        get(k)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| unreadable(format!("its metadata has no valid `{k}`")))
+    };
+    let (part, first, end) = (
+        number(key::PART)?,
+        number(key::FIRST_RUN)?,
+        number(key::END_RUN)?,
+    );
+    if part != expected.part || (first..end) != expected.runs {
+        return Err(PartError::Misplaced {
+            path: path.to_path_buf(),
+            found: format!("part {part} (runs {first}..{end})"),
+            expected: expected.clone(),
+        });
+    }
+    Ok(())
+}
+
+/// Checks that the part at `path` is `expected`, from its file metadata only (the footer: cheap
+/// however many rows the part has).
+pub(crate) fn verify_part(path: &Path, expected: &PartIdentity) -> Result<(), PartError> {
+    let (metadata, _) = read::open(path, 1).map_err(|e| PartError::Unreadable {
+        path: path.to_path_buf(),
+        problem: e.to_string(),
+    })?;
+    check_metadata(path, &metadata, expected)
+}
+
+/// Reads the rows of the part at `path`, in order, calling `each` for every row, after checking
+/// that it is `expected`: its metadata, that every row lies in its run range, and that it holds
+/// one nominal row per run, variant and scenario.
+pub(crate) fn read_part(
+    path: &Path,
+    expected: &PartIdentity,
+    mut each: impl FnMut(RowSummary),
+) -> Result<u64, PartError> {
+    let unreadable = |problem: String| PartError::Unreadable {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let (metadata, reader) = read::open(path, 65_536).map_err(|e| unreadable(e.to_string()))?;
+    check_metadata(path, &metadata, expected)?;
     let mut n = 0;
+    let mut nominal = 0;
+    let mut outside = None;
     for batch in reader {
-        let batch = batch.map_err(|e| err(e.into()))?;
-        n += read_batch(&batch, &mut each).map_err(err)?;
+        let batch = batch.map_err(|e| unreadable(PartProblem::from(e).to_string()))?;
+        n += read_batch(&batch, &mut |row: RowSummary| {
+            if !expected.runs.contains(&row.run_index) {
+                outside.get_or_insert(row.run_index);
+            }
+            nominal += u64::from(row.nominal);
+            each(row)
+        })
+        .map_err(|e| unreadable(e.to_string()))?;
+    }
+    if let Some(r) = outside {
+        return Err(PartError::Misplaced {
+            path: path.to_path_buf(),
+            found: format!("a part holding run {r}"),
+            expected: expected.clone(),
+        });
+    }
+    if nominal != expected.nominal_rows {
+        return Err(unreadable(format!(
+            "it holds {nominal} nominal rows, and runs {}..{} of this study have {}",
+            expected.runs.start, expected.runs.end, expected.nominal_rows
+        )));
     }
     Ok(n)
 }

@@ -4,11 +4,19 @@
 //! p with p mod N = K) and the merge of the shards, so a merged study equals a single-process
 //! one part for part.
 //!
-//! Resuming skips every part already on disk; a part in progress when the process was killed
-//! left at most a temporary file, which is removed. An interrupt (the caller's stop flag)
-//! stops new parts from starting and lets the running ones finish.
+//! Resuming skips every part already on disk that is this study's (checked by its metadata; an
+//! unreadable one is computed again, a foreign or misplaced one refused by name); a part in
+//! progress when the process was killed left at most a temporary file, which is removed. An
+//! interrupt (the caller's stop flag) stops new parts from starting and lets the running ones
+//! finish; it is honoured during start-up too.
+//!
+//! One process at a time writes into an output folder: [`OutputLock`] holds an advisory lock
+//! on `weatherly.lock` in it, exclusive for a whole study or a merge, shared by the shards of
+//! one job array, each of which also holds the lock of its own shard.
 
-use std::io::IsTerminal;
+use std::collections::BTreeSet;
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
@@ -19,10 +27,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::output::parquet::write_table_atomic;
 use crate::output::timeseries::{self, meta};
-use crate::output::write_text_atomic;
+use crate::output::{host_name, write_text_atomic};
 
 use super::evaluate::{RunRow, evaluate, run_scenario, weather_of};
-use super::parts::{self, RUNS_DIR, part_count, part_path, part_runs, read_part};
+use super::parts::{
+    self, PartError, PartIdentity, PartsOnDisk, RUNS_DIR, part_count, part_path, part_runs,
+    read_part, verify_part,
+};
 use super::resolve::{RunCount, Study};
 use super::verdict::{ImoChecks, Tally, VERDICT_FILE, imo_checks_all, verdict};
 
@@ -41,10 +52,270 @@ pub enum RunError {
     /// A file could not be written or read.
     #[error("{0}")]
     Io(String),
+    /// A part file is not this study's, or cannot be read.
+    #[error("{0}")]
+    Part(String),
+    /// Another process writes into the output folder.
+    #[error("output folder `{path}` is in use: {holder}")]
+    Locked {
+        /// The folder.
+        path: PathBuf,
+        /// Who holds it, and what to do.
+        holder: String,
+    },
+}
+
+impl From<PartError> for RunError {
+    fn from(e: PartError) -> RunError {
+        RunError::Part(e.to_string())
+    }
 }
 
 fn io_error(what: &str, path: &Path, e: impl std::fmt::Display) -> RunError {
     RunError::Io(format!("{what} `{}`: {e}", path.display()))
+}
+
+/// An error with its causes (`error: cause: cause`), so that the operating system's reason
+/// (no space left on device, read-only file system, ...) is never dropped.
+fn with_causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let cause = s.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+        source = s.source();
+    }
+    text
+}
+
+/// The lock file of an output folder.
+pub const LOCK_FILE: &str = "weatherly.lock";
+
+/// The folder of the shards' lock files, beside `runs/` (which holds part files only).
+const SHARD_LOCKS_DIR: &str = "locks";
+
+/// The lock file of shard `k` of `n` (in `locks/`).
+fn shard_lock_name(shard: Shard) -> String {
+    format!("shard-{}-of-{}.lock", shard.index, shard.count)
+}
+
+/// The shard a shard lock file's name is of.
+fn shard_of_lock_name(name: &str) -> Option<Shard> {
+    let (k, n) = name
+        .strip_prefix("shard-")?
+        .strip_suffix(".lock")?
+        .split_once("-of-")?;
+    Some(Shard {
+        index: k.parse().ok()?,
+        count: n.parse().ok()?,
+    })
+}
+
+/// Who holds a lock, as its holder wrote it into the file.
+fn holder_of(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .ok()
+        .map(|t| t.trim().to_string())
+        .filter(|t| !t.is_empty())
+        .unwrap_or_else(|| "a process that has not recorded itself yet".to_string())
+}
+
+/// Whether another process holds a lock on the file at `path` (probed with a shared lock).
+fn is_held(path: &Path) -> bool {
+    File::open(path).is_ok_and(|f| matches!(f.try_lock_shared(), Err(TryLockError::WouldBlock)))
+}
+
+/// The advisory locks (`flock`) a process holds on an output folder while it writes into it;
+/// released when dropped, or by the operating system when the process dies, so a killed run
+/// never leaves the folder locked. A whole study or a merge holds `weatherly.lock` exclusively;
+/// a shard holds it shared (so the shards of one job array share the folder) and
+/// `locks/shard-K-of-N.lock` exclusively. Each holder writes its pid and host into the file it
+/// holds exclusively, for the message of the process it turns away.
+#[derive(Debug)]
+pub struct OutputLock {
+    out: PathBuf,
+    _folder: File,
+    _shard: Option<File>,
+}
+
+impl OutputLock {
+    /// Takes the locks of `shard` on `out` (creating the folder), after checking that `out` is
+    /// empty or a study's output folder ([`check_output_folder`]).
+    pub fn acquire(out: &Path, shard: Shard) -> Result<OutputLock, RunError> {
+        check_output_folder(out)?;
+        std::fs::create_dir_all(out).map_err(|e| io_error("creating", out, e))?;
+        let path = out.join(LOCK_FILE);
+        let open = |path: &Path| {
+            OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(path)
+                .map_err(|e| io_error("opening the lock file", path, e))
+        };
+        let locked = |holder: String| RunError::Locked {
+            path: out.to_path_buf(),
+            holder,
+        };
+        let me = format!(
+            "pid {} on host {} (weatherly {})",
+            std::process::id(),
+            host_name(),
+            if shard == Shard::WHOLE {
+                "study run or merge".to_string()
+            } else {
+                format!("shard {}/{}", shard.index, shard.count)
+            }
+        );
+        let record = |mut f: &File, path: &Path| -> Result<(), RunError> {
+            f.set_len(0)
+                .and_then(|_| f.write_all(format!("{me}\n").as_bytes()))
+                .map_err(|e| io_error("writing the lock file", path, e))
+        };
+        let folder = open(&path)?;
+        if shard == Shard::WHOLE {
+            match folder.try_lock() {
+                Ok(()) => record(&folder, &path)?,
+                Err(TryLockError::WouldBlock) => {
+                    // Held exclusively by a whole run, or shared by running shards.
+                    let shards = running_shards(out, None);
+                    return Err(locked(if shards.is_empty() {
+                        format!(
+                            "held by {}: wait for it to finish, or choose another --out",
+                            holder_of(&path)
+                        )
+                    } else {
+                        format!(
+                            "shards of this study are running in it ({}): wait for them to finish, then `weatherly study merge`",
+                            shards.join("; ")
+                        )
+                    }));
+                }
+                Err(TryLockError::Error(e)) => {
+                    return Err(io_error("locking", &path, e));
+                }
+            }
+            return Ok(OutputLock {
+                out: out.to_path_buf(),
+                _folder: folder,
+                _shard: None,
+            });
+        }
+        match folder.try_lock_shared() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return Err(locked(format!(
+                    "held by {}: wait for it to finish, or choose another --out",
+                    holder_of(&path)
+                )));
+            }
+            Err(TryLockError::Error(e)) => return Err(io_error("locking", &path, e)),
+        }
+        let locks = out.join(SHARD_LOCKS_DIR);
+        std::fs::create_dir_all(&locks).map_err(|e| io_error("creating", &locks, e))?;
+        let shard_path = locks.join(shard_lock_name(shard));
+        let own = open(&shard_path)?;
+        match own.try_lock() {
+            Ok(()) => record(&own, &shard_path)?,
+            Err(TryLockError::WouldBlock) => {
+                return Err(locked(format!(
+                    "shard {}/{} is already running, held by {}",
+                    shard.index,
+                    shard.count,
+                    holder_of(&shard_path)
+                )));
+            }
+            Err(TryLockError::Error(e)) => return Err(io_error("locking", &shard_path, e)),
+        }
+        // Shards of another split of the study would write the same parts.
+        let others = running_shards(out, Some(shard.count));
+        if !others.is_empty() {
+            return Err(locked(format!(
+                "shards of another split of this study are running in it ({}): one split at a time",
+                others.join("; ")
+            )));
+        }
+        Ok(OutputLock {
+            out: out.to_path_buf(),
+            _folder: folder,
+            _shard: Some(own),
+        })
+    }
+}
+
+/// The shards running in `out` (their lock held by a live process), except those of
+/// `except_count` shards, as "K/N: holder".
+fn running_shards(out: &Path, except_count: Option<u64>) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(out.join(SHARD_LOCKS_DIR)) else {
+        return Vec::new();
+    };
+    let mut found: Vec<String> = entries
+        .flatten()
+        .filter_map(|e| {
+            let shard = shard_of_lock_name(&e.file_name().to_string_lossy())?;
+            (Some(shard.count) != except_count && is_held(&e.path()))
+                .then(|| format!("{}/{}: {}", shard.index, shard.count, holder_of(&e.path())))
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+/// Entries an output folder may hold before its manifest is written: the Slurm scripts
+/// (`study slurm` writes them first), the part folder, the lock files, and
+/// the temporary files of the manifest and the study copy being written.
+fn allowed_before_manifest(name: &str) -> bool {
+    matches!(name, "slurm" | RUNS_DIR | SHARD_LOCKS_DIR | LOCK_FILE)
+        || name.starts_with("manifest.tmp-")
+        || name.starts_with("study.tmp-")
+}
+
+/// Refuses an output folder that holds files but no `manifest.json`: it is not a study's
+/// output folder, and a run would overwrite whatever its `report.html` or `verdict.json` are.
+pub fn check_output_folder(out: &Path) -> Result<(), RunError> {
+    let entries = match std::fs::read_dir(out) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotADirectory => {
+            return Err(RunError::Output {
+                path: out.to_path_buf(),
+                message: "it is a file, not a folder: choose another --out".to_string(),
+            });
+        }
+        Err(e) => return Err(io_error("listing", out, e)),
+    };
+    let mut foreign = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| io_error("listing", out, e))?;
+        let name = entry.file_name().to_string_lossy().to_string();
+        if name == "manifest.json" {
+            return Ok(());
+        }
+        if !allowed_before_manifest(&name) {
+            foreign.push(name);
+        }
+    }
+    if foreign.is_empty() {
+        return Ok(());
+    }
+    foreign.sort();
+    let shown = foreign.len().min(10);
+    Err(RunError::Output {
+        path: out.to_path_buf(),
+        message: format!(
+            "it is not empty and holds no manifest.json, so it is not a weatherly study's output folder (it holds {}{}): choose another --out, or empty it",
+            foreign[..shown].join(", "),
+            if foreign.len() > shown {
+                format!(" and {} more", foreign.len() - shown)
+            } else {
+                String::new()
+            }
+        ),
+    })
 }
 
 /// Which part of a study this process runs.
@@ -115,6 +386,8 @@ pub struct RunSummary {
     pub interrupted: bool,
     /// Runs in the verdict (0 when no verdict was written).
     pub verdict_runs: u64,
+    /// Parts found unreadable (truncated or corrupt) and computed again.
+    pub parts_recomputed: Vec<PathBuf>,
 }
 
 /// Writes a text file of the output folder atomically, creating the folder if need be.
@@ -152,9 +425,10 @@ pub fn read_manifest(out: &Path) -> Result<Option<Manifest>, RunError> {
 }
 
 /// Checks that `out` may take this study's results, and writes its manifest.
-fn prepare_output(study: &Study, opts: &RunOptions) -> Result<(), RunError> {
+fn prepare_output(study: &Study, opts: &RunOptions, on_disk: &PartsOnDisk) -> Result<(), RunError> {
     let manifest = manifest_of(study, &opts.study_file);
-    if let Some(old) = read_manifest(&opts.out)? {
+    let old = read_manifest(&opts.out)?;
+    if let Some(old) = &old {
         // A different binary may compute different numbers (and embeds the shipped tables):
         // parts of two versions must not be mixed.
         if old.input_digest != manifest.input_digest
@@ -177,8 +451,10 @@ fn prepare_output(study: &Study, opts: &RunOptions) -> Result<(), RunError> {
         }
     }
     if !opts.resume {
-        let existing = (0..manifest.parts)
-            .filter(|p| opts.shard.owns(*p) && part_path(&opts.out, *p).exists())
+        let existing = on_disk
+            .parts
+            .range(..manifest.parts)
+            .filter(|p| opts.shard.owns(**p))
             .count();
         if existing > 0 {
             return Err(RunError::Output {
@@ -189,26 +465,27 @@ fn prepare_output(study: &Study, opts: &RunOptions) -> Result<(), RunError> {
             });
         }
     }
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| RunError::Io(e.to_string()))?;
-    write_atomic(&opts.out.join("manifest.json"), &text)?;
-    write_atomic(&opts.out.join("study.toml"), &study.text)
+    // The shards of a job array start together: the first writes the manifest, the others
+    // find it as they would write it.
+    if old.as_ref() != Some(&manifest) {
+        let text =
+            serde_json::to_string_pretty(&manifest).map_err(|e| RunError::Io(e.to_string()))?;
+        write_atomic(&opts.out.join("manifest.json"), &text)?;
+    }
+    let copy = opts.out.join("study.toml");
+    if std::fs::read_to_string(&copy).ok().as_deref() != Some(study.text.as_str()) {
+        write_atomic(&copy, &study.text)?;
+    }
+    Ok(())
 }
 
-/// Removes temporary files a killed process left for the parts of this shard.
-fn remove_stale_temporaries(out: &Path, shard: Shard) {
-    let Ok(entries) = std::fs::read_dir(out.join(RUNS_DIR)) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().to_string();
-        let part = name
-            .strip_prefix("part-")
-            .and_then(|r| r.split_once(".parquet.tmp-"))
-            .and_then(|(n, _)| n.parse::<u64>().ok());
-        if let Some(p) = part
-            && shard.owns(p)
-        {
-            let _ = std::fs::remove_file(entry.path());
+/// Removes temporary files a killed process left for the parts of this shard. Only a holder
+/// of the output lock calls this: no live process then writes these parts (a whole run holds
+/// the folder alone; a shard holds its own lock, and no other split of the study runs).
+fn remove_stale_temporaries(on_disk: &PartsOnDisk, shard: Shard) {
+    for (p, path) in &on_disk.temporaries {
+        if shard.owns(*p) {
+            let _ = std::fs::remove_file(path);
         }
     }
 }
@@ -275,7 +552,7 @@ fn run_part(
         })
         .collect();
     let rows: Vec<RunRow> = rows.into_iter().flatten().collect();
-    parts::write_part(study, out, part, &rows).map_err(|e| RunError::Io(e.to_string()))
+    parts::write_part(study, out, part, &rows).map_err(|e| RunError::Io(with_causes(&e)))
 }
 
 /// Computes the parts in `todo` (in parallel) unless stopped; returns how many were written.
@@ -310,30 +587,86 @@ fn run_parts(
     }
 }
 
-/// Runs `study` (or this shard of it) into `opts.out`. Without shards the verdict and the
-/// requested time series are written at the end; a shard leaves that to [`merge`].
+/// Runs `study` (or this shard of it) into `opts.out`, holding the folder's lock
+/// ([`OutputLock`]) while it does. Without shards the verdict and the requested time series are
+/// written at the end; a shard leaves that to [`merge`].
 pub fn run(study: &Study, opts: &RunOptions, stop: &AtomicBool) -> Result<RunSummary, RunError> {
-    prepare_output(study, opts)?;
-    remove_stale_temporaries(&opts.out, opts.shard);
-    let max_runs = study.sampling.runs.max();
-    let n_parts = part_count(study, max_runs);
-    let owned: Vec<u64> = (0..n_parts).filter(|p| opts.shard.owns(*p)).collect();
-    let existing = |p: &u64| part_path(&opts.out, *p).exists();
-    let mut summary = RunSummary {
-        parts_skipped: owned.iter().filter(|p| existing(p)).count() as u64,
+    let lock = OutputLock::acquire(&opts.out, opts.shard)?;
+    run_locked(study, opts, stop, &lock)
+}
+
+/// [`run`], for a caller that holds the lock of `opts.out` (and keeps it while it writes the
+/// reports).
+pub fn run_locked(
+    study: &Study,
+    opts: &RunOptions,
+    stop: &AtomicBool,
+    lock: &OutputLock,
+) -> Result<RunSummary, RunError> {
+    if lock.out != opts.out {
+        return Err(RunError::Output {
+            path: opts.out.clone(),
+            message: format!("the lock held is of `{}`", lock.out.display()),
+        });
+    }
+    let interrupted = || RunSummary {
+        interrupted: true,
         ..RunSummary::default()
     };
+    // Start-up lists the part folder once, whatever the number of parts, and checks the stop
+    // flag between its steps, so that a signal is honoured before the first run too.
+    let on_disk = PartsOnDisk::list(&opts.out)
+        .map_err(|e| io_error("listing", &opts.out.join(RUNS_DIR), e))?;
+    prepare_output(study, opts, &on_disk)?;
+    remove_stale_temporaries(&on_disk, opts.shard);
+    let max_runs = study.sampling.runs.max();
+    let n_parts = part_count(study, max_runs);
+    let mut summary = RunSummary::default();
+    // The parts on disk that are this study's, checked by their metadata (the footer only).
+    let mut done = BTreeSet::new();
+    for &p in on_disk.parts.range(..n_parts) {
+        if !opts.shard.owns(p) {
+            continue;
+        }
+        if stop.load(Ordering::Relaxed) {
+            return Ok(interrupted());
+        }
+        let path = part_path(&opts.out, p);
+        match verify_part(&path, &PartIdentity::of(study, p, max_runs)) {
+            Ok(()) => {
+                done.insert(p);
+            }
+            // Computed again and written over it.
+            Err(e) if e.is_unreadable() => summary.parts_recomputed.push(path),
+            Err(e) => return Err(e.into()),
+        }
+    }
+    if stop.load(Ordering::Relaxed) {
+        return Ok(interrupted());
+    }
+    let owned: Vec<u64> = (0..n_parts).filter(|p| opts.shard.owns(*p)).collect();
+    summary.parts_skipped = done.len() as u64;
     let variants = study.variants.len() as u64;
     let runs_to_do: u64 = owned
         .iter()
-        .filter(|p| !existing(p))
+        .filter(|p| !done.contains(p))
         .map(|p| part_runs(study, *p, max_runs).count() as u64 * variants)
         .sum();
     let progress = Progress::start(runs_to_do, opts.progress);
     // The IMO checks of the verdict run beside the simulations rather than after them.
     let (imo, result) = rayon::join(
         || (opts.shard == Shard::WHOLE).then(|| imo_checks_all(study)),
-        || run_all_parts(study, opts, stop, &owned, n_parts, &mut summary, &progress),
+        || {
+            run_all_parts(
+                study,
+                opts,
+                stop,
+                (&owned, &done),
+                n_parts,
+                &mut summary,
+                &progress,
+            )
+        },
     );
     progress.finish();
     result?;
@@ -351,13 +684,12 @@ fn run_all_parts(
     study: &Study,
     opts: &RunOptions,
     stop: &AtomicBool,
-    owned: &[u64],
+    (owned, done): (&[u64], &BTreeSet<u64>),
     n_parts: u64,
     summary: &mut RunSummary,
     progress: &Progress,
 ) -> Result<(), RunError> {
     let max_runs = study.sampling.runs.max();
-    let existing = |p: &u64| part_path(&opts.out, *p).exists();
     let adaptive = matches!(study.sampling.runs, RunCount::Adaptive { .. });
     if adaptive && opts.shard == Shard::WHOLE {
         // In waves of parts, so that the stopping rule is checked as the prefix grows; the
@@ -367,7 +699,7 @@ fn run_all_parts(
         let mut outcome = Ok(());
         while start < n_parts && !stop.load(Ordering::Relaxed) {
             let end = (start + wave).min(n_parts);
-            let todo: Vec<u64> = (start..end).filter(|p| !existing(p)).collect();
+            let todo: Vec<u64> = (start..end).filter(|p| !done.contains(p)).collect();
             match run_parts(study, &opts.out, &todo, max_runs, stop, &progress.done) {
                 Ok(n) => summary.parts_written += n,
                 Err(e) => {
@@ -382,7 +714,11 @@ fn run_all_parts(
         }
         outcome
     } else {
-        let todo: Vec<u64> = owned.iter().copied().filter(|p| !existing(p)).collect();
+        let todo: Vec<u64> = owned
+            .iter()
+            .copied()
+            .filter(|p| !done.contains(p))
+            .collect();
         run_parts(study, &opts.out, &todo, max_runs, stop, &progress.done)
             .map(|n| summary.parts_written += n)
     }
@@ -397,13 +733,14 @@ fn stopping_point(study: &Study, out: &Path, available: u64) -> Result<Option<u6
     else {
         return Ok(None);
     };
+    let on_disk =
+        PartsOnDisk::list(out).map_err(|e| io_error("listing", &out.join(RUNS_DIR), e))?;
     let mut tally = Tally::new(study);
     for p in 0..available {
-        let path = part_path(out, p);
-        if !path.exists() {
+        if !on_disk.has(p) {
             return Ok(None);
         }
-        add_part(&mut tally, &path)?;
+        add_part(study, &mut tally, out, p)?;
         tally.finish();
         let runs = part_runs(study, p, study.sampling.runs.max()).end;
         if runs >= min
@@ -416,18 +753,20 @@ fn stopping_point(study: &Study, out: &Path, available: u64) -> Result<Option<u6
     Ok(None)
 }
 
-fn add_part(tally: &mut Tally, path: &Path) -> Result<(), RunError> {
+/// Adds part `part` of `out` to the tally, after checking that it is this study's part.
+fn add_part(study: &Study, tally: &mut Tally, out: &Path, part: u64) -> Result<(), RunError> {
+    let path = part_path(out, part);
+    let expected = PartIdentity::of(study, part, study.sampling.runs.max());
     let mut bad = None;
-    read_part(path, |row| {
+    read_part(&path, &expected, |row| {
         if bad.is_none()
             && let Err(e) = tally.add(&row)
         {
             bad = Some(e);
         }
-    })
-    .map_err(|e| RunError::Io(e.to_string()))?;
+    })?;
     match bad {
-        Some(e) => Err(io_error("reading", path, e)),
+        Some(e) => Err(io_error("reading", &path, e)),
         None => Ok(()),
     }
 }
@@ -453,9 +792,9 @@ pub(crate) fn finish(
         }
         n_parts = stop;
     }
-    let missing: Vec<u64> = (0..n_parts)
-        .filter(|p| !part_path(out, *p).exists())
-        .collect();
+    let on_disk =
+        PartsOnDisk::list(out).map_err(|e| io_error("listing", &out.join(RUNS_DIR), e))?;
+    let missing: Vec<u64> = (0..n_parts).filter(|p| !on_disk.has(*p)).collect();
     if !missing.is_empty() {
         let list: Vec<String> = missing.iter().take(10).map(|p| p.to_string()).collect();
         return Err(RunError::Output {
@@ -470,7 +809,7 @@ pub(crate) fn finish(
     }
     let mut tally = Tally::new(study);
     for p in 0..n_parts {
-        add_part(&mut tally, &part_path(out, p))?;
+        add_part(study, &mut tally, out, p)?;
     }
     tally.finish();
     let runs = if n_parts == 0 {
@@ -537,13 +876,20 @@ fn write_timeseries(study: &Study, out: &Path, tally: &Tally) -> Result<(), RunE
             (meta::SELECTED.to_string(), why.to_string()),
             (meta::PASS.to_string(), result.outcome.pass.to_string()),
         ];
-        write_table_atomic(&path, &columns, &metadata).map_err(|e| RunError::Io(e.to_string()))
+        write_table_atomic(&path, &columns, &metadata).map_err(|e| RunError::Io(with_causes(&e)))
     })
 }
 
-/// Merges the shards of a study in `out`: checks that every part exists and writes the
-/// verdict, exactly as a single-process run would.
-pub fn merge(study: &Study, out: &Path) -> Result<u64, RunError> {
+/// Merges the shards of a study in `out`: checks that every part exists and is this study's,
+/// and writes the verdict, exactly as a single-process run would. The caller holds the
+/// folder's lock (exclusively: no shard may still be running).
+pub fn merge(study: &Study, out: &Path, lock: &OutputLock) -> Result<u64, RunError> {
+    if lock.out != out || lock._shard.is_some() {
+        return Err(RunError::Output {
+            path: out.to_path_buf(),
+            message: "a merge needs the folder's lock of a whole study".to_string(),
+        });
+    }
     let manifest = read_manifest(out)?.ok_or_else(|| RunError::Output {
         path: out.to_path_buf(),
         message: "no manifest.json: not a study output folder".to_string(),

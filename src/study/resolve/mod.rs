@@ -23,6 +23,7 @@ mod variants;
 
 pub(crate) use digest::Fnv1a;
 pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
+pub use sampling::{MAX_PARTS, MAX_SIMULATIONS, StudyCost};
 pub use types::*;
 
 use crate::config::{Check, FileKind};
@@ -95,11 +96,17 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
     }
     environment::check_environment_needs(&environment, &variants, &ctx)?;
 
-    let sampling = sampling::resolve_sampling(&raw, &ctx, scenarios.len())?;
     let power_search = match &raw.power_search {
         None => None,
         Some(p) => Some(variants::resolve_search_target(p, &ctx)?),
     };
+    let sampling = sampling::resolve_sampling(
+        &raw,
+        &ctx,
+        variants.len(),
+        &scenarios,
+        power_search.as_ref(),
+    )?;
     let output = sampling::resolve_output(&raw, &ctx, sampling.runs.max())?;
     Ok(Study {
         name,

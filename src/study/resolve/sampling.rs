@@ -1,8 +1,8 @@
 //! `[sampling]` and `[output]`: the run count, the design, the intervals and the extra outputs.
 
 use super::{
-    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, FileError, OutputPlan, RunCount,
-    SCENARIO_DIMENSIONS, SamplingPlan,
+    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, FileError, OutputPlan, PowerSearch, RunCount,
+    SCENARIO_DIMENSIONS, SamplingPlan, Study, StudyScenario,
 };
 use crate::config::Check;
 use crate::config::vocabulary::Word;
@@ -10,10 +10,149 @@ use crate::study::raw::RawStudy;
 use crate::study::sampling::{Design, Sampler};
 use crate::study::stats::IntervalMethod;
 
+/// Part files of one study at most. Start-up lists the part folder once, a resume or a merge
+/// opens every part, and one folder of 10⁵ files is still listed in well under a second on a
+/// local or a cluster file system; beyond it the file system, not the simulations, sets the pace.
+pub const MAX_PARTS: u64 = 100_000;
+
+/// Simulations (one row of the run tables each) of one study at most: 10⁹ rows are about
+/// 100 GB of run tables ([`ROW_BYTES`]) and, at a tenth of a CPU-second per simulation, more
+/// than three CPU-years.
+pub const MAX_SIMULATIONS: u64 = 1_000_000_000;
+
+/// Size of one row of a run table [B] (zstd-compressed Parquet, measured on the run tables of
+/// small studies: about 90 B per row).
+const ROW_BYTES: u64 = 100;
+
+/// Size of a part file without its rows [B]: the schema with its units and descriptions and the
+/// study file in the metadata (measured: about 19 kB).
+const PART_BYTES: u64 = 20_000;
+
+/// What a study costs at most, for `study check` and for refusing absurd studies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyCost {
+    /// Part files.
+    pub parts: u64,
+    /// Simulations, the bisection's included (an upper bound with a power search).
+    pub simulations: u64,
+    /// Simulated time of all of them [s].
+    pub simulated_s: f64,
+    /// Expected size of the run tables [B].
+    pub bytes: u64,
+}
+
+impl StudyCost {
+    /// One line: parts, simulations, simulated time and storage.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} parts, {} simulations ({:.3} simulated hours), about {} of run tables",
+            self.parts,
+            self.simulations,
+            self.simulated_s / 3600.0,
+            bytes(self.bytes)
+        )
+    }
+}
+
+fn bytes(b: u64) -> String {
+    match b {
+        0..1_000_000 => format!("{:.0} kB", b as f64 / 1e3),
+        1_000_000..1_000_000_000 => format!("{:.0} MB", b as f64 / 1e6),
+        _ => format!("{:.1} GB", b as f64 / 1e9),
+    }
+}
+
+/// The cost of `runs` runs in parts of `runs_per_part` of `variants` variants in `scenarios`
+/// (at most `steps + 2` simulations per run, variant and scenario with a bisection of `steps`
+/// steps: the nominal run, the two ends of the range and `steps − 1` midpoints).
+fn cost_of(
+    runs: u64,
+    runs_per_part: u64,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
+) -> StudyCost {
+    let per_case = search.map_or(1, |p| u64::from(p.steps) + 2);
+    let scenario_seconds: f64 = scenarios
+        .iter()
+        .flat_map(|s| s.templates.iter().map(|t| t.duration_s))
+        .sum();
+    let simulations = runs
+        .saturating_mul(variants as u64)
+        .saturating_mul(scenarios.len() as u64)
+        .saturating_mul(per_case);
+    let parts = runs.div_ceil(runs_per_part);
+    StudyCost {
+        parts,
+        simulations,
+        simulated_s: runs as f64 * per_case as f64 * scenario_seconds,
+        bytes: simulations
+            .saturating_mul(ROW_BYTES)
+            .saturating_add(parts.saturating_mul(PART_BYTES)),
+    }
+}
+
+impl Study {
+    /// What running this study costs at most (with adaptive stopping: at its maximum).
+    pub fn cost(&self) -> StudyCost {
+        cost_of(
+            self.sampling.runs.max(),
+            self.sampling.runs_per_part,
+            self.variants.len(),
+            &self.scenarios,
+            self.power_search.as_ref(),
+        )
+    }
+}
+
+/// Refuses a study of more than [`MAX_PARTS`] parts or [`MAX_SIMULATIONS`] simulations, with
+/// its cost and the way out.
+pub(super) fn check_size(
+    ctx: &Check,
+    runs: u64,
+    runs_per_part: u64,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
+) -> Result<(), FileError> {
+    let cost = cost_of(runs, runs_per_part, variants, scenarios, search);
+    if cost.parts > MAX_PARTS {
+        return Err(ctx.invalid(
+            "sampling.runs_per_part",
+            runs_per_part,
+            format_args!(
+                "{runs} runs in parts of {runs_per_part} make {} parts, and a study has at most {MAX_PARTS} part files: give runs_per_part ≥ {} (this study: {})",
+                cost.parts,
+                runs.div_ceil(MAX_PARTS),
+                cost.describe()
+            ),
+        ));
+    }
+    if cost.simulations > MAX_SIMULATIONS {
+        return Err(ctx.invalid(
+            "sampling.runs",
+            runs,
+            format_args!(
+                "{runs} runs × {variants} variants × {} scenarios{} are {} simulations, and a study has at most {MAX_SIMULATIONS}: give fewer runs, or split the study (this study: {})",
+                scenarios.len(),
+                match search {
+                    Some(p) => format!(" × up to {} with the power search", p.steps + 2),
+                    None => String::new(),
+                },
+                cost.simulations,
+                cost.describe()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn resolve_sampling(
     raw: &RawStudy,
     ctx: &Check,
-    scenarios: usize,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
 ) -> Result<SamplingPlan, FileError> {
     let s = &raw.sampling;
     let runs = match &s.runs {
@@ -109,6 +248,9 @@ pub(super) fn resolve_sampling(
             "must be in [1, 100000]",
         ));
     }
+    // Before the sampler, whose design may hold every run's point.
+    check_size(ctx, runs.max(), runs_per_part, variants, scenarios, search)?;
+    let scenarios = scenarios.len();
     let dimensions = ENVIRONMENT_DIMENSIONS + SCENARIO_DIMENSIONS * scenarios;
     let sampler = Sampler::new(s.design, raw.seed, dimensions, runs.max()).map_err(|e| {
         ctx.invalid(
