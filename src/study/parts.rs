@@ -115,6 +115,14 @@ pub(crate) struct PartIdentity {
 }
 
 impl PartIdentity {
+    /// `part N (runs a..b)`.
+    fn describe(&self) -> String {
+        format!(
+            "part {} (runs {}..{})",
+            self.part, self.runs.start, self.runs.end
+        )
+    }
+
     /// Part `part` of `study` with `total_runs` runs.
     pub(crate) fn of(study: &Study, part: u64, total_runs: u64) -> PartIdentity {
         let runs = part_runs(study, part, total_runs);
@@ -556,11 +564,8 @@ pub(crate) enum PartError {
     },
     /// A part of this study under another part's name, or holding other runs.
     #[error(
-        "run part `{}` is {found} of this study, expected part {} (runs {}..{}): a part was copied or renamed; delete it and run `weatherly study run --resume`",
-        path.display(),
-        expected.part,
-        expected.runs.start,
-        expected.runs.end
+        "run part `{}` is {found} of this study, expected {expected}: a part was copied or renamed; delete it and run `weatherly study run --resume`",
+        path.display()
     )]
     Misplaced {
         /// The part.
@@ -568,7 +573,7 @@ pub(crate) enum PartError {
         /// What it holds.
         found: String,
         /// What the name says it should hold.
-        expected: PartIdentity,
+        expected: String,
     },
 }
 
@@ -630,7 +635,7 @@ fn check_metadata(
         return Err(PartError::Misplaced {
             path: path.to_path_buf(),
             found: format!("part {part} (runs {first}..{end})"),
-            expected: expected.clone(),
+            expected: expected.describe(),
         });
     }
     Ok(())
@@ -678,7 +683,7 @@ pub(crate) fn read_part(
         return Err(PartError::Misplaced {
             path: path.to_path_buf(),
             found: format!("a part holding run {r}"),
-            expected: expected.clone(),
+            expected: expected.describe(),
         });
     }
     if nominal != expected.nominal_rows {

@@ -44,11 +44,16 @@ pub struct StudyCost {
 impl StudyCost {
     /// One line: parts, simulations, simulated time and storage.
     pub fn describe(&self) -> String {
+        let hours = self.simulated_s / 3600.0;
         format!(
-            "{} parts, {} simulations ({:.3} simulated hours), about {} of run tables",
+            "{} parts, {} simulations ({} simulated hours), about {} of run tables",
             self.parts,
             self.simulations,
-            self.simulated_s / 3600.0,
+            if hours < 10.0 {
+                format!("{hours:.2}")
+            } else {
+                format!("{hours:.0}")
+            },
             bytes(self.bytes)
         )
     }
