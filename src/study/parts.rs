@@ -724,3 +724,43 @@ fn read_batch(batch: &RecordBatch, each: &mut impl FnMut(RowSummary)) -> Result<
     }
     Ok(batch.num_rows() as u64)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_listing_finds_the_parts_and_the_temporaries() {
+        assert_eq!(part_number("part-00012.parquet"), Some(12));
+        assert_eq!(part_number("part-123456.parquet"), Some(123456));
+        assert_eq!(
+            part_number("part-12.parquet"),
+            None,
+            "not a name the runner writes"
+        );
+        assert_eq!(part_number("part-00012.parquet.tmp-7"), None);
+        assert_eq!(temporary_part_number("part-00012.parquet.tmp-7"), Some(12));
+        assert_eq!(temporary_part_number("notes.tmp-1"), None);
+        let out = std::env::temp_dir().join(format!("weatherly-parts-{}", std::process::id()));
+        let runs = out.join(RUNS_DIR);
+        std::fs::create_dir_all(&runs).unwrap();
+        for name in [
+            "part-00000.parquet",
+            "part-00003.parquet",
+            "part-00001.parquet.tmp-9",
+            "x",
+        ] {
+            std::fs::write(runs.join(name), "").unwrap();
+        }
+        let found = PartsOnDisk::list(&out).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        assert_eq!(found.parts.iter().copied().collect::<Vec<_>>(), [0, 3]);
+        assert!(found.has(3) && !found.has(1));
+        assert_eq!(found.temporaries.len(), 1);
+        assert_eq!(found.temporaries[0].0, 1);
+        assert!(
+            PartsOnDisk::list(&out).unwrap().parts.is_empty(),
+            "no folder, no parts"
+        );
+    }
+}

@@ -905,3 +905,86 @@ pub fn merge(study: &Study, out: &Path, lock: &OutputLock) -> Result<u64, RunErr
     }
     finish(study, out, None)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("weatherly-runner-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn shard(index: u64, count: u64) -> Shard {
+        Shard { index, count }
+    }
+
+    #[test]
+    fn the_output_lock_admits_one_whole_run_or_the_shards_of_one_split() {
+        let out = temp("lock");
+        let whole = OutputLock::acquire(&out, Shard::WHOLE).unwrap();
+        let e = OutputLock::acquire(&out, Shard::WHOLE)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("in use") && e.contains(&format!("pid {}", std::process::id())),
+            "{e}"
+        );
+        assert!(OutputLock::acquire(&out, shard(0, 2)).is_err());
+        drop(whole);
+        let a = OutputLock::acquire(&out, shard(0, 2)).unwrap();
+        let b = OutputLock::acquire(&out, shard(1, 2)).unwrap();
+        let e = OutputLock::acquire(&out, shard(1, 2))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("shard 1/2 is already running"), "{e}");
+        let e = OutputLock::acquire(&out, shard(0, 3))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("another split") && e.contains("0/2"), "{e}");
+        let e = OutputLock::acquire(&out, Shard::WHOLE)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("shards of this study are running"), "{e}");
+        drop((a, b));
+        // Released with the process's file handles, so nothing is left locked.
+        drop(OutputLock::acquire(&out, Shard::WHOLE).unwrap());
+        let _ = std::fs::remove_dir_all(&out);
+    }
+
+    #[test]
+    fn only_an_empty_folder_or_a_study_folder_is_an_output_folder() {
+        let out = temp("folder");
+        assert!(check_output_folder(&out).is_ok(), "a new folder");
+        std::fs::create_dir_all(out.join("slurm")).unwrap();
+        std::fs::write(out.join(LOCK_FILE), "").unwrap();
+        assert!(check_output_folder(&out).is_ok(), "Slurm scripts first");
+        std::fs::write(out.join("notes.txt"), "mine").unwrap();
+        let e = check_output_folder(&out).unwrap_err().to_string();
+        assert!(
+            e.contains("no manifest.json") && e.contains("notes.txt"),
+            "{e}"
+        );
+        std::fs::write(out.join("manifest.json"), "{}").unwrap();
+        assert!(check_output_folder(&out).is_ok(), "a study's folder");
+        let _ = std::fs::remove_dir_all(&out);
+    }
+
+    #[test]
+    fn causes_are_kept_once() {
+        let os = std::io::Error::from_raw_os_error(28);
+        let e = crate::output::parquet::ParquetOutputError::Io {
+            path: PathBuf::from("runs/part-00000.parquet"),
+            operation: "renaming".to_string(),
+            source: os,
+        };
+        let text = with_causes(&e);
+        assert!(
+            text.contains("renaming") && text.contains("(os error 28)"),
+            "{text}"
+        );
+        assert_eq!(text.matches("os error").count(), 1, "{text}");
+    }
+}
