@@ -23,7 +23,7 @@ mod variants;
 
 pub(crate) use digest::Fnv1a;
 pub use embedded::{EMBEDDED_DEFAULT_STUDY, EMBEDDED_SHIPS, FileSource};
-pub use sampling::{MAX_PARTS, MAX_SIMULATIONS, StudyCost};
+pub use sampling::{MAX_PART_ROWS, MAX_PARTS, MAX_SIMULATIONS, StudyCost};
 pub use types::*;
 
 use crate::config::{Check, FileKind};

@@ -20,6 +20,11 @@ pub const MAX_PARTS: u64 = 100_000;
 /// than three CPU-years.
 pub const MAX_SIMULATIONS: u64 = 1_000_000_000;
 
+/// Simulations (rows) of one part at most: a part is held in memory until it is written (a
+/// row some hundreds of bytes, and again as Parquet columns), and every worker thread may hold
+/// one, so 10⁶ rows keep a part below about a gigabyte.
+pub const MAX_PART_ROWS: u64 = 1_000_000;
+
 /// Size of one row of a run table [B] (zstd-compressed Parquet, measured on the run tables of
 /// small studies: about 90 B per row).
 const ROW_BYTES: u64 = 100;
@@ -33,6 +38,8 @@ const PART_BYTES: u64 = 20_000;
 pub struct StudyCost {
     /// Part files.
     pub parts: u64,
+    /// Simulations (rows) of the largest part.
+    pub part_rows: u64,
     /// Simulations, the bisection's included (an upper bound with a power search).
     pub simulations: u64,
     /// Simulated time of all of them [s].
@@ -89,6 +96,11 @@ fn cost_of(
     let parts = runs.div_ceil(runs_per_part);
     StudyCost {
         parts,
+        part_rows: runs_per_part
+            .min(runs)
+            .saturating_mul(variants as u64)
+            .saturating_mul(scenarios.len() as u64)
+            .saturating_mul(per_case),
         simulations,
         simulated_s: runs as f64 * per_case as f64 * scenario_seconds,
         bytes: simulations
@@ -110,8 +122,8 @@ impl Study {
     }
 }
 
-/// Refuses a study of more than [`MAX_PARTS`] parts or [`MAX_SIMULATIONS`] simulations, with
-/// its cost and the way out.
+/// Refuses a study of more than [`MAX_PARTS`] parts, [`MAX_PART_ROWS`] simulations in a part
+/// or [`MAX_SIMULATIONS`] simulations, with its cost and the way out.
 pub(super) fn check_size(
     ctx: &Check,
     runs: u64,
@@ -130,6 +142,17 @@ pub(super) fn check_size(
                 cost.parts,
                 runs.div_ceil(MAX_PARTS),
                 cost.describe()
+            ),
+        ));
+    }
+    if cost.part_rows > MAX_PART_ROWS {
+        return Err(ctx.invalid(
+            "sampling.runs_per_part",
+            runs_per_part,
+            format_args!(
+                "parts of {runs_per_part} runs hold {} simulations each, and a part has at most {MAX_PART_ROWS} (it is held in memory until written): give runs_per_part ≤ {}",
+                cost.part_rows,
+                (MAX_PART_ROWS / (cost.part_rows / runs_per_part.min(runs)).max(1)).max(1)
             ),
         ));
     }
@@ -318,4 +341,57 @@ impl Word for Design {
 
 impl Word for IntervalMethod {
     const ALL: &'static [Self] = &[IntervalMethod::Wilson, IntervalMethod::ClopperPearson];
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    use super::super::{FileSource, resolve_text};
+
+    /// `studies/nightly.toml` (3 variants, 2 scenarios, a 3-step search: at most 30 simulations
+    /// per run) with other runs and runs per part.
+    fn nightly(runs: u64, runs_per_part: u64) -> Result<super::Study, String> {
+        let studies = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies");
+        let text = std::fs::read_to_string(studies.join("nightly.toml"))
+            .unwrap()
+            .replace("runs = 12\n", &format!("runs = {runs}\n"))
+            .replace(
+                "runs_per_part = 4\n",
+                &format!("runs_per_part = {runs_per_part}\n"),
+            );
+        resolve_text(&text, Path::new("n.toml"), &FileSource::Disk(studies))
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn absurd_sizes_are_refused_with_their_cost() {
+        let ok = nightly(12, 4).unwrap().cost();
+        assert_eq!((ok.parts, ok.simulations, ok.part_rows), (3, 360, 120));
+        let m = nightly(100_000_000, 4).unwrap_err();
+        assert!(
+            m.contains("sampling.runs_per_part")
+                && m.contains("25000000 parts")
+                && m.contains("at most 100000")
+                && m.contains("runs_per_part ≥ 1000"),
+            "{m}"
+        );
+        let m = nightly(100_000, 100_000).unwrap_err();
+        assert!(
+            m.contains("sampling.runs_per_part")
+                && m.contains("3000000 simulations each")
+                && m.contains("≤ 33333"),
+            "{m}"
+        );
+        let m = nightly(100_000_000, 30_000).unwrap_err();
+        assert!(
+            m.contains("sampling.runs")
+                && m.contains("3000000000 simulations")
+                && m.contains("at most 1000000000")
+                && m.contains("GB of run tables"),
+            "{m}"
+        );
+        // At the limits, a study resolves (and its sampler is built only then).
+        assert!(nightly(33_333, 33_333).is_ok());
+    }
 }
