@@ -298,19 +298,19 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
         )?;
     }
     let summary = pool.install(|| runner::run_locked(&study, &opts, &stop, &lock))?;
-    for path in &summary.parts_recomputed {
-        writeln!(
-            err,
-            "note: run part `{}` could not be read (truncated or corrupt): recomputed",
-            path.display()
-        )?;
-    }
     if summary.interrupted || stop.load(Ordering::Relaxed) {
         return Ok(interrupted(
             &mut err,
             summary.parts_written,
             summary.parts_skipped,
         )?);
+    }
+    for path in &summary.parts_recomputed {
+        writeln!(
+            err,
+            "note: run part `{}` could not be read (truncated or corrupt): recomputed",
+            path.display()
+        )?;
     }
     let mut stdout = std::io::stdout().lock();
     if shard == Shard::WHOLE {
