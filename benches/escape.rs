@@ -64,6 +64,7 @@ fn escape(c: &mut Criterion) {
             &mut Fixed,
             IntegratorChoice::default(),
             3600.0,
+            weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         )
     };
     let full = scenario::run(&ship, &weather, from, &sc, full_ahead);

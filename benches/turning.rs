@@ -29,6 +29,7 @@ fn turning_circle(c: &mut Criterion) {
         propeller_rate_rps: rate,
         duration_s: 3000.0,
         integrator,
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let adaptive = spec(IntegratorChoice::default());
     let rk4 = spec(IntegratorChoice::Rk4 { step_s: 0.5 });

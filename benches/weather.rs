@@ -66,6 +66,7 @@ fn one_hour_run(c: &mut Criterion) {
         propeller_rate_rps: trim::self_propulsion_rate(&ship, speed).unwrap(),
         duration_s: 3600.0,
         integrator: IntegratorChoice::default(),
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let steps = turning::run_in(&ship, &weather, &spec).samples.len() - 1;
     eprintln!("one-hour run: {steps} adaptive steps");

@@ -43,6 +43,7 @@ fn run(
         &mut pilot,
         IntegratorChoice::default(),
         duration_s,
+        weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     )
 }
 
@@ -99,6 +100,7 @@ fn course_keeping_in_a_beam_storm() {
             propeller_rate_rps: trim_rate(&ship, knots_to_mps(15.5)),
             duration_s: 1800.0,
             integrator: IntegratorChoice::default(),
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         weatherly::maneuver::turning::run_in(&ship, &weather, &spec)
     };

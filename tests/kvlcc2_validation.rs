@@ -40,6 +40,7 @@ fn turn(ship: &ShipModel, rudder_deg: f64, integrator: IntegratorChoice) -> turn
         propeller_rate_rps: trim_rate(ship, speed),
         duration_s: 3000.0,
         integrator,
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     turning::indices(&turning::run(ship, &spec))
 }
@@ -58,6 +59,7 @@ fn zig(
         propeller_rate_rps: trim_rate(ship, speed),
         duration_s: 3000.0,
         integrator,
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     zigzag::indices(&zigzag::run(ship, &spec), switch_deg.to_radians())
 }
@@ -161,6 +163,7 @@ fn steady_turning_diameter_matches_the_force_balance() {
             propeller_rate_rps: rate,
             duration_s: 3000.0,
             integrator: tight(),
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         let traj = turning::run(&ship, &spec);
         let r = turning::indices(&traj);
@@ -300,6 +303,7 @@ fn straight_line_equilibrium_at_the_self_propulsion_point() {
             propeller_rate_rps: rate,
             duration_s: 600.0,
             integrator: IntegratorChoice::default(),
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         let traj = turning::run(&ship, &spec);
         let end = traj.samples.last().unwrap().y;
@@ -348,9 +352,10 @@ fn a_blowing_up_run_is_recorded_as_diverged() {
             propeller_rate_rps: 0.0,
             duration_s: 3000.0,
             integrator,
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         let traj = turning::run(&ship, &spec);
-        let RunStatus::Diverged { t_s } = traj.status else {
+        let RunStatus::Diverged { t_s, .. } = traj.status else {
             panic!("expected divergence, got {:?}", traj.status)
         };
         assert!(t_s > 0.0 && t_s < 3000.0);

@@ -173,6 +173,7 @@ fn turning_matches_the_son_nomoto_source() {
             propeller_rate_rps: rate,
             duration_s: 600.0,
             integrator: tight(),
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         let traj = turning::run(&ship, &spec);
         let (du, dr, dphi, dpos) = compare(&traj, 600.0);
@@ -206,6 +207,7 @@ fn zigzag_matches_the_son_nomoto_source() {
         propeller_rate_rps: trim_rate(&ship, speed),
         duration_s: 3000.0,
         integrator: tight(),
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let traj = zigzag::run(&ship, &spec);
     let until = traj.end_time();
@@ -231,6 +233,7 @@ fn rk4_and_adaptive_agree_for_the_four_dof_ship() {
             propeller_rate_rps: rate,
             duration_s: 2000.0,
             integrator,
+            max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         turning::indices(&turning::run(&ship, &spec))
     };

@@ -44,6 +44,7 @@ fn zero_sea_and_zero_wind_reproduce_calm_water_bit_for_bit() {
         propeller_rate_rps: trim_rate(&ship, speed),
         duration_s: 1500.0,
         integrator: IntegratorChoice::default(),
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let a = turning::run(&ship, &spec);
     let b = turning::run_in(&ship, &weather, &spec);
@@ -174,6 +175,7 @@ fn drift_per_turn(height_m: f64) -> (f64, f64) {
         propeller_rate_rps: trim_rate(&ship, speed),
         duration_s: 6000.0,
         integrator: IntegratorChoice::default(),
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let traj = turning::run_in(&ship, &weather, &spec);
     let at = |deg: f64| {
@@ -280,6 +282,7 @@ fn the_storm_slows_the_ship() {
         propeller_rate_rps: trim_rate(&ship, speed),
         duration_s: 600.0,
         integrator: IntegratorChoice::default(),
+        max_steps: weatherly::maneuver::simulate::DEFAULT_MAX_STEPS,
     };
     let end = turning::run_in(&ship, &weather, &spec)
         .samples

@@ -13,14 +13,16 @@ use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_t
 use weatherly::config::ranges;
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{
-    DEFAULT_MAX_STEP_S, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice, RunStatus, Trajectory,
+    DEFAULT_MAX_STEP_S, DEFAULT_MAX_STEPS, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice,
+    MAX_STEPS_LIMIT, RunStatus, Trajectory,
 };
 use weatherly::maneuver::{trim, turning, zigzag};
 use weatherly::physics::ship::ShipModel;
 use weatherly::physics::weather::Weather;
 use weatherly::units::*;
 
-/// Runs `maneuver ...`; the exit code is 1 if the run diverged.
+/// Runs `maneuver ...`; the exit code is 1 if the run did not complete (it diverged or ran out
+/// of its step budget).
 pub(super) fn run(cmd: &Maneuver) -> Result<ExitCode> {
     match cmd {
         Maneuver::Turning(a) => run_turning(a),
@@ -70,6 +72,10 @@ pub struct CommonArgs {
     /// Relative tolerance of the adaptive integrator.
     #[arg(long, default_value_t = DEFAULT_RTOL)]
     pub rtol: f64,
+    /// Step budget: accepted plus rejected integrator steps; a run that needs more ends as
+    /// failed (exit code 1).
+    #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Output flags.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -117,9 +123,19 @@ struct Prepared {
     rate_rps: f64,
     rate_trimmed: bool,
     integrator: IntegratorChoice,
+    max_steps: u64,
 }
 
-/// Upper bound on RK4 steps and time-series rows of one run, to keep memory bounded.
+/// `--max-steps` checked against its range.
+pub(super) fn check_max_steps(n: u64) -> Result<u64> {
+    if (1..=MAX_STEPS_LIMIT).contains(&n) {
+        Ok(n)
+    } else {
+        bail!("--max-steps = {n}: allowed range is 1 to {MAX_STEPS_LIMIT}")
+    }
+}
+
+/// Upper bound on time-series rows of one run, to keep memory bounded.
 const MAX_SAMPLES: f64 = 1.0e7;
 
 impl Prepared {
@@ -162,12 +178,16 @@ fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
             c.output.output_step_s
         );
     }
+    let max_steps = check_max_steps(c.max_steps)?;
     let integrator = match c.integrator {
         IntegratorName::Rk4 => {
             let step_s = check_flag("step-s", c.step_s, 1e-4, 60.0)?;
-            if duration_s / step_s > MAX_SAMPLES {
+            // A fixed step knows its step count in advance: refuse the run rather than let it
+            // fail at the end of its budget.
+            let needed = (duration_s / step_s).ceil();
+            if needed > max_steps as f64 {
                 bail!(
-                    "--step-s = {step_s}: {duration_s} s would take more than {MAX_SAMPLES:e} steps; use a larger step"
+                    "--max-steps = {max_steps}: an RK4 run of {duration_s} s at --step-s {step_s} needs at least {needed} steps; raise --max-steps (at most {MAX_STEPS_LIMIT}) or take a larger --step-s"
                 );
             }
             IntegratorChoice::Rk4 { step_s }
@@ -210,6 +230,7 @@ fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
         rate_rps,
         rate_trimmed,
         integrator,
+        max_steps,
     })
 }
 
@@ -258,11 +279,15 @@ fn common_json(p: &Prepared, traj: &Trajectory) -> serde_json::Map<String, Value
     );
     m.insert("steps".into(), json!(traj.samples.len() - 1));
     m.insert("simulated_s".into(), json!(traj.end_time()));
+    m.insert("max_steps".into(), json!(p.max_steps));
     m.insert(
         "status".into(),
         json!(match traj.status {
             RunStatus::Completed => "ok".to_string(),
-            RunStatus::Diverged { t_s } => format!("diverged at t = {t_s:.1} s"),
+            RunStatus::Diverged { .. } =>
+                format!("diverged {}", traj.status.reason().unwrap_or_default()),
+            RunStatus::StepBudgetExhausted { .. } =>
+                format!("failed: {}", traj.status.reason().unwrap_or_default()),
         }),
     );
     m
@@ -294,9 +319,10 @@ fn finish(
     } else {
         write!(stdout, "{summary}")?;
     }
-    Ok(match traj.status {
-        RunStatus::Completed => ExitCode::SUCCESS,
-        RunStatus::Diverged { .. } => ExitCode::from(1),
+    Ok(if traj.status.completed() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
     })
 }
 
@@ -319,6 +345,7 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
         propeller_rate_rps: p.rate_rps,
         duration_s: a.duration_s,
         integrator: p.integrator,
+        max_steps: p.max_steps,
     };
     let traj = turning::run_in(&p.ship, &p.weather, &spec);
     let r = turning::indices(&traj);
@@ -359,8 +386,20 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
     );
     m.insert("speed_loss_percent".into(), json!(100.0 * r.speed_loss));
     m.insert("max_heel_deg".into(), p.heel_json(r.max_heel_rad));
+    let header = format!(
+        "Turning circle, {ship}: {rudder:+.1} deg rudder at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n",
+        ship = p.ship.name,
+        rudder = a.rudder_deg,
+        speed = mps_to_knots(p.speed_mps),
+        rpm = rps_to_rpm(p.rate_rps),
+        src = p.rate_source(),
+    );
+    if !traj.status.completed() {
+        let summary = format!("{header}{}\n", status_line(&traj));
+        return finish(&p, &a.common, &traj, "turning", Value::Object(m), summary);
+    }
     let summary = format!(
-        "Turning circle, {ship}: {rudder:+.1} deg rudder at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n\
+        "{header}\
          turn               {turn}\n\
          advance            {adv}\n\
          transfer           {tr}\n\
@@ -372,11 +411,6 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
          steady drift       {drift:8.2} deg\n\
          max heel           {heel}\n\
          {status}\n",
-        ship = p.ship.name,
-        rudder = a.rudder_deg,
-        speed = mps_to_knots(p.speed_mps),
-        rpm = rps_to_rpm(p.rate_rps),
-        src = p.rate_source(),
         turn = if r.turn_to_starboard {
             "starboard"
         } else {
@@ -398,13 +432,17 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
 }
 
 fn status_line(traj: &Trajectory) -> String {
+    let why = traj.status.reason().unwrap_or_default();
+    let none =
+        "no indices: the run did not complete (--out still writes the time series up to then)";
     match traj.status {
         RunStatus::Completed => format!(
             "simulated {:.0} s in {} steps",
             traj.end_time(),
             traj.samples.len() - 1
         ),
-        RunStatus::Diverged { t_s } => format!("DIVERGED at t = {t_s:.1} s; results up to then"),
+        RunStatus::Diverged { .. } => format!("DIVERGED {why}\n{none}"),
+        RunStatus::StepBudgetExhausted { .. } => format!("FAILED: {why}\n{none}"),
     }
 }
 
@@ -422,6 +460,7 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
         propeller_rate_rps: p.rate_rps,
         duration_s: a.duration_s,
         integrator: p.integrator,
+        max_steps: p.max_steps,
     };
     let traj = zigzag::run_in(&p.ship, &p.weather, &spec);
     let r = zigzag::indices(&traj, switch);
@@ -446,20 +485,27 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
             format!("{:8.2} deg", rad_to_deg(x))
         })
     };
-    let summary = format!(
-        "Zig-zag {rd:.0}/{sw:.0}, {ship}: at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n\
-         first overshoot       {os1}\n\
-         second overshoot      {os2}\n\
-         initial turning time  {itt}\n\
-         period                {per}\n\
-         max heel              {heel}\n\
-         {status}\n",
+    let header = format!(
+        "Zig-zag {rd:.0}/{sw:.0}, {ship}: at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n",
         rd = a.rudder_deg,
         sw = a.switch_deg,
         ship = p.ship.name,
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
         src = p.rate_source(),
+    );
+    if !traj.status.completed() {
+        let summary = format!("{header}{}\n", status_line(&traj));
+        return finish(&p, &a.common, &traj, "zigzag", Value::Object(m), summary);
+    }
+    let summary = format!(
+        "{header}\
+         first overshoot       {os1}\n\
+         second overshoot      {os2}\n\
+         initial turning time  {itt}\n\
+         period                {per}\n\
+         max heel              {heel}\n\
+         {status}\n",
         os1 = fmt_deg(r.first_overshoot_rad),
         os2 = fmt_deg(r.second_overshoot_rad),
         itt = fmt_time(r.initial_turning_time_s),

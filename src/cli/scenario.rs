@@ -12,7 +12,9 @@ use serde_json::{Value, json};
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
 use weatherly::config::ranges;
 use weatherly::envfile;
-use weatherly::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
+use weatherly::maneuver::simulate::{
+    DEFAULT_MAX_STEP_S, DEFAULT_MAX_STEPS, DEFAULT_RTOL, IntegratorChoice,
+};
 use weatherly::physics::weather::Weather;
 use weatherly::units::*;
 
@@ -79,6 +81,10 @@ pub struct ScenarioCommon {
     /// Relative tolerance of the adaptive integrator.
     #[arg(long, default_value_t = DEFAULT_RTOL)]
     pub rtol: f64,
+    /// Step budget: accepted plus rejected integrator steps; a run that needs more ends as
+    /// failed (exit code 1).
+    #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Output flags.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -126,7 +132,8 @@ pub struct CourseKeepingArgs {
     pub on_bow_deg: f64,
 }
 
-/// Runs `scenario ...`; the exit code is 1 unless the run completed.
+/// Runs `scenario ...`; the exit code is 1 unless the run completed (it diverged or ran out of
+/// its step budget).
 pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
     use weatherly::scenario::{self, Propulsion, Scenario};
     let c = match cmd {
@@ -189,6 +196,7 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
         rtol: check_flag("rtol", c.rtol, 1e-13, 1e-2)?,
         max_step_s: DEFAULT_MAX_STEP_S,
     };
+    s.max_steps = super::maneuver::check_max_steps(c.max_steps)?;
     check_flag("output-step-s", c.output.output_step_s, 1e-3, 1e4)?;
     let gains = &mut s.autopilot;
     if let Some(k) = c.autopilot_kp {
@@ -236,6 +244,7 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
         "commanded_propeller_rpm": rps_to_rpm(commanded),
         "pass": o.pass,
         "status": o.status,
+        "reason": o.reason,
         "failed": o.failed,
         "speed_kn": mps_to_knots(o.speed_mps),
         "required_speed_kn": mps_to_knots(s.criteria.min_speed_mps),
@@ -256,6 +265,7 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
             "turn_time_s": o.margins.turn_time_s.map(|t| if t.is_finite() { json!(t) } else { Value::Null }),
         },
         "steps": result.trajectory.samples.len() - 1,
+        "max_steps": s.max_steps,
         "simulated_s": result.trajectory.end_time(),
     });
     if let Some(path) = &c.output.out {
@@ -273,6 +283,27 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
     let mut stdout = std::io::stdout().lock();
     if c.output.json {
         writeln!(stdout, "{json_out}")?;
+    } else if let Some(why) = &o.reason {
+        // No measures: what the run recorded before it stopped says nothing about them.
+        writeln!(
+            stdout,
+            "{kind:?}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
+             status           {status}\n\
+             measures         no measures: the run did not complete (--out still writes the time series up to then)\n\
+             verdict          FAIL ({failed})",
+            kind = s.kind,
+            ship = ship.name,
+            v0 = mps_to_knots(s.initial_speed_mps),
+            h0 = rad_to_deg(result.initial_heading_rad),
+            h1 = rad_to_deg(result.target_heading_rad),
+            from = rad_to_deg(from),
+            rpm = rps_to_rpm(commanded),
+            status = match o.status {
+                "diverged" => format!("DIVERGED {why}"),
+                other => format!("{}: {why}", other.to_uppercase()),
+            },
+            failed = o.failed.join(", "),
+        )?;
     } else {
         writeln!(
             stdout,

@@ -5,7 +5,8 @@
 use crate::physics::integrator::{DormandPrince, Rk4, Step, hermite};
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::{
-    IX_HEADING, IX_SHAFT_RATE, IX_SURGE, IX_YAW_RATE, STATE_DIM, StateVector,
+    IX_HEADING, IX_HEEL, IX_ROLL_RATE, IX_SHAFT_RATE, IX_SURGE, IX_SWAY, IX_YAW_RATE, STATE_DIM,
+    StateVector,
 };
 use crate::physics::steering::SteeringGear;
 use crate::physics::weather::Weather;
@@ -19,9 +20,38 @@ pub const DEFAULT_MAX_STEP_S: f64 = 20.0;
 /// First adaptive step [s].
 pub(crate) const FIRST_ADAPTIVE_STEP_S: f64 = 0.5;
 
-/// Most accepted steps in one run; a run that needs more is treated as diverged (an adaptive
-/// integrator that keeps shrinking its step is the symptom of a blow-up).
-pub(crate) const MAX_STEPS: usize = 10_000_000;
+/// Default step budget of one run: accepted plus rejected integrator steps. The shipped 1-h
+/// storm escapes take 4,200 (KVLCC2) to 9,500 (S175) accepted steps, so 500,000 leaves a factor
+/// of 50 for longer runs, tighter tolerances and rougher seas, while the stored trajectory of a
+/// run that exhausts it stays below 80 MB (152 bytes per accepted step). Counting steps, not
+/// seconds, keeps a run's outcome independent of machine load and thread count.
+pub const DEFAULT_MAX_STEPS: u64 = 500_000;
+
+/// Largest step budget that flags and study files accept: 10⁷ steps, 1.5 GB of trajectory.
+pub const MAX_STEPS_LIMIT: u64 = 10_000_000;
+
+/// Bound on the speeds of the state [m/s]: |u|, |v|, the speed |r|·Lpp/2 that yaw gives the
+/// ends of the ship and the speed |p|·B/2 that roll gives the deck edge. 50 m/s (97 kn) is
+/// 2.4 times the fastest speed any input accepts (40 kn) and about twice the fastest
+/// displacement ships, so only a blown-up state goes beyond it.
+pub const SPEED_BOUND_MPS: f64 = 50.0;
+
+/// Bound on |heel| [rad]: at 90° the ship lies on its side; beyond it the model (righting
+/// lever GM·sin φ, hull forces of the upright ship) has no meaning and the ship has capsized.
+pub const HEEL_BOUND_RAD: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Names of the state components, for the reason of a divergence.
+const COMPONENT_NAMES: [&str; STATE_DIM] = [
+    "north position x0",
+    "east position y0",
+    "heading psi",
+    "surge velocity u",
+    "sway velocity v",
+    "yaw rate r",
+    "heel phi",
+    "roll rate p",
+    "propeller rate n",
+];
 
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,17 +92,144 @@ pub struct Sample {
     pub(crate) dydt: StateVector,
 }
 
+/// Why a run was stopped as diverged: the first state check that failed on an accepted step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Divergence {
+    /// A state component, or its rate of change, became NaN or infinite.
+    NonFinite {
+        /// The component.
+        quantity: &'static str,
+        /// Whether it was the rate of change (dy/dt) rather than the value.
+        rate: bool,
+    },
+    /// A component left its physical bound ([`SPEED_BOUND_MPS`], [`HEEL_BOUND_RAD`]).
+    OutOfBounds {
+        /// The component.
+        quantity: &'static str,
+        /// Its value, in `unit`.
+        value: f64,
+        /// The bound on its magnitude, in `unit`.
+        bound: f64,
+        /// Unit of `value` and `bound`.
+        unit: &'static str,
+    },
+}
+
+/// A number for a message: plain below 10⁵, in scientific notation above (a blown-up value
+/// must not print as hundreds of digits).
+fn short_number(x: f64) -> String {
+    if x.abs() < 1e5 {
+        format!("{x:.2}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Divergence::NonFinite { quantity, rate } => {
+                let what = if rate {
+                    "the rate of change of the "
+                } else {
+                    "the "
+                };
+                write!(f, "{what}{quantity} became non-finite")
+            }
+            Divergence::OutOfBounds {
+                quantity,
+                value,
+                bound,
+                unit,
+            } => write!(
+                f,
+                "{quantity} = {} {unit}, beyond the physical bound of ±{} {unit}",
+                short_number(value),
+                short_number(bound)
+            ),
+        }
+    }
+}
+
+/// The first failed check of an accepted state `y` (with its rate `dydt`) of `ship`: every
+/// component and rate finite, the speeds within [`SPEED_BOUND_MPS`] (yaw and roll rates
+/// through the speeds they give the ends of the ship and the deck edge), the heel within
+/// [`HEEL_BOUND_RAD`].
+pub fn check_state(ship: &ShipModel, y: &StateVector, dydt: &StateVector) -> Option<Divergence> {
+    // Values before rates: a non-finite value makes the rates that depend on it non-finite
+    // too, and the value is the cause.
+    for (values, rate) in [(y, false), (dydt, true)] {
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            let quantity = COMPONENT_NAMES[i];
+            return Some(Divergence::NonFinite { quantity, rate });
+        }
+    }
+    let half_length = 0.5 * ship.lpp_m;
+    let half_beam = 0.5 * ship.beam_m;
+    let bounds = [
+        (IX_SURGE, SPEED_BOUND_MPS, 1.0, "m/s"),
+        (IX_SWAY, SPEED_BOUND_MPS, 1.0, "m/s"),
+        (IX_YAW_RATE, SPEED_BOUND_MPS / half_length, 1.0, "rad/s"),
+        (IX_HEEL, HEEL_BOUND_RAD, 180.0 / std::f64::consts::PI, "deg"),
+        (IX_ROLL_RATE, SPEED_BOUND_MPS / half_beam, 1.0, "rad/s"),
+    ];
+    bounds.into_iter().find_map(|(i, bound, scale, unit)| {
+        (y[i].abs() > bound).then(|| Divergence::OutOfBounds {
+            quantity: COMPONENT_NAMES[i],
+            value: y[i] * scale,
+            bound: bound * scale,
+            unit,
+        })
+    })
+}
+
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RunStatus {
     /// Reached the end time or the pilot's end condition.
     Completed,
-    /// The state became non-finite (or the run needed more than [`MAX_STEPS`] steps) at this
-    /// time [s]; the samples before it are kept.
+    /// An accepted step failed the state check ([`check_state`]); the samples before it are
+    /// kept, and all of them pass the check.
     Diverged {
-        /// Time of the last finite sample [s].
+        /// Time of the last sample that passed [s].
         t_s: f64,
+        /// The check that failed.
+        reason: Divergence,
     },
+    /// The run used up its step budget (accepted plus rejected steps) before the end.
+    StepBudgetExhausted {
+        /// Time reached [s].
+        t_s: f64,
+        /// The budget [steps].
+        max_steps: u64,
+    },
+}
+
+impl RunStatus {
+    /// The status word of outputs: `ok`, `diverged` or `failed` (the budget).
+    pub fn name(&self) -> &'static str {
+        match self {
+            RunStatus::Completed => "ok",
+            RunStatus::Diverged { .. } => "diverged",
+            RunStatus::StepBudgetExhausted { .. } => "failed",
+        }
+    }
+
+    /// Why the run did not complete, with the time (`None` when it completed).
+    pub fn reason(&self) -> Option<String> {
+        match *self {
+            RunStatus::Completed => None,
+            RunStatus::Diverged { t_s, reason } => Some(format!("at t = {t_s:.1} s: {reason}")),
+            RunStatus::StepBudgetExhausted { t_s, max_steps } => Some(format!(
+                "step budget of {max_steps} steps exhausted at t = {t_s:.1} s"
+            )),
+        }
+    }
+
+    /// Whether the run completed.
+    pub fn completed(&self) -> bool {
+        matches!(self, RunStatus::Completed)
+    }
 }
 
 /// A simulated run: every accepted step, plus the steering gear history.
@@ -211,6 +368,11 @@ fn tolerance_scales(ship: &ShipModel, speed: f64, rate_rps: f64) -> StateVector 
 /// machinery starts at the propeller rate of `initial` and its governor works towards
 /// `rate_rps`; without machinery the propeller turns at `rate_rps` throughout (the initial
 /// state's rate is overwritten).
+///
+/// Every accepted step passes [`check_state`] or ends the run as [`RunStatus::Diverged`];
+/// the run ends as [`RunStatus::StepBudgetExhausted`] once it has tried `max_steps` steps
+/// (accepted plus rejected), which also bounds the stored trajectory.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate(
     ship: &ShipModel,
     weather: &Weather,
@@ -219,6 +381,7 @@ pub fn simulate(
     pilot: &mut dyn Pilot,
     integrator: IntegratorChoice,
     duration_s: f64,
+    max_steps: u64,
 ) -> Trajectory {
     if ship.machinery.is_none() {
         initial[IX_SHAFT_RATE] = rate_rps;
@@ -254,7 +417,20 @@ pub fn simulate(
         executes: vec![0.0],
     };
     let mut current = traj.samples[0];
-    while current.t < duration_s && !pilot.finished() {
+    if let Some(reason) = check_state(ship, &current.y, &current.dydt) {
+        traj.status = RunStatus::Diverged { t_s: 0.0, reason };
+        return traj;
+    }
+    // Steps tried so far, accepted and rejected.
+    let mut tried: u64 = 0;
+    let budget_spent = |tried: u64, t_s: f64| {
+        (tried >= max_steps).then_some(RunStatus::StepBudgetExhausted { t_s, max_steps })
+    };
+    'run: while current.t < duration_s && !pilot.finished() {
+        if let Some(status) = budget_spent(tried, current.t) {
+            traj.status = status;
+            break;
+        }
         let scheduled = pilot.next_sample(current.t).filter(|&ts| ts > current.t);
         // Steps end at the gear's kinks (where the rudder reaches its command), except under
         // a sampled pilot, where a kink falls inside nearly every sample interval: there the
@@ -276,15 +452,17 @@ pub fn simulate(
             Stepper::Rk4(_) => None,
         };
         let step = stepper.step(&mut rhs, &current, limit);
+        tried += step.attempts;
         let mut next = Sample {
             t: step.t,
             y: step.y,
             dydt: step.dydt,
         };
-        if traj.samples.len() >= MAX_STEPS
-            || !next.y.iter().chain(&next.dydt).all(|x| x.is_finite())
-        {
-            traj.status = RunStatus::Diverged { t_s: current.t };
+        if let Some(reason) = check_state(ship, &next.y, &next.dydt) {
+            traj.status = RunStatus::Diverged {
+                t_s: current.t,
+                reason,
+            };
             break;
         }
         let switch_at = pilot
@@ -297,7 +475,19 @@ pub fn simulate(
             }
             let mut from = current;
             while from.t < te {
+                if let Some(status) = budget_spent(tried, from.t) {
+                    traj.status = status;
+                    break 'run;
+                }
                 let s = stepper.step(&mut rhs, &from, te);
+                tried += s.attempts;
+                if let Some(reason) = check_state(ship, &s.y, &s.dydt) {
+                    traj.status = RunStatus::Diverged {
+                        t_s: from.t,
+                        reason,
+                    };
+                    break 'run;
+                }
                 from = Sample {
                     t: s.t,
                     y: s.y,
@@ -364,4 +554,250 @@ pub(crate) fn yaw_rate_zeros(traj: &Trajectory, from: f64, to: f64) -> Vec<f64> 
         })
         .filter(|&t| t > from && t < to)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::resistance::Resistance;
+    use crate::physics::state::MotionState;
+
+    fn ship(file: &str) -> ShipModel {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies/ships")
+            .join(file);
+        crate::shipfile::load(&path).expect("shipped ship file loads")
+    }
+
+    struct Hold(f64);
+
+    impl Pilot for Hold {
+        fn initial_command(&self) -> f64 {
+            self.0
+        }
+        fn switch_time(&self, _: &Sample, _: &Sample) -> Option<f64> {
+            None
+        }
+        fn switch(&mut self, _: f64, _: &StateVector) -> f64 {
+            self.0
+        }
+        fn finished(&self) -> bool {
+            false
+        }
+    }
+
+    fn run(ship: &ShipModel, integrator: IntegratorChoice, max_steps: u64) -> Trajectory {
+        let initial = MotionState::straight_ahead(8.0, 0.0).to_vector();
+        simulate(
+            ship,
+            &Weather::calm(),
+            initial,
+            1.0,
+            &mut Hold(0.0),
+            integrator,
+            3000.0,
+            max_steps,
+        )
+    }
+
+    #[test]
+    fn a_finite_blow_up_stops_at_the_speed_bound_with_its_reason() {
+        // A "resistance" that pushes forward like u² makes u̇ = c·u²: the speed grows without
+        // bound in finite time. Before the state check the run went on until the state was
+        // non-finite, recording speeds up to 1e150 m/s that the measures were computed from.
+        let mut ship = ship("kvlcc2.toml");
+        ship.resistance = Resistance::Quadratic {
+            x_uu: 0.05,
+            lpp_m: 320.0,
+            density_kg_m3: 1025.0,
+        };
+        for integrator in [
+            IntegratorChoice::default(),
+            IntegratorChoice::Rk4 { step_s: 0.5 },
+        ] {
+            let traj = run(&ship, integrator, DEFAULT_MAX_STEPS);
+            let RunStatus::Diverged { t_s, reason } = traj.status else {
+                panic!("{integrator:?}: expected divergence, got {:?}", traj.status)
+            };
+            assert!(t_s > 0.0 && t_s < 3000.0, "{t_s}");
+            assert_eq!(t_s, traj.end_time());
+            assert!(
+                matches!(
+                    reason,
+                    Divergence::OutOfBounds {
+                        quantity: "surge velocity u",
+                        ..
+                    }
+                ),
+                "{reason}"
+            );
+            for s in &traj.samples {
+                assert_eq!(check_state(&ship, &s.y, &s.dydt), None, "t = {}", s.t);
+            }
+            let why = traj.status.reason().unwrap();
+            assert!(why.starts_with(&format!("at t = {t_s:.1} s: surge velocity u = ")));
+            assert!(
+                why.contains("beyond the physical bound of ±50.00 m/s"),
+                "{why}"
+            );
+            assert_eq!(traj.status.name(), "diverged");
+        }
+    }
+
+    #[test]
+    fn the_step_budget_ends_a_run_as_failed_and_bounds_its_samples() {
+        let ship = ship("kvlcc2.toml");
+        for integrator in [
+            IntegratorChoice::default(),
+            IntegratorChoice::Rk4 { step_s: 0.5 },
+        ] {
+            let full = run(&ship, integrator, DEFAULT_MAX_STEPS);
+            assert_eq!(full.status, RunStatus::Completed, "{integrator:?}");
+            let budget = 40;
+            assert!(full.samples.len() > 2 * budget as usize);
+            let cut = run(&ship, integrator, budget);
+            let RunStatus::StepBudgetExhausted { t_s, max_steps } = cut.status else {
+                panic!(
+                    "{integrator:?}: expected the budget to end it, got {:?}",
+                    cut.status
+                )
+            };
+            assert_eq!(max_steps, budget);
+            assert_eq!(t_s, cut.end_time());
+            assert!(cut.samples.len() <= budget as usize + 1);
+            // The same steps as the full run, up to where the budget ended it.
+            assert_eq!(cut.samples[..], full.samples[..cut.samples.len()]);
+            assert_eq!(cut.status.name(), "failed");
+            assert_eq!(
+                cut.status.reason().unwrap(),
+                format!("step budget of {budget} steps exhausted at t = {t_s:.1} s")
+            );
+        }
+    }
+
+    #[test]
+    fn the_state_check_names_the_first_bound_left() {
+        let ship = ship("s175.toml");
+        let ok = {
+            let mut y = [0.0; STATE_DIM];
+            (y[IX_SURGE], y[IX_SWAY], y[IX_YAW_RATE]) = (12.0, -3.0, 0.05);
+            (y[IX_HEEL], y[IX_ROLL_RATE], y[IX_SHAFT_RATE]) = (0.6, 0.4, 1.6);
+            y
+        };
+        let d = [0.1; STATE_DIM];
+        assert_eq!(check_state(&ship, &ok, &d), None);
+        let with = |i: usize, v: f64| {
+            let mut y = ok;
+            y[i] = v;
+            check_state(&ship, &y, &d).map(|r| r.to_string())
+        };
+        assert_eq!(
+            with(IX_HEADING, f64::NAN).as_deref(),
+            Some("the heading psi became non-finite")
+        );
+        let mut bad_rate = d;
+        bad_rate[IX_ROLL_RATE] = f64::INFINITY;
+        assert_eq!(
+            check_state(&ship, &ok, &bad_rate).map(|r| r.to_string()),
+            Some("the rate of change of the roll rate p became non-finite".to_string())
+        );
+        assert_eq!(
+            with(IX_SURGE, -334.0).as_deref(),
+            Some("surge velocity u = -334.00 m/s, beyond the physical bound of ±50.00 m/s")
+        );
+        // A blown-up value prints short, not as 300 digits.
+        assert_eq!(
+            with(IX_SWAY, 1e300).as_deref(),
+            Some("sway velocity v = 1.000e300 m/s, beyond the physical bound of ±50.00 m/s")
+        );
+        // Yaw: 50 m/s at the ends of the 175-m ship is 0.571 rad/s.
+        assert_eq!(with(IX_YAW_RATE, 0.57), None);
+        assert!(
+            with(IX_YAW_RATE, -0.58)
+                .unwrap()
+                .starts_with("yaw rate r = -0.58 rad/s")
+        );
+        assert!(
+            with(IX_HEEL, 1.6)
+                .unwrap()
+                .starts_with("heel phi = 91.67 deg")
+        );
+        assert_eq!(with(IX_HEEL, -1.5), None);
+        // Roll: 50 m/s at the deck edge of the 25.4-m beam is 3.94 rad/s.
+        assert_eq!(with(IX_ROLL_RATE, 3.9), None);
+        assert!(
+            with(IX_ROLL_RATE, 4.0)
+                .unwrap()
+                .starts_with("roll rate p = 4.00 rad/s")
+        );
+    }
+
+    #[test]
+    fn no_table_lookup_panics_on_a_blown_up_state() {
+        // A diverging run evaluates the loads at non-finite and absurd states before the state
+        // check sees them: every grid lookup (drift tables and their speed and heading grids,
+        // engine envelope, resistance curve, wind table) must stay in range, with the
+        // empirical and the tabulated (CSV) drift data and both slowly varying drift models.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let storm =
+            std::fs::read_to_string(root.join("studies/environments/beam-sea-storm.toml")).unwrap();
+        let table_ship = root.join("tests/corpus/huge-drift-run-hangs/kvlcc2-huge-drift.toml");
+        let ships = [
+            ship("kvlcc2.toml"),
+            ship("s175.toml"),
+            ship("dtc.toml"),
+            crate::shipfile::load(&table_ship).unwrap(),
+        ];
+        for drift in ["newman", "mean"] {
+            let text = storm
+                .replace("drift = \"newman\"", &format!("drift = \"{drift}\""))
+                .replace("components = 200", "components = 30");
+            let env = crate::envfile::parse(&text, std::path::Path::new("storm.toml")).unwrap();
+            for ship in &ships {
+                let weather = env.weather_for(ship, 0, 60.0).unwrap();
+                for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300] {
+                    for i in 0..STATE_DIM {
+                        let mut y = MotionState::straight_ahead(3.0, 1.0)
+                            .with_propeller_rate(1.0)
+                            .to_vector();
+                        y[i] = value;
+                        let controls = Controls {
+                            rudder_angle_rad: 0.2,
+                            commanded_rate_rps: 1.0,
+                        };
+                        // Must return (whatever it returns) rather than panic.
+                        let _ = ship.derivative_in(&weather, 10.0, &y, &controls);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_initial_state_diverges_at_once() {
+        let ship = ship("kvlcc2.toml");
+        let mut initial = MotionState::straight_ahead(8.0, 0.0).to_vector();
+        initial[IX_SWAY] = f64::NAN;
+        let traj = simulate(
+            &ship,
+            &Weather::calm(),
+            initial,
+            1.0,
+            &mut Hold(0.1),
+            IntegratorChoice::default(),
+            100.0,
+            DEFAULT_MAX_STEPS,
+        );
+        assert_eq!(traj.samples.len(), 1);
+        assert!(matches!(
+            traj.status,
+            RunStatus::Diverged {
+                t_s: 0.0,
+                reason: Divergence::NonFinite {
+                    quantity: "sway velocity v",
+                    rate: false
+                }
+            }
+        ));
+    }
 }

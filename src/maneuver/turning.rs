@@ -31,6 +31,9 @@ pub struct TurningSpec {
     pub duration_s: f64,
     /// Integrator.
     pub integrator: IntegratorChoice,
+    /// Step budget: accepted plus rejected steps (see
+    /// [`DEFAULT_MAX_STEPS`](super::simulate::DEFAULT_MAX_STEPS)).
+    pub max_steps: u64,
 }
 
 /// Turning-circle indices. Lengths in m, times in s, angles in rad.
@@ -97,14 +100,33 @@ pub fn run_in(ship: &ShipModel, weather: &Weather, spec: &TurningSpec) -> Trajec
         &mut HoldRudder(spec.rudder_rad),
         spec.integrator,
         spec.duration_s,
+        spec.max_steps,
     )
 }
 
-/// Extracts the indices from a turning trajectory.
+/// Extracts the indices from a turning trajectory. A run that did not complete (diverged, or
+/// out of its step budget) has none: every index is `None` or NaN, since what it recorded
+/// before it stopped is no turning circle of the ship.
 pub fn indices(traj: &Trajectory) -> TurningResult {
     let first = traj.samples[0].y;
     let last = traj.samples.last().map_or(first, |s| s.y);
     let starboard = last[IX_HEADING] >= first[IX_HEADING];
+    if !traj.status.completed() {
+        return TurningResult {
+            turn_to_starboard: starboard,
+            advance_m: None,
+            transfer_m: None,
+            tactical_diameter_m: None,
+            steady_diameter_m: None,
+            time_to_90_deg_s: None,
+            time_to_180_deg_s: None,
+            steady_speed_mps: f64::NAN,
+            steady_yaw_rate_rad_s: f64::NAN,
+            steady_drift_rad: f64::NAN,
+            max_heel_rad: f64::NAN,
+            speed_loss: f64::NAN,
+        };
+    }
     let sign = if starboard { 1.0 } else { -1.0 };
     let psi0 = first[IX_HEADING];
     let (s0, c0) = psi0.sin_cos();

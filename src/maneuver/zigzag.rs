@@ -38,6 +38,9 @@ pub struct ZigzagSpec {
     pub duration_s: f64,
     /// Integrator.
     pub integrator: IntegratorChoice,
+    /// Step budget: accepted plus rejected steps (see
+    /// [`DEFAULT_MAX_STEPS`](super::simulate::DEFAULT_MAX_STEPS)).
+    pub max_steps: u64,
 }
 
 /// Zig-zag indices (angles in rad, times in s).
@@ -120,12 +123,25 @@ pub fn run_in(ship: &ShipModel, weather: &Weather, spec: &ZigzagSpec) -> Traject
         &mut pilot,
         spec.integrator,
         spec.duration_s,
+        spec.max_steps,
     )
 }
 
-/// Extracts the indices from a zig-zag trajectory with switching angle `switch_rad`.
+/// Extracts the indices from a zig-zag trajectory with switching angle `switch_rad`. A run
+/// that did not complete (diverged, or out of its step budget) has none: every index is
+/// `None` or NaN; only the execute times it reached are kept.
 pub fn indices(traj: &Trajectory, switch_rad: f64) -> ZigzagResult {
     let ex = &traj.executes;
+    if !traj.status.completed() {
+        return ZigzagResult {
+            first_overshoot_rad: None,
+            second_overshoot_rad: None,
+            initial_turning_time_s: None,
+            period_s: None,
+            execute_times_s: ex.clone(),
+            max_heel_rad: f64::NAN,
+        };
+    }
     let overshoot = |k: usize| -> Option<f64> {
         // After execute k (1-based: k = 2 or 3) the heading keeps going until r = 0.
         let from = *ex.get(k - 1)?;

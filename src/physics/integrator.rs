@@ -70,6 +70,9 @@ pub(crate) struct Step<const N: usize> {
     pub(crate) y: [f64; N],
     /// f(t, y) at the end.
     pub(crate) dydt: [f64; N],
+    /// Steps tried to get there: 1 plus the rejected ones (what a step budget counts, since
+    /// every try costs the same right-hand-side evaluations).
+    pub(crate) attempts: u64,
 }
 
 /// Fixed-step classical RK4.
@@ -142,6 +145,7 @@ impl Rk4 {
             t: t1,
             y: y1,
             dydt: f(t1, &y1),
+            attempts: 1,
         }
     }
 }
@@ -168,7 +172,9 @@ impl<const N: usize> DormandPrince<N> {
         t_limit: f64,
     ) -> Step<N> {
         use dp::{A, C, E};
+        let mut attempts = 0;
         loop {
+            attempts += 1;
             let remaining = t_limit - t;
             let proposal = self.proposed_step_s.min(self.max_step_s);
             let truncated = remaining <= proposal;
@@ -251,6 +257,7 @@ impl<const N: usize> DormandPrince<N> {
                     t: t1,
                     y: y1,
                     dydt: k7,
+                    attempts,
                 };
             }
             self.rejected += 1;
@@ -339,6 +346,23 @@ mod tests {
                 "rtol {rtol}: err {err} in {steps} steps"
             );
         }
+    }
+
+    #[test]
+    fn dormand_prince_counts_its_rejected_tries() {
+        // A first step of 2 s is far too long for rtol 1e-10 on the oscillator: it is rejected
+        // and shrunk until it passes, and every try is counted (a step budget counts them).
+        let mut dp = DormandPrince::new(1e-10, [1e-10; 2], 2.0, 2.0);
+        let mut f = oscillator;
+        let s = dp.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 10.0);
+        assert_eq!(s.attempts as usize, dp.rejected + 1);
+        assert!(s.attempts >= 3, "{}", s.attempts);
+        assert_eq!(
+            Rk4 { step_s: 0.1 }
+                .step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 1.0)
+                .attempts,
+            1
+        );
     }
 
     #[test]

@@ -53,9 +53,13 @@ pub struct Criteria {
 pub struct Outcome {
     /// All criteria met and the run completed.
     pub pass: bool,
-    /// `ok` or `diverged`.
+    /// `ok`, `diverged` (the state left its physical bounds) or `failed` (the step budget ran
+    /// out).
     pub status: &'static str,
-    /// The criteria that failed (empty when passed).
+    /// Why the run did not complete, with the time (`None` when it did).
+    pub reason: Option<String>,
+    /// The criteria that failed (empty when passed); only `diverged` or `step_budget` for a
+    /// run that did not complete, whose measures are not computed.
     pub failed: Vec<&'static str>,
     /// The speed that the speed criterion measures, over the window [m/s].
     pub speed_mps: f64,
@@ -100,6 +104,40 @@ pub struct Margins {
 /// Output sampling of the window [s]: fine next to the rudder rate and the wave groups.
 const MEASURE_STEP_S: f64 = 0.5;
 
+/// The outcome of a run that did not complete: it fails, with the reason, and reports no
+/// measures (NaN, `None`): what it recorded before it stopped says nothing about the criteria.
+fn incomplete(
+    status: &'static str,
+    reason: String,
+    criterion: &'static str,
+    c: &Criteria,
+) -> Outcome {
+    let nan = f64::NAN;
+    Outcome {
+        pass: false,
+        status,
+        reason: Some(reason),
+        failed: vec![criterion],
+        speed_mps: nan,
+        mean_headway_mps: nan,
+        min_headway_mps: nan,
+        speed_made_good_mps: nan,
+        max_heading_error_rad: nan,
+        mean_abs_rudder_rad: nan,
+        max_abs_rudder_rad: nan,
+        time_to_turn_s: None,
+        max_engine_load: None,
+        max_torque_utilisation: None,
+        margins: Margins {
+            speed_mps: nan,
+            heading_rad: nan,
+            mean_rudder_rad: nan,
+            peak_rudder_rad: nan,
+            turn_time_s: c.max_turn_time_s.map(|_| nan),
+        },
+    }
+}
+
 /// Evaluates `traj` (run with target heading `target_heading_rad`) against `criteria`.
 pub(crate) fn evaluate(
     ship: &ShipModel,
@@ -109,7 +147,21 @@ pub(crate) fn evaluate(
     duration_s: f64,
 ) -> Outcome {
     let end = traj.end_time();
-    let diverged = matches!(traj.status, RunStatus::Diverged { .. }) || end < duration_s - 1e-9;
+    match traj.status {
+        RunStatus::Completed if end < duration_s - 1e-9 => {
+            let reason = format!("the run ended at t = {end:.1} s, before its {duration_s} s");
+            return incomplete("diverged", reason, "diverged", criteria);
+        }
+        RunStatus::Completed => {}
+        RunStatus::Diverged { .. } => {
+            let reason = traj.status.reason().unwrap_or_default();
+            return incomplete("diverged", reason, "diverged", criteria);
+        }
+        RunStatus::StepBudgetExhausted { .. } => {
+            let reason = traj.status.reason().unwrap_or_default();
+            return incomplete("failed", reason, "step_budget", criteria);
+        }
+    }
     let from = (end - criteria.window_s).max(0.0);
     let count = (((end - from) / MEASURE_STEP_S).round() as usize).max(1);
     let times: Vec<f64> = (0..=count)
@@ -151,9 +203,6 @@ pub(crate) fn evaluate(
             .map(|limit| time_to_turn_s.map_or(f64::NEG_INFINITY, |t| limit - t)),
     };
     let mut failed = Vec::new();
-    if diverged {
-        failed.push("diverged");
-    }
     for (name, margin) in [
         ("speed", margins.speed_mps),
         ("heading_error", margins.heading_rad),
@@ -161,7 +210,7 @@ pub(crate) fn evaluate(
         ("peak_rudder", margins.peak_rudder_rad),
         ("turn_time", margins.turn_time_s.unwrap_or(0.0)),
     ] {
-        // NaN (a blown-up run) fails too.
+        // NaN fails too.
         if margin.is_nan() || margin < 0.0 {
             failed.push(name);
         }
@@ -169,7 +218,8 @@ pub(crate) fn evaluate(
     let (max_engine_load, max_torque_utilisation) = engine_extremes(ship, traj);
     Outcome {
         pass: failed.is_empty(),
-        status: if diverged { "diverged" } else { "ok" },
+        status: "ok",
+        reason: None,
         failed,
         speed_mps: speed,
         mean_headway_mps: mean_headway,

@@ -16,7 +16,7 @@ pub(crate) mod criteria;
 use serde::{Deserialize, Serialize};
 
 use crate::maneuver::autopilot::{AutopilotGains, DEFAULT_SAMPLE_S, HeadingAutopilot};
-use crate::maneuver::simulate::{IntegratorChoice, Trajectory, simulate};
+use crate::maneuver::simulate::{DEFAULT_MAX_STEPS, IntegratorChoice, Trajectory, simulate};
 use crate::maneuver::trim::self_propulsion_rate;
 use crate::physics::ship::ShipModel;
 use crate::physics::state::MotionState;
@@ -69,6 +69,9 @@ pub struct Scenario {
     pub criteria: Criteria,
     /// Integrator.
     pub integrator: IntegratorChoice,
+    /// Step budget: accepted plus rejected integrator steps; a run that needs more ends as
+    /// `failed` ([`DEFAULT_MAX_STEPS`] unless given).
+    pub max_steps: u64,
 }
 
 /// Autopilot gains tuned for KVLCC2 at full scale: a PD with a slow integral, well damped for
@@ -109,6 +112,7 @@ impl Scenario {
                 turn_tolerance_rad: 10f64.to_radians(),
             },
             integrator: IntegratorChoice::default(),
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 
@@ -192,7 +196,8 @@ pub struct ScenarioRun {
 
 /// Runs `scenario` on `ship` in `weather` coming from the true direction `weather_from_rad`,
 /// with the propeller commanded to `commanded_rate_rps`. Never fails: a run that blows up is
-/// reported with status `diverged` and fails its criteria.
+/// reported with status `diverged`, one that exhausts its step budget with `failed`; both
+/// fail and report no measures.
 pub fn run(
     ship: &ShipModel,
     weather: &Weather,
@@ -223,6 +228,7 @@ pub fn run(
         &mut pilot,
         scenario.integrator,
         scenario.duration_s,
+        scenario.max_steps,
     );
     let outcome = criteria::evaluate(
         ship,

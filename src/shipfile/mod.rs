@@ -156,6 +156,7 @@ mod tests {
             propeller_rate_rps: 1.5,
             duration_s: 600.0,
             integrator: IntegratorChoice::default(),
+            max_steps: crate::maneuver::simulate::DEFAULT_MAX_STEPS,
         };
         let r = turning::indices(&turning::run(&ship, &spec));
         assert!(

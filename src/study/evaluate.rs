@@ -1,7 +1,8 @@
 //! One run of a study: every variant and scenario in the run's sea state, at the variant's own
 //! MCR and, with a power search, at the MCR levels its bisection visits. Pure and infallible:
-//! a run that cannot be set up is a row with status `failed` and its reason; one that blows
-//! up is `diverged`; both fail their criteria.
+//! a run that cannot be set up, or that exhausts its step budget, is a row with status
+//! `failed` and its reason; one whose state leaves the physical bounds is `diverged`, with
+//! its reason; all of them fail their criteria and report no measures.
 
 use crate::config::FileError;
 use crate::physics::ship::ShipModel;
@@ -36,9 +37,9 @@ impl Evaluation {
 pub(crate) enum RowStatus {
     /// Simulated to the end.
     Ok,
-    /// The state blew up or the integrator gave up.
-    Diverged,
-    /// Could not be simulated; the reason.
+    /// The state left its physical bounds; the reason, with the time.
+    Diverged(String),
+    /// Could not be simulated, or ran out of its step budget; the reason.
     Failed(String),
 }
 
@@ -47,8 +48,16 @@ impl RowStatus {
     pub(crate) fn name(&self) -> &'static str {
         match self {
             RowStatus::Ok => "ok",
-            RowStatus::Diverged => "diverged",
+            RowStatus::Diverged(_) => "diverged",
             RowStatus::Failed(_) => "failed",
+        }
+    }
+
+    /// The text of the `reason` column: why the run diverged or failed (empty when ok).
+    pub(crate) fn reason(&self) -> &str {
+        match self {
+            RowStatus::Ok => "",
+            RowStatus::Diverged(why) | RowStatus::Failed(why) => why,
         }
     }
 }
@@ -171,10 +180,10 @@ fn simulate_row(
         mcr_w,
         sea,
         start,
-        status: if outcome.status == "diverged" {
-            RowStatus::Diverged
-        } else {
-            RowStatus::Ok
+        status: match (outcome.status, &outcome.reason) {
+            ("ok", _) => RowStatus::Ok,
+            ("diverged", why) => RowStatus::Diverged(why.clone().unwrap_or_default()),
+            (_, why) => RowStatus::Failed(why.clone().unwrap_or_default()),
         },
         pass: outcome.pass,
         steps: result.trajectory.samples.len().saturating_sub(1) as u64,
@@ -274,4 +283,66 @@ pub fn evaluate(study: &Study, run_index: u64, variant_index: usize) -> Vec<RunR
         rows.append(&mut visited);
     }
     rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_capsizing_and_an_over_budget_run_are_rows_with_their_reasons_and_no_measures() {
+        // The study of the corpus case: an S175 with GM 0.05 m in a beam storm; its first
+        // scenario capsizes, its second has a budget of 30 steps.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/corpus/study-with-diverging-run/study.toml");
+        let study = crate::study::resolve::load(&path).unwrap();
+        assert_eq!(study.scenarios[1].templates[0].max_steps, 30);
+        let rows = evaluate(&study, 0, 0);
+        assert_eq!(rows.len(), 2);
+        let (capsized, budget) = (&rows[0], &rows[1]);
+        let RowStatus::Diverged(why) = &capsized.status else {
+            panic!("{:?}", capsized.status)
+        };
+        assert!(
+            why.starts_with("at t = ") && why.contains("heel phi = "),
+            "{why}"
+        );
+        assert_eq!(capsized.status.reason(), why);
+        assert_eq!(capsized.status.name(), "diverged");
+        let RowStatus::Failed(why) = &budget.status else {
+            panic!("{:?}", budget.status)
+        };
+        assert!(
+            why.starts_with("step budget of 30 steps exhausted at t = "),
+            "{why}"
+        );
+        assert_eq!(budget.status.name(), "failed");
+        for (row, criterion) in [(capsized, "diverged"), (budget, "step_budget")] {
+            assert!(!row.pass);
+            let o = row.outcome.as_ref().unwrap();
+            assert_eq!(o.failed, [criterion]);
+            for m in [
+                o.speed_mps,
+                o.mean_headway_mps,
+                o.min_headway_mps,
+                o.speed_made_good_mps,
+                o.max_heading_error_rad,
+                o.mean_abs_rudder_rad,
+                o.max_abs_rudder_rad,
+                o.margins.speed_mps,
+                o.margins.heading_rad,
+                o.margins.mean_rudder_rad,
+                o.margins.peak_rudder_rad,
+            ] {
+                assert!(m.is_nan(), "{criterion}: {o:?}");
+            }
+            assert_eq!(o.time_to_turn_s, None);
+            assert!(o.margins.turn_time_s.unwrap().is_nan());
+        }
+        // The budget decides the outcome, not the machine: the same run gives the same row.
+        let again = evaluate(&study, 0, 0);
+        for (a, b) in again.iter().zip(&rows) {
+            assert_eq!((&a.status, a.steps), (&b.status, b.steps));
+        }
+    }
 }

@@ -10,7 +10,7 @@ use arrow_array::{BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Ar
 use crate::output::parquet::{Column, ColumnValues, ParquetOutputError, write_table_atomic};
 use crate::output::read::{self, column as col};
 
-use super::evaluate::{Evaluation, RowStatus, RunRow, SearchResult};
+use super::evaluate::{Evaluation, RunRow, SearchResult};
 use super::resolve::Study;
 
 /// Version of the run-table layout, in the file metadata.
@@ -76,7 +76,7 @@ pub(crate) mod column {
     pub(crate) const INITIAL_SPEED_MPS: &str = "initial_speed_mps";
     /// Ok, diverged or failed.
     pub(crate) const STATUS: &str = "status";
-    /// Why a run failed (empty otherwise).
+    /// Why a run diverged or failed (empty otherwise).
     pub(crate) const REASON: &str = "reason";
     /// Every criterion met.
     pub(crate) const PASS: &str = "pass";
@@ -235,11 +235,8 @@ pub(crate) fn columns(study: &Study, rows: &[RunRow]) -> Vec<Column> {
         }),
         s(
             column::REASON,
-            "why a run failed (empty otherwise)",
-            &|r| match &r.status {
-                RowStatus::Failed(m) => m.clone(),
-                _ => String::new(),
-            },
+            "why a run diverged or failed (empty otherwise)",
+            &|r| r.status.reason().to_string(),
         ),
         Column::bool(
             column::PASS,

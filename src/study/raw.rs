@@ -135,6 +135,8 @@ pub(crate) struct RawScenario {
     pub(crate) autopilot: RawAutopilot,
     /// Relative tolerance of the adaptive integrator.
     pub(crate) rtol: Option<f64>,
+    /// Step budget of each run: accepted plus rejected integrator steps.
+    pub(crate) max_steps: Option<u64>,
 }
 
 /// `[scenarios.criteria]`.

@@ -7,7 +7,7 @@ use crate::config::Check;
 use crate::config::ranges;
 use crate::config::vocabulary::Word;
 use crate::maneuver::autopilot::AutopilotGains;
-use crate::maneuver::simulate::IntegratorChoice;
+use crate::maneuver::simulate::{IntegratorChoice, MAX_STEPS_LIMIT};
 use crate::scenario::criteria::SpeedMeasure;
 use crate::scenario::{Propulsion, Scenario, ScenarioKind, default_autopilot};
 use crate::study::raw::RawScenario;
@@ -148,6 +148,9 @@ pub(super) fn resolve_scenario(
         if let IntegratorChoice::Adaptive { max_step_s, .. } = template.integrator {
             template.integrator = IntegratorChoice::Adaptive { rtol, max_step_s };
         }
+    }
+    if let Some(n) = s.max_steps {
+        template.max_steps = ctx.count(&key("max_steps"), n, (1, MAX_STEPS_LIMIT))?;
     }
     let mut templates = Vec::with_capacity(variants.len());
     for v in variants {
