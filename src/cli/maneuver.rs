@@ -10,6 +10,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
+use weatherly::config::display::printable;
 use weatherly::config::ranges;
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{
@@ -388,7 +389,7 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
     m.insert("max_heel_deg".into(), p.heel_json(r.max_heel_rad));
     let header = format!(
         "Turning circle, {ship}: {rudder:+.1} deg rudder at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n",
-        ship = p.ship.name,
+        ship = printable(&p.ship.name),
         rudder = a.rudder_deg,
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
@@ -489,7 +490,7 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
         "Zig-zag {rd:.0}/{sw:.0}, {ship}: at {speed:.2} kn, propeller {rpm:.2} rpm ({src})\n",
         rd = a.rudder_deg,
         sw = a.switch_deg,
-        ship = p.ship.name,
+        ship = printable(&p.ship.name),
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
         src = p.rate_source(),
