@@ -58,7 +58,8 @@ mod dp {
 }
 
 /// Smallest step [s] the adaptive integrator will try; below it a step is accepted whatever
-/// its error (the caller then sees the non-finite or diverging state and stops).
+/// its error (the caller then sees the non-finite or diverging state and stops, or its step
+/// budget runs out).
 pub(crate) const MIN_ADAPTIVE_STEP_S: f64 = 1e-9;
 
 /// One accepted step.
