@@ -339,6 +339,17 @@ mod tests {
             assert_eq!(o.time_to_turn_s, None);
             assert!(o.margins.turn_time_s.unwrap().is_nan());
         }
+        // The run table carries the reasons in its `reason` column.
+        let columns = crate::study::parts::columns(&study, &rows);
+        let reason = columns
+            .iter()
+            .find(|c| c.name == crate::study::parts::column::REASON)
+            .unwrap();
+        let crate::output::parquet::ColumnValues::Utf8(reasons) = &reason.values else {
+            panic!("reason is a string column")
+        };
+        assert_eq!(reasons[0], capsized.status.reason());
+        assert_eq!(reasons[1], budget.status.reason());
         // The budget decides the outcome, not the machine: the same run gives the same row.
         let again = evaluate(&study, 0, 0);
         for (a, b) in again.iter().zip(&rows) {
