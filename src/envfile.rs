@@ -3,7 +3,8 @@
 //! ```toml
 //! seed = 1                      # random streams derive from (seed, run index) only
 //!
-//! [waves]
+//! [waves]                       # [waves], [wind] or both; or `calm = true` and neither
+
 //! from_deg = 0.0                # true direction the waves come from (meteorological)
 //! components = 200              # number of regular wave components
 //! drift = "newman"              # "newman" (default), "mean" or "qtf" (full QTF; long-crested seas only)
@@ -22,6 +23,10 @@
 //! from_deg = 0.0                # true direction the wind comes from
 //! gust = "npd"                  # npd (default) | none | davenport
 //! ```
+//!
+//! A file needs at least one of `[waves]` and `[wind]`. Calm water and calm air are asked for
+//! explicitly with `calm = true` (and neither table), so that an empty or truncated file (a
+//! failed copy, a download cut short) is an error rather than a calm-water run that passes.
 //!
 //! Directions come from the user as "coming-from" angles and are converted once, here, to the
 //! travel-to directions the core uses.
@@ -54,6 +59,8 @@ pub(crate) use crate::config::FileError;
 struct RawEnvironment {
     #[serde(default)]
     seed: u64,
+    /// `true`: calm water and calm air, on purpose (no [waves], no [wind]).
+    calm: Option<bool>,
     waves: Option<RawWaves>,
     wind: Option<RawWind>,
 }
@@ -204,6 +211,28 @@ pub fn load(path: &Path) -> Result<EnvironmentSpec, FileError> {
 pub fn parse(text: &str, path: &Path) -> Result<EnvironmentSpec, FileError> {
     let c = Check::new(FileKind::Environment, path);
     let raw: RawEnvironment = c.parse(text)?;
+    match (raw.calm, raw.waves.is_some(), raw.wind.is_some()) {
+        (Some(true), false, false)
+        | (None | Some(false), true, _)
+        | (None | Some(false), _, true) => {}
+        (Some(true), waves, _) => {
+            return Err(c.invalid(
+                "calm",
+                "true",
+                format!(
+                    "calm = true means no waves and no wind, but the file has a [{}] table: remove one or the other",
+                    if waves { "waves" } else { "wind" }
+                ),
+            ));
+        }
+        (calm, false, false) => {
+            return Err(c.invalid(
+                if calm.is_some() { "calm" } else { "waves" },
+                if calm.is_some() { "false" } else { "(missing)" },
+                "an environment file needs a [waves] table, a [wind] table or both; for calm water and calm air write `calm = true` (an empty or cut-off file is not calm water)",
+            ));
+        }
+    }
     let waves = match &raw.waves {
         None => None,
         Some(w) => Some(resolve_waves(&c, w)?),
@@ -603,6 +632,25 @@ mod tests {
 
     const SEA: &str =
         "[waves]\nfrom_deg = 0\n[waves.spectrum]\nmodel = \"jonswap\"\nhs_m = 2\ntp_s = 9\n";
+
+    #[test]
+    fn calm_water_is_asked_for_never_assumed() {
+        // Empty, comments only, or cut off after the seed: refused, naming calm = true.
+        for text in ["", "# a storm\n", "seed = 7\n", "calm = false\n"] {
+            let m = parse_str(text).unwrap_err().to_string();
+            assert!(
+                m.contains("env.toml") && m.contains("calm = true") && m.contains("[waves]"),
+                "{text:?}: {m}"
+            );
+        }
+        let e = parse_str("calm = true\n").unwrap();
+        assert!(e.waves.is_none() && e.wind.is_none());
+        let m = parse_str(&format!("calm = true\n{SEA}"))
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("`calm`") && m.contains("[waves]"), "{m}");
+        assert!(parse_str(&format!("calm = false\n{SEA}")).is_ok());
+    }
 
     #[test]
     fn defaults_are_the_vocabulary_defaults() {
