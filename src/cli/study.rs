@@ -364,22 +364,6 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
 
 fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
     let (study, _) = load(Some(&a.file))?;
-    if a.shards == 0 || a.shards > 100_000 {
-        bail!("--shards = {}: must be in [1, 100000]", a.shards);
-    }
-    if a.threads == 0 || a.threads > 1024 {
-        bail!("--threads = {}: must be in [1, 1024]", a.threads);
-    }
-    let valid_time = a.time.split(':').count() <= 3
-        && a.time
-            .split(['-', ':'])
-            .all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit()));
-    if !valid_time {
-        bail!(
-            "--time = `{}`: expected [D-]HH:MM:SS, e.g. 04:00:00",
-            a.time
-        );
-    }
     let out = std::path::absolute(default_out(&study, a.out.as_deref()))?;
     let binary = std::env::current_exe().context("locating the weatherly binary")?;
     let study_file = std::path::absolute(&a.file)?;
@@ -393,13 +377,15 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
         partition: a.partition.as_deref(),
         job_name: &study.name,
     };
+    // Every value is checked (and every script built) before anything is written.
+    let scripts = [
+        ("study.sbatch", slurm::array_script(&plan)?, false),
+        ("merge.sbatch", slurm::merge_script(&plan)?, false),
+        ("submit.sh", slurm::submit_script(&plan)?, true),
+    ];
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating `{}`", dir.display()))?;
-    for (name, text, exec) in [
-        ("study.sbatch", slurm::array_script(&plan), false),
-        ("merge.sbatch", slurm::merge_script(&plan), false),
-        ("submit.sh", slurm::submit_script(&plan), true),
-    ] {
+    for (name, text, exec) in scripts {
         let path = dir.join(name);
         std::fs::write(&path, text).with_context(|| format!("writing `{}`", path.display()))?;
         if exec {
