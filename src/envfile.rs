@@ -465,7 +465,7 @@ fn resolve_wind(c: &Check, w: &RawWind) -> Result<WindSpec, FileError> {
 /// start with `#`), one-sided S(ω) in m²·s/rad.
 fn read_spectrum_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>), TableError> {
     const WHAT: &str = "spectrum table";
-    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+    let text = crate::config::check::read_input(path).map_err(|source| TableError::Read {
         what: WHAT,
         path: path.to_path_buf(),
         source,

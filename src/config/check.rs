@@ -175,6 +175,39 @@ impl TableSource<'_> {
     }
 }
 
+/// Reads an input file as text if it is a regular file (after following symbolic links).
+///
+/// Anything else is refused before it is opened, with an error of kind `InvalidInput` that
+/// says what it is: opening a FIFO blocks until some other process writes to it, and a
+/// character device such as `/dev/zero` never ends, so either would hang the command; a folder
+/// cannot be read as text at all.
+pub fn read_input(path: &Path) -> std::io::Result<String> {
+    use std::os::unix::fs::FileTypeExt;
+    let kind = std::fs::metadata(path)?.file_type();
+    let what = if kind.is_file() {
+        None
+    } else if kind.is_dir() {
+        Some("a folder")
+    } else if kind.is_fifo() {
+        Some("a FIFO (named pipe)")
+    } else if kind.is_socket() {
+        Some("a socket")
+    } else if kind.is_char_device() {
+        Some("a character device")
+    } else if kind.is_block_device() {
+        Some("a block device")
+    } else {
+        Some("not a file")
+    };
+    if let Some(what) = what {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{what}, not a regular file; an input must be a regular file"),
+        ));
+    }
+    std::fs::read_to_string(path)
+}
+
 /// The validator of one file: every check returns the value or a [`FileError`] that names the
 /// file and the key.
 #[derive(Debug, Clone, Copy)]
@@ -199,9 +232,10 @@ impl<'a> Check<'a> {
         self.kind
     }
 
-    /// Reads the file as text; the error keeps the operating system's reason.
+    /// Reads the file as text ([`read_input`]: a regular file only); the error keeps the
+    /// operating system's reason.
     pub fn read(&self) -> Result<String, FileError> {
-        std::fs::read_to_string(self.path).map_err(|source| FileError::Read {
+        read_input(self.path).map_err(|source| FileError::Read {
             kind: self.kind,
             path: self.path.to_path_buf(),
             source,
@@ -308,6 +342,37 @@ mod tests {
         assert_eq!(optional(Some(19.0)), "19");
         assert_eq!(optional(None), "(not given)");
         assert_eq!(list(&[0.0, 2.5, 1e9]), "[0, 2.5, 1e9]");
+    }
+
+    #[test]
+    fn only_regular_files_are_read() {
+        let dir = std::env::temp_dir().join(format!("weatherly-read-input-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("fifo");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        // A FIFO blocked `read_to_string` until a writer came; /dev/zero never ends.
+        for (path, what) in [
+            (fifo.as_path(), "a FIFO"),
+            (Path::new("/dev/zero"), "a character device"),
+            (dir.as_path(), "a folder"),
+        ] {
+            let e = read_input(path).unwrap_err();
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+            assert!(e.to_string().starts_with(what), "{e}");
+        }
+        std::fs::write(dir.join("a.toml"), "x = 1").unwrap();
+        assert_eq!(read_input(&dir.join("a.toml")).unwrap(), "x = 1");
+        let e = Check::new(FileKind::Environment, &fifo).read().unwrap_err();
+        assert!(
+            e.to_string().contains("environment file `")
+                && e.to_string().contains("a FIFO (named pipe)"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

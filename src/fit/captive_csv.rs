@@ -38,7 +38,7 @@ pub fn read(
     lpp_m: f64,
     draught_m: f64,
 ) -> Result<(Vec<CaptivePoint>, Basis), TableError> {
-    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+    let text = crate::config::check::read_input(path).map_err(|source| TableError::Read {
         what: WHAT,
         path: path.to_path_buf(),
         source,

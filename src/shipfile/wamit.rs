@@ -416,7 +416,7 @@ pub(crate) fn read_difference_qtf(
 }
 
 fn read_text(path: &Path) -> Result<String, WamitError> {
-    std::fs::read_to_string(path).map_err(|source| WamitError::Read {
+    crate::config::check::read_input(path).map_err(|source| WamitError::Read {
         path: path.to_path_buf(),
         source,
     })

@@ -26,7 +26,7 @@ pub(crate) const HEADER: &str =
 
 /// Reads a drift table file; errors name the file and line.
 pub fn read(path: &Path) -> Result<WaveDriftTable, TableError> {
-    let text = std::fs::read_to_string(path).map_err(|source| TableError::Read {
+    let text = crate::config::check::read_input(path).map_err(|source| TableError::Read {
         what: WHAT,
         path: path.to_path_buf(),
         source,

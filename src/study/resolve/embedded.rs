@@ -35,7 +35,7 @@ impl FileSource {
         match self {
             FileSource::Disk(base) => {
                 let path = base.join(name);
-                std::fs::read_to_string(&path).map(|t| (t, path))
+                crate::config::check::read_input(&path).map(|t| (t, path))
             }
             FileSource::Embedded => EMBEDDED_SHIPS
                 .iter()
