@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::format::number;
 use crate::math::nan_if_null;
 use crate::rules::eedi::EediAssessment;
 use crate::scenario::ScenarioKind;
@@ -265,22 +266,360 @@ pub enum VerdictError {
         /// Why.
         source: serde_json::Error,
     },
+    /// A key that every verdict has is missing (the file was edited or cut short).
+    #[error(
+        "`{path}`: key `{key}` is missing; weatherly writes every key of a verdict, so the file was edited or cut short: run or merge the study again"
+    )]
+    Missing {
+        /// The file.
+        path: PathBuf,
+        /// Dotted key with indices, e.g. `variants[0].pass_probability`.
+        key: String,
+    },
+    /// A key that no verdict of this version has.
+    #[error("`{path}`: key `{key}` is not a key of a verdict this version of weatherly writes")]
+    Unknown {
+        /// The file.
+        path: PathBuf,
+        /// Dotted key with indices.
+        key: String,
+    },
+    /// A value no study can produce (a probability above 1, an interval upside down, more
+    /// passes than runs, a name that is not portable).
+    #[error("`{path}`: key `{key}` = {value}: {allowed}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Dotted key with indices.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What a verdict holds there.
+        allowed: String,
+    },
     /// The verdict cannot be written as JSON.
     #[error("cannot write the verdict as JSON: {0}")]
     Write(serde_json::Error),
 }
 
-/// Reads `verdict.json` of the study output folder `out`.
+/// Reads `verdict.json` of the study output folder `out` and checks it: every key a verdict
+/// has must be there (a missing optional value is written `null`, never left out) and no
+/// other, and every value must be one a study can produce ([`Verdict::check`]). A verdict that
+/// fails is an error naming the file and the key, so that a broken or hand-edited file can
+/// neither be reported nor compared.
 pub fn read(out: &Path) -> Result<Verdict, VerdictError> {
     let path = out.join(VERDICT_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|source| VerdictError::Read {
+    let text = crate::config::check::read_input(&path).map_err(|source| VerdictError::Read {
         path: path.clone(),
         source,
     })?;
-    serde_json::from_str(&text).map_err(|source| VerdictError::Parse { path, source })
+    let parse = |source| VerdictError::Parse {
+        path: path.clone(),
+        source,
+    };
+    let verdict: Verdict = serde_json::from_str(&text).map_err(parse)?;
+    let given: serde_json::Value = serde_json::from_str(&text).map_err(parse)?;
+    let written = serde_json::to_value(&verdict).map_err(VerdictError::Write)?;
+    if let Some(key) = first_missing_key(&given, &written, "") {
+        return Err(VerdictError::Missing { path, key });
+    }
+    if let Some(key) = first_missing_key(&written, &given, "") {
+        return Err(VerdictError::Unknown { path, key });
+    }
+    verdict.check().map_err(
+        |BadValue {
+             key,
+             value,
+             allowed,
+         }| VerdictError::Invalid {
+            path,
+            key,
+            value,
+            allowed,
+        },
+    )?;
+    Ok(verdict)
+}
+
+/// The first key (dotted, with indices) of `expected` that `given` lacks, walking both trees
+/// in parallel.
+fn first_missing_key(
+    given: &serde_json::Value,
+    expected: &serde_json::Value,
+    at: &str,
+) -> Option<String> {
+    use serde_json::Value;
+    match (given, expected) {
+        (Value::Object(g), Value::Object(e)) => e.iter().find_map(|(k, ev)| {
+            let key = if at.is_empty() {
+                k.clone()
+            } else {
+                format!("{at}.{k}")
+            };
+            match g.get(k) {
+                None => Some(key),
+                Some(gv) => first_missing_key(gv, ev, &key),
+            }
+        }),
+        (Value::Array(g), Value::Array(e)) => g
+            .iter()
+            .zip(e)
+            .enumerate()
+            .find_map(|(i, (gv, ev))| first_missing_key(gv, ev, &format!("{at}[{i}]"))),
+        _ => None,
+    }
+}
+
+/// A value that fails [`Verdict::check`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BadValue {
+    /// Dotted key with indices.
+    pub key: String,
+    /// The value.
+    pub value: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+fn bad(key: String, value: impl std::fmt::Display, allowed: impl std::fmt::Display) -> BadValue {
+    BadValue {
+        key,
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+/// A value shown in a message: numbers as [`number`] prints them, none as `null` (as the file
+/// writes it).
+fn shown(x: Option<f64>) -> String {
+    x.map_or_else(|| "null".to_string(), number)
+}
+
+/// `x` is a probability: finite and in [0, 1].
+fn probability(key: String, x: f64) -> Result<(), BadValue> {
+    if (0.0..=1.0).contains(&x) {
+        Ok(())
+    } else {
+        Err(bad(
+            key,
+            shown(Some(x)),
+            "a probability: allowed range is 0 to 1",
+        ))
+    }
+}
+
+/// `passes` of `runs`, their ratio `p` (none without runs) and its interval.
+fn binomial(
+    at: &str,
+    runs: u64,
+    passes: u64,
+    p: Option<f64>,
+    (low, high): (f64, f64),
+) -> Result<(), BadValue> {
+    if passes > runs {
+        return Err(bad(
+            format!("{at}.passes"),
+            passes,
+            format_args!("at most the runs ({runs})"),
+        ));
+    }
+    match (runs, p) {
+        (0, None) => {}
+        (0, Some(p)) => {
+            return Err(bad(
+                format!("{at}.pass_probability"),
+                number(p),
+                "null without runs",
+            ));
+        }
+        (_, None) => {
+            return Err(bad(
+                format!("{at}.pass_probability"),
+                "null",
+                format_args!("passes / runs = {passes}/{runs}"),
+            ));
+        }
+        (_, Some(p)) => {
+            probability(format!("{at}.pass_probability"), p)?;
+            let expected = passes as f64 / runs as f64;
+            if (p - expected).abs() > 1e-9 {
+                return Err(bad(
+                    format!("{at}.pass_probability"),
+                    number(p),
+                    format_args!("passes / runs = {passes}/{runs} = {}", number(expected)),
+                ));
+            }
+        }
+    }
+    interval(at, low, high)
+}
+
+/// An interval of a probability: both bounds in [0, 1], the lower one not above the upper.
+fn interval(at: &str, low: f64, high: f64) -> Result<(), BadValue> {
+    probability(format!("{at}.ci_low"), low)?;
+    probability(format!("{at}.ci_high"), high)?;
+    if low > high {
+        return Err(bad(
+            format!("{at}.ci_low"),
+            number(low),
+            format_args!("at most ci_high ({})", number(high)),
+        ));
+    }
+    Ok(())
+}
+
+/// A power: finite and > 0 [kW].
+fn power(key: String, x: f64) -> Result<(), BadValue> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(
+            key,
+            shown(Some(x)),
+            "a power: a finite number of kW > 0",
+        ))
+    }
+}
+
+fn portable(key: String, name: &str) -> Result<(), BadValue> {
+    if crate::output::names::is_portable_name(name) {
+        Ok(())
+    } else {
+        Err(bad(
+            key,
+            format_args!("\"{}\"", name.escape_debug()),
+            crate::output::names::PORTABLE_NAME_RULE,
+        ))
+    }
 }
 
 impl Verdict {
+    /// Checks the values a verdict read from a file holds against what a study can produce:
+    /// at least one run and one variant, portable names (they become file names and links in
+    /// the report), probabilities in [0, 1] that equal passes / runs, intervals in [0, 1] with
+    /// their bounds in order, finite positive powers, and a target exactly where a minimum
+    /// power search gave one.
+    pub fn check(&self) -> Result<(), BadValue> {
+        portable("study".into(), &self.study)?;
+        if self.runs == 0 {
+            return Err(bad("runs".into(), 0, "a verdict counts at least one run"));
+        }
+        if !(self.confidence > 0.0 && self.confidence < 1.0) {
+            return Err(bad(
+                "confidence".into(),
+                shown(Some(self.confidence)),
+                "a confidence level: strictly between 0 and 1",
+            ));
+        }
+        if let Some(t) = self.target_pass_probability
+            && !(t > 0.0 && t < 1.0)
+        {
+            return Err(bad(
+                "target_pass_probability".into(),
+                number(t),
+                "a target probability: strictly between 0 and 1, or null without a power search",
+            ));
+        }
+        if self.variants.is_empty() {
+            return Err(bad(
+                "variants".into(),
+                "[]",
+                "a verdict has at least one variant",
+            ));
+        }
+        for (i, v) in self.variants.iter().enumerate() {
+            let at = format!("variants[{i}]");
+            portable(format!("{at}.variant"), &v.variant)?;
+            if v.runs > self.runs {
+                return Err(bad(
+                    format!("{at}.runs"),
+                    v.runs,
+                    format_args!("at most the verdict's runs ({})", self.runs),
+                ));
+            }
+            binomial(
+                &at,
+                v.runs,
+                v.passes,
+                v.pass_probability,
+                (v.ci_low, v.ci_high),
+            )?;
+            power(format!("{at}.mcr_kw"), v.mcr_kw)?;
+            power(format!("{at}.available_power_kw"), v.available_power_kw)?;
+            for (key, x) in [
+                ("power_limit_kw", v.power_limit_kw),
+                ("minimum_power_kw", v.minimum_power_kw),
+                ("minimum_power_limited_kw", v.minimum_power_limited_kw),
+            ] {
+                if let Some(x) = x {
+                    power(format!("{at}.{key}"), x)?;
+                }
+            }
+            if v.meets_target.is_some() != self.target_pass_probability.is_some() {
+                return Err(bad(
+                    format!("{at}.meets_target"),
+                    v.meets_target.map_or("null".to_string(), |m| m.to_string()),
+                    "true or false with a target_pass_probability, null without one",
+                ));
+            }
+            if let Some([lo, hi]) = v.search_range_kw {
+                power(format!("{at}.search_range_kw[0]"), lo)?;
+                power(format!("{at}.search_range_kw[1]"), hi)?;
+                if lo > hi {
+                    return Err(bad(
+                        format!("{at}.search_range_kw"),
+                        format_args!("[{}, {}]", number(lo), number(hi)),
+                        "the lower end first",
+                    ));
+                }
+            }
+            if v.above_search_range > v.runs {
+                return Err(bad(
+                    format!("{at}.above_search_range"),
+                    v.above_search_range,
+                    format_args!("at most the runs ({})", v.runs),
+                ));
+            }
+            for (j, c) in v.power_curve.iter().enumerate() {
+                let at = format!("{at}.power_curve[{j}]");
+                power(format!("{at}.mcr_kw"), c.mcr_kw)?;
+                let p = (v.runs > 0).then_some(c.pass_probability);
+                binomial(&at, v.runs, c.passes, p, (c.ci_low, c.ci_high))?;
+                if v.runs == 0 && !c.pass_probability.is_nan() {
+                    return Err(bad(
+                        format!("{at}.pass_probability"),
+                        number(c.pass_probability),
+                        "null without runs",
+                    ));
+                }
+            }
+            for (j, s) in v.scenarios.iter().enumerate() {
+                let at = format!("{at}.scenarios[{j}]");
+                portable(format!("{at}.scenario"), &s.scenario)?;
+                binomial(
+                    &at,
+                    s.runs,
+                    s.passes,
+                    s.pass_probability,
+                    (s.ci_low, s.ci_high),
+                )?;
+                if let Some(m) = s.minimum_power_kw {
+                    power(format!("{at}.minimum_power_kw"), m)?;
+                }
+                for (k, cell) in s.failure_map.iter().enumerate() {
+                    if cell.failures > cell.runs {
+                        return Err(bad(
+                            format!("{at}.failure_map[{k}].failures"),
+                            cell.failures,
+                            format_args!("at most the cell's runs ({})", cell.runs),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The verdict as `verdict.json` text: pretty-printed, keys sorted at every level (the
     /// order of every verdict.json so far, which was written from a sorted JSON map).
     pub fn to_json(&self) -> Result<String, VerdictError> {
@@ -334,6 +673,160 @@ mod tests {
         assert!(text.contains(r#""pass_probability":null"#), "{text}");
         let back: PowerCurvePoint = serde_json::from_str(&text).unwrap();
         assert!(back.pass_probability.is_nan() && back.ci_high == 1.0);
+    }
+
+    /// A verdict.json that `study run` wrote (a two-run study of one variant).
+    const WRITTEN: &str =
+        include_str!("../../../tests/corpus/verdict-probability-above-one/good/verdict.json");
+
+    /// Reads `text` as `verdict.json` of a fresh folder.
+    fn read_text(name: &str, text: &str) -> Result<Verdict, VerdictError> {
+        let dir =
+            std::env::temp_dir().join(format!("weatherly-verdict-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(VERDICT_FILE), text).unwrap();
+        let v = read(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        v
+    }
+
+    /// `WRITTEN` with `edit` applied to its JSON.
+    fn edited(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(WRITTEN).unwrap();
+        edit(&mut v);
+        serde_json::to_string_pretty(&v).unwrap()
+    }
+
+    #[test]
+    fn a_written_verdict_reads_back_and_writes_the_same_keys() {
+        let v = read_text("written", WRITTEN).unwrap();
+        assert_eq!(v.variants[0].runs, 2);
+        let again = v.to_json().unwrap();
+        assert_eq!(read_text("again", &again).unwrap(), v);
+    }
+
+    #[test]
+    fn every_key_is_required_and_no_other_is_read() {
+        for (path, key) in [
+            ("/target_pass_probability", "target_pass_probability"),
+            (
+                "/variants/0/pass_probability",
+                "variants[0].pass_probability",
+            ),
+            ("/variants/0/meets_target", "variants[0].meets_target"),
+            (
+                "/variants/0/scenarios/0/minimum_power_kw",
+                "variants[0].scenarios[0].minimum_power_kw",
+            ),
+            (
+                "/variants/0/imo/eedi/phases/0/error",
+                "variants[0].imo.eedi.phases[0].error",
+            ),
+        ] {
+            let text = edited(|v| {
+                let (parent, last) = path.rsplit_once('/').unwrap();
+                v.pointer_mut(parent)
+                    .unwrap()
+                    .as_object_mut()
+                    .unwrap()
+                    .remove(last);
+            });
+            let e = read_text("missing", &text).unwrap_err();
+            assert!(matches!(e, VerdictError::Missing { .. }), "{path}: {e}");
+            assert!(
+                e.to_string().contains(&format!("key `{key}` is missing")),
+                "{e}"
+            );
+        }
+        let text = edited(|v| {
+            v["variants"][0]["pass_probabilty"] = serde_json::json!(1.0);
+        });
+        let e = read_text("unknown", &text).unwrap_err().to_string();
+        assert!(
+            e.contains("key `variants[0].pass_probabilty` is not a key"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn values_no_study_produces_are_refused_naming_the_key() {
+        use serde_json::json;
+        let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+            (
+                Box::new(|v| v["variants"][0]["pass_probability"] = json!(1.7)),
+                "variants[0].pass_probability` = 1.7",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["pass_probability"] = json!(0.5)),
+                "passes / runs = 2/2",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["pass_probability"] = json!(null)),
+                "variants[0].pass_probability` = null",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["passes"] = json!(3)),
+                "variants[0].passes` = 3: at most the runs (2)",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["ci_low"] = json!(-0.1)),
+                "variants[0].ci_low` = -0.1",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["ci_low"] = json!(null)),
+                "variants[0].ci_low` = NaN",
+            ),
+            (
+                Box::new(|v| {
+                    v["variants"][0]["ci_low"] = json!(0.9);
+                    v["variants"][0]["ci_high"] = json!(0.5)
+                }),
+                "at most ci_high (0.5)",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["scenarios"][0]["ci_high"] = json!(2)),
+                "variants[0].scenarios[0].ci_high` = 2",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["variant"] = json!("../../x")),
+                "variants[0].variant` = \"../../x\"",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["scenarios"][0]["scenario"] = json!("a|b")),
+                "scenarios[0].scenario",
+            ),
+            (Box::new(|v| v["study"] = json!("# Heading")), "key `study`"),
+            (Box::new(|v| v["runs"] = json!(0)), "key `runs` = 0"),
+            (
+                Box::new(|v| v["variants"] = json!([])),
+                "key `variants` = []",
+            ),
+            (
+                Box::new(|v| v["confidence"] = json!(1.5)),
+                "key `confidence` = 1.5",
+            ),
+            (
+                Box::new(|v| v["target_pass_probability"] = json!(0.9)),
+                "variants[0].meets_target` = null",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["mcr_kw"] = json!(-1)),
+                "variants[0].mcr_kw` = -1",
+            ),
+            (
+                Box::new(|v| v["variants"][0]["runs"] = json!(5)),
+                "variants[0].runs` = 5",
+            ),
+        ];
+        for (edit, needle) in cases {
+            let e = read_text("bad", &edited(edit)).unwrap_err();
+            assert!(matches!(e, VerdictError::Invalid { .. }), "{needle}: {e}");
+            let m = e.to_string();
+            assert!(
+                m.contains("verdict.json") && m.contains(needle),
+                "{needle}: {m}"
+            );
+        }
     }
 
     #[test]
