@@ -19,8 +19,50 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(2)
         }
+    }
+}
+
+/// The error and its causes on one line, `: `-separated, each cause once: most errors already
+/// print their cause (`cannot read `f`: Permission denied`), and printing the chain after it
+/// would repeat it.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.ends_with(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::message;
+
+    #[test]
+    fn a_cause_that_its_error_already_prints_is_not_repeated() {
+        let io = std::io::Error::other("No space left on device");
+        #[derive(Debug, thiserror::Error)]
+        #[error("cannot write `x`: {source}")]
+        struct Printed {
+            source: std::io::Error,
+        }
+        let e = anyhow::Error::new(Printed { source: io });
+        assert_eq!(message(&e), "cannot write `x`: No space left on device");
+        // A context that does not print its cause keeps it.
+        let e = anyhow::Error::new(std::io::Error::other("Read-only file system"))
+            .context("writing `out/verdict.json`");
+        assert_eq!(
+            message(&e),
+            "writing `out/verdict.json`: Read-only file system"
+        );
     }
 }
