@@ -6,6 +6,11 @@
 //! static_drift,6,-0.0872,0,-7.50e-4,6.20e-4,3.50e-4,2e-5
 //! ```
 //!
+//! `kind` is the type of test, one of [`KINDS`]: `static_drift` (oblique towing, r' = 0),
+//! `cmt` (circular motion, r' ≠ 0) or `combined` (drift and rotation, r' ≠ 0), optionally
+//! followed by `_` and a label of letters, digits and `_` that keeps a series apart for
+//! `--exclude-kind` (`cmt_6kn_suspect`). Every column appears once.
+//!
 //! Required columns: `kind`, `v_prime`, `r_prime` and at least one of `x_prime`, `y_prime`,
 //! `n_prime`, `k_prime`. Optional: `speed_kn` and uncertainties `u_x`, `u_y`, `u_n`, `u_k`
 //! (the fit then weights by 1/u²). An empty cell means "not measured". v' = v/U with v positive
@@ -21,6 +26,25 @@ use crate::config::check::TableSource;
 
 /// What the messages call these files.
 const WHAT: &str = "captive tests";
+
+/// The test types a `kind` starts with.
+pub const KINDS: [&str; 3] = ["static_drift", "cmt", "combined"];
+
+/// The test type of `kind` (one of [`KINDS`], alone or followed by `_` and a label of ASCII
+/// letters, digits and `_`), if it is one.
+fn test_type(kind: &str) -> Option<&'static str> {
+    KINDS.into_iter().find(|base| {
+        kind == *base
+            || kind
+                .strip_prefix(base)
+                .and_then(|r| r.strip_prefix('_'))
+                .is_some_and(|label| {
+                    !label.is_empty()
+                        && !label.ends_with('_')
+                        && label.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                })
+    })
+}
 
 /// The non-dimensionalisation of a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,6 +126,20 @@ pub fn parse(
                     format!("unknown column `{unknown}` (allowed: {})", known.join(", ")),
                 ));
             }
+            // A repeated column would leave it open which value is the measurement (only the
+            // first was read).
+            for (j, name) in names.iter().enumerate() {
+                if let Some(first) = names[..j].iter().position(|n| n == name) {
+                    return Err(at(
+                        number,
+                        format!(
+                            "column `{name}` appears twice (columns {} and {}); each column appears once",
+                            first + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+            }
             header = Some(names);
             continue;
         };
@@ -142,10 +180,38 @@ pub fn parse(
         }
         let uncertainty = [get("u_x")?, get("u_y")?, get("u_n")?, get("u_k")?];
         if let Some(u) = uncertainty.iter().flatten().find(|u| **u <= 0.0) {
-            return Err(at(number, format!("uncertainty {u} must be > 0")));
+            return Err(at(
+                number,
+                format!(
+                    "uncertainty {} must be > 0",
+                    crate::config::format::number(*u)
+                ),
+            ));
+        }
+        let kind = fields[kind_index];
+        let Some(test) = test_type(kind) else {
+            return Err(at(
+                number,
+                format!(
+                    "column `kind` = `{}`: allowed are {}, alone or followed by `_` and a label of letters, digits and `_` (e.g. cmt_6kn_suspect)",
+                    kind.escape_debug(),
+                    KINDS.join(", ")
+                ),
+            ));
+        };
+        // The kind must describe the motion: only a rotating test has r' ≠ 0.
+        let rotates = r != 0.0;
+        if rotates != (test != "static_drift") {
+            return Err(at(
+                number,
+                format!(
+                    "kind `{kind}` with r_prime = {}: a static_drift test has r_prime = 0, a cmt or combined test r_prime ≠ 0",
+                    crate::config::format::number(r)
+                ),
+            ));
         }
         points.push(CaptivePoint {
-            kind: fields[kind_index].to_string(),
+            kind: kind.to_string(),
             speed_kn: get("speed_kn")?,
             v_prime: v,
             r_prime: r,
@@ -163,7 +229,8 @@ pub fn parse(
         return Err(whole("no data rows".to_string()));
     }
     if basis == Basis::PrimeL2 {
-        // X'(MMG) = X'(L²)·L/d, the same factor for every load (handbook model.md §1.3).
+        // X'(MMG) = X'(L²)·L/d, the same factor for every load: the two bases differ only in the
+        // reference area (L² against L·d) and length (L in both).
         let factor = lpp_m / draught_m;
         for p in &mut points {
             for v in p.loads.iter_mut().chain(p.uncertainty.iter_mut()).flatten() {
@@ -180,12 +247,12 @@ mod tests {
 
     #[test]
     fn parses_and_converts_the_basis() {
-        let text = "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic,-0.1,0,0.001,1e-5\ncmt,0,0.2,,\n";
+        let text = "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic_drift,-0.1,0,0.001,1e-5\ncmt,0,0.2,,\n";
         let err = parse(text, "t.csv", 355.0, 14.5);
         // The second row measures nothing: rejected with its line number.
         assert!(err.unwrap_err().to_string().contains("line 4"));
         let text =
-            "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic,-0.1,0,0.001,1e-5\n";
+            "# basis: prime_l2\nkind,v_prime,r_prime,y_prime,u_y\nstatic_drift,-0.1,0,0.001,1e-5\n";
         let (pts, basis) = parse(text, "t.csv", 355.0, 14.5).unwrap();
         assert_eq!(basis, Basis::PrimeL2);
         assert!((pts[0].loads[1].unwrap() - 0.001 * 355.0 / 14.5).abs() < 1e-15);
@@ -193,9 +260,67 @@ mod tests {
     }
 
     #[test]
+    fn unknown_kinds_and_repeated_columns_are_refused() {
+        let parse_rows = |header: &str, rows: &str| {
+            parse(
+                &format!("# basis: mmg_ld\n{header}\n{rows}"),
+                "t.csv",
+                1.0,
+                1.0,
+            )
+        };
+        let header = "kind,v_prime,r_prime,y_prime";
+        // A misspelt kind was fitted as a kind of its own (and escaped --exclude-kind).
+        for (rows, needles) in [
+            (
+                "statc_drift,-0.1,0,1\n",
+                &["line 3", "column `kind` = `statc_drift`", "static_drift"][..],
+            ),
+            (",-0.1,0,1\n", &["line 3", "column `kind` = ``"]),
+            ("static_drift_,-0.1,0,1\n", &["`static_drift_`"]),
+            ("cmt label,0,0.2,1\n", &["`cmt label`"]),
+            // The kind must fit the motion: a static drift test does not rotate, a circular
+            // motion test does.
+            (
+                "static_drift,-0.1,0.2,1\n",
+                &["line 3", "static_drift", "r_prime"],
+            ),
+            ("cmt,0,0,1\n", &["line 3", "cmt", "r_prime"]),
+        ] {
+            let e = parse_rows(header, rows).unwrap_err().to_string();
+            for n in needles {
+                assert!(e.contains(n), "{rows:?}: {e}");
+            }
+        }
+        for kind in [
+            "static_drift",
+            "static_drift_efd",
+            "cmt_6kn_suspect",
+            "combined_2",
+        ] {
+            let r = if kind.starts_with("static") { 0.0 } else { 0.2 };
+            let (pts, _) = parse_rows(header, &format!("{kind},-0.1,{r},1\n")).unwrap();
+            assert_eq!(pts[0].kind, kind);
+        }
+        // A repeated column: which of the two values is the measurement?
+        let e = parse_rows("kind,v_prime,r_prime,y_prime,y_prime", "cmt,0,0.2,1,2\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 2") && e.contains("`y_prime`") && e.contains("columns 4 and 5"),
+            "{e}"
+        );
+        // Numbers in messages read as written.
+        let e = parse_rows("kind,v_prime,r_prime,y_prime,u_y", "cmt,0,0.2,1,-1e-300\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("-1e-300"), "{e}");
+    }
+
+    #[test]
     fn errors_name_the_problem() {
         let e = parse(
-            "kind,v_prime,r_prime,y_prime\na,0.1,0,1\n",
+            "kind,v_prime,r_prime,y_prime\nstatic_drift,0.1,0,1\n",
             "t.csv",
             1.0,
             1.0,
@@ -213,7 +338,7 @@ mod tests {
         .to_string();
         assert!(e.contains("z_prime"), "{e}");
         let e = parse(
-            "# basis: mmg_ld\nkind,v_prime,r_prime,y_prime\na,x,0,1\n",
+            "# basis: mmg_ld\nkind,v_prime,r_prime,y_prime\nstatic_drift,x,0,1\n",
             "t.csv",
             1.0,
             1.0,
