@@ -276,14 +276,15 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
     } else {
         writeln!(
             stdout,
-            "{kind:?}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
+            "{kind}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
              speed            {speed:8.2} kn (required {req:.2} kn; headway mean {hw:.2}, min {hmin:.2} kn)\n\
              heading error    {err:8.2} deg (max in the last {win:.0} s)\n\
              rudder           {mr:8.2} deg mean, {pr:.2} deg peak\n\
              time to turn     {turn}\n\
              engine           {load}\n\
              verdict          {verdict}",
-            kind = s.kind,
+            // The scenario's word as study files write it (`advance_into_weather`).
+            kind = json!(s.kind).as_str().unwrap_or_default(),
             ship = ship.name,
             v0 = mps_to_knots(s.initial_speed_mps),
             h0 = rad_to_deg(result.initial_heading_rad),

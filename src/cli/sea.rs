@@ -96,7 +96,8 @@ fn run_spectrum(a: &SpectrumArgs) -> Result<ExitCode> {
     let mut out = std::io::stdout().lock();
     if a.json {
         let v = json!({
-            "spectrum": format!("{:?}", a.spectrum).to_lowercase(),
+            // The spelling of --spectrum, not Rust's name of the variant.
+            "spectrum": a.spectrum.to_possible_value().map(|v| v.get_name().to_string()),
             "hs_m": hs,
             "tp_s": tp,
             "gamma": if a.spectrum == SpectrumName::Jonswap { json!(gamma) } else { Value::Null },

@@ -121,7 +121,8 @@ pub enum FitError {
     },
     /// The regressors are linearly dependent (e.g. repeated test conditions only).
     #[error(
-        "{component}: the test conditions do not separate the terms {terms:?} (singular least-squares problem)"
+        "{component}: the test conditions do not separate the terms {} (singular least-squares problem)",
+        .terms.join(", ")
     )]
     Singular {
         /// Component prefix.
@@ -435,6 +436,19 @@ pub fn grid_uncertainty(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_singular_fit_names_its_terms_as_words() {
+        let e = FitError::Singular {
+            component: "y",
+            terms: vec!["y_v".to_string(), "y_r".to_string()],
+        };
+        let m = e.to_string();
+        assert!(
+            m.contains("the terms y_v, y_r (singular") && !m.contains('"'),
+            "{m}"
+        );
+    }
 
     fn point(v: f64, r: f64, loads: [Option<f64>; 4]) -> CaptivePoint {
         CaptivePoint {

@@ -277,7 +277,10 @@ impl Level2Config {
                 && a.wind_speed_mps.is_finite()
                 && a.wind_speed_mps >= 0.0)
         {
-            return bad(format!("adverse conditions must be ≥ 0, got {a:?}"));
+            return bad(format!(
+                "adverse conditions must be ≥ 0, got h_s = {} m, V_w = {} m/s",
+                a.hs_m, a.wind_speed_mps
+            ));
         }
         Ok(())
     }
@@ -894,6 +897,22 @@ pub fn assess(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn invalid_adverse_conditions_read_as_numbers_not_as_rust() {
+        let config = Level2Config {
+            adverse_override: Some(AdverseConditions {
+                hs_m: -1.0,
+                wind_speed_mps: 19.0,
+            }),
+            ..Level2Config::default()
+        };
+        let m = config.validate().unwrap_err().to_string();
+        assert!(
+            m.contains("h_s = -1 m, V_w = 19 m/s") && !m.contains("AdverseConditions"),
+            "{m}"
+        );
+    }
     use crate::physics::resistance::Resistance;
     use crate::physics::wave_drift::WaveDriftData;
     use crate::physics::wind::{WindTable, apparent_wind_angle};
