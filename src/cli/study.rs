@@ -404,7 +404,10 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
 
 fn diff(a: &DiffArgs) -> Result<ExitCode> {
     if !(a.level > 0.0 && a.level < 1.0) {
-        bail!("--level = {}: must be in (0, 1)", a.level);
+        bail!(
+            "--level = {}: must be in (0, 1)",
+            weatherly::config::check::number(a.level)
+        );
     }
     let old = weatherly::study::verdict::read(&a.old)?;
     let new = weatherly::study::verdict::read(&a.new)?;

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::stats::two_proportion_p_value;
 use super::verdict::Verdict;
+use crate::config::format::number;
 
 /// One variant (or scenario) present in both studies.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -152,7 +153,9 @@ pub fn text(d: &Diff) -> String {
             Some(false) => "misses the target",
             None => "no target",
         };
-        let kw = |x: Option<f64>| x.map_or("–".to_string(), |x| format!("{x:.0} kW"));
+        // Whole kW, in the compact form of messages (a huge value is 1e300, not 301 digits).
+        let kw =
+            |x: Option<f64>| x.map_or("–".to_string(), |x| format!("{} kW", number(x.round())));
         lines.push(format!(
             "{} {}: {} → {}; minimum power {} → {}",
             if v.flipped() { "FLIP" } else { "same" },
@@ -191,7 +194,7 @@ pub fn text(d: &Diff) -> String {
             .chain(&d.scenarios)
             .filter(|s| s.significant)
             .count(),
-        d.level
+        number(d.level)
     ));
     lines.join("\n")
 }
@@ -308,6 +311,15 @@ mod tests {
             t.contains("FLIP a") && t.contains("SHIFT a") && t.contains("1 verdict(s) flipped"),
             "{t}"
         );
+        // Numbers print compactly, never with hundreds of digits.
+        let mut huge = old.clone();
+        huge.variants[0].minimum_power_kw = Some(1e300);
+        let t = text(&diff(&huge, &huge, 1e-300));
+        assert!(
+            t.contains("1e300 kW → 1e300 kW") && t.contains("at level 1e-300"),
+            "{t}"
+        );
+        assert!(!t.contains("0000000000"), "{t}");
         // Identical studies: nothing.
         let same = diff(&old, &old, 0.05);
         assert!(
