@@ -389,10 +389,11 @@ fn bad(key: String, value: impl std::fmt::Display, allowed: impl std::fmt::Displ
     }
 }
 
-/// A value shown in a message: numbers as [`number`] prints them, none as `null` (as the file
-/// writes it).
+/// A value shown in a message: numbers as [`number`] prints them; none, and NaN (which the
+/// file holds as null), as `null`.
 fn shown(x: Option<f64>) -> String {
-    x.map_or_else(|| "null".to_string(), number)
+    x.filter(|x| !x.is_nan())
+        .map_or_else(|| "null".to_string(), number)
 }
 
 /// `x` is a probability: finite and in [0, 1].
@@ -750,76 +751,81 @@ mod tests {
 
     #[test]
     fn values_no_study_produces_are_refused_naming_the_key() {
-        use serde_json::json;
-        let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+        use serde_json::{Value, json};
+        let v0 = "/variants/0";
+        let cases: Vec<(Vec<(String, Value)>, &str)> = [
             (
-                Box::new(|v| v["variants"][0]["pass_probability"] = json!(1.7)),
+                vec![("/pass_probability", json!(1.7))],
                 "variants[0].pass_probability` = 1.7",
             ),
             (
-                Box::new(|v| v["variants"][0]["pass_probability"] = json!(0.5)),
+                vec![("/pass_probability", json!(0.5))],
                 "passes / runs = 2/2",
             ),
             (
-                Box::new(|v| v["variants"][0]["pass_probability"] = json!(null)),
+                vec![("/pass_probability", json!(null))],
                 "variants[0].pass_probability` = null",
             ),
             (
-                Box::new(|v| v["variants"][0]["passes"] = json!(3)),
+                vec![("/passes", json!(3))],
                 "variants[0].passes` = 3: at most the runs (2)",
             ),
+            (vec![("/ci_low", json!(-0.1))], "variants[0].ci_low` = -0.1"),
+            (vec![("/ci_low", json!(null))], "variants[0].ci_low` = null"),
             (
-                Box::new(|v| v["variants"][0]["ci_low"] = json!(-0.1)),
-                "variants[0].ci_low` = -0.1",
-            ),
-            (
-                Box::new(|v| v["variants"][0]["ci_low"] = json!(null)),
-                "variants[0].ci_low` = NaN",
-            ),
-            (
-                Box::new(|v| {
-                    v["variants"][0]["ci_low"] = json!(0.9);
-                    v["variants"][0]["ci_high"] = json!(0.5)
-                }),
+                vec![("/ci_low", json!(0.9)), ("/ci_high", json!(0.5))],
                 "at most ci_high (0.5)",
             ),
             (
-                Box::new(|v| v["variants"][0]["scenarios"][0]["ci_high"] = json!(2)),
+                vec![("/scenarios/0/ci_high", json!(2))],
                 "variants[0].scenarios[0].ci_high` = 2",
             ),
             (
-                Box::new(|v| v["variants"][0]["variant"] = json!("../../x")),
+                vec![("/variant", json!("../../x"))],
                 "variants[0].variant` = \"../../x\"",
             ),
             (
-                Box::new(|v| v["variants"][0]["scenarios"][0]["scenario"] = json!("a|b")),
+                vec![("/scenarios/0/scenario", json!("a|b"))],
                 "scenarios[0].scenario",
             ),
-            (Box::new(|v| v["study"] = json!("# Heading")), "key `study`"),
-            (Box::new(|v| v["runs"] = json!(0)), "key `runs` = 0"),
+            (vec![("/mcr_kw", json!(-1))], "variants[0].mcr_kw` = -1"),
+            (vec![("/runs", json!(5))], "variants[0].runs` = 5"),
+        ]
+        .into_iter()
+        .map(|(edits, needle)| {
+            let edits = edits
+                .into_iter()
+                .map(|(k, x)| (format!("{v0}{k}"), x))
+                .collect();
+            (edits, needle)
+        })
+        .chain([
             (
-                Box::new(|v| v["variants"] = json!([])),
+                vec![("/study".to_string(), json!("# Heading"))],
+                "key `study`",
+            ),
+            (vec![("/runs".to_string(), json!(0))], "key `runs` = 0"),
+            (
+                vec![("/variants".to_string(), json!([]))],
                 "key `variants` = []",
             ),
             (
-                Box::new(|v| v["confidence"] = json!(1.5)),
+                vec![("/confidence".to_string(), json!(1.5))],
                 "key `confidence` = 1.5",
             ),
             (
-                Box::new(|v| v["target_pass_probability"] = json!(0.9)),
+                vec![("/target_pass_probability".to_string(), json!(0.9))],
                 "variants[0].meets_target` = null",
             ),
-            (
-                Box::new(|v| v["variants"][0]["mcr_kw"] = json!(-1)),
-                "variants[0].mcr_kw` = -1",
-            ),
-            (
-                Box::new(|v| v["variants"][0]["runs"] = json!(5)),
-                "variants[0].runs` = 5",
-            ),
-        ];
-        for (edit, needle) in cases {
-            let e = read_text("bad", &edited(edit)).unwrap_err();
+        ])
+        .collect();
+        for (edits, needle) in cases {
+            let text = edited(|v| {
+                for (pointer, x) in edits {
+                    *v.pointer_mut(&pointer).unwrap() = x;
+                }
+            });
+            let e = read_text("bad", &text).unwrap_err();
             assert!(matches!(e, VerdictError::Invalid { .. }), "{needle}: {e}");
             let m = e.to_string();
             assert!(
