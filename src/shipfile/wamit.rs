@@ -1449,4 +1449,42 @@ mod tests {
         assert!(matches!(e, WamitError::Read { .. }), "{m}");
         assert!(m.contains(&missing.display().to_string()), "{m}");
     }
+
+    #[test]
+    fn a_fifo_or_a_device_is_refused_instead_of_read_forever() {
+        let fifo =
+            std::env::temp_dir().join(format!("weatherly_wamit_fifo_{}.8", std::process::id()));
+        let _ = std::fs::remove_file(&fifo);
+        assert!(
+            std::process::Command::new("mkfifo")
+                .arg(&fifo)
+                .status()
+                .unwrap()
+                .success()
+        );
+        // Opening the FIFO blocked here until a writer came (none does): the test would hang.
+        let fifo_error = read_mean_drift(&fifo, &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        let qtf_error = read_difference_qtf(&fifo, &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        let _ = std::fs::remove_file(&fifo);
+        for m in [fifo_error, qtf_error] {
+            assert!(
+                m.contains("WAMIT file") && m.contains("a FIFO (named pipe)"),
+                "{m}"
+            );
+        }
+        let m = read_mean_drift(Path::new("/dev/zero"), &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("/dev/zero") && m.contains("a character device"),
+            "{m}"
+        );
+    }
 }
