@@ -572,11 +572,31 @@ fn resolve_propeller(
             pitch_ratio,
             area_ratio,
         } => {
+            // Each geometry value against the B-series regression range (Oosterveld & van
+            // Oossanen 1975), named by its own key and printed as written.
+            let range = |r: &std::ops::RangeInclusive<f64>| (*r.start(), *r.end());
+            let blades = &c.count(
+                "propeller.open_water.blades",
+                *blades,
+                (
+                    *wageningen::BLADES_RANGE.start(),
+                    *wageningen::BLADES_RANGE.end(),
+                ),
+            )?;
+            let (lo, hi) = range(&wageningen::PITCH_RATIO_RANGE);
+            let pitch_ratio =
+                &c.within("propeller.open_water.pitch_ratio", *pitch_ratio, lo, hi)?;
+            let (lo, hi) = range(&wageningen::AREA_RATIO_RANGE);
+            let area_ratio = &c.within("propeller.open_water.area_ratio", *area_ratio, lo, hi)?;
             let issues = wageningen::validity_issues(*blades, *pitch_ratio, *area_ratio);
             if !issues.is_empty() {
                 return Err(c.invalid(
                     "propeller.open_water",
-                    format!("Z = {blades}, P/D = {pitch_ratio}, A_E/A_0 = {area_ratio}"),
+                    format!(
+                        "Z = {blades}, P/D = {}, A_E/A_0 = {}",
+                        number(*pitch_ratio),
+                        number(*area_ratio)
+                    ),
                     format!("outside the B-series regression: {}", issues.join("; ")),
                 ));
             }

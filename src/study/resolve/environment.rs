@@ -8,6 +8,7 @@ use super::{
     WindSpeedModel,
 };
 use crate::config::Check;
+use crate::config::check::number;
 use crate::config::ranges;
 use crate::config::vocabulary::{
     GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WindSpeedFrom, Word,
@@ -87,8 +88,8 @@ pub(super) fn resolve_environment(
             if lo >= hi {
                 return Err(ctx.invalid(
                     "environment.hs_min_m",
-                    lo,
-                    format!("must be below hs_max_m = {hi}"),
+                    number(lo),
+                    format!("must be below hs_max_m = {}", number(hi)),
                 ));
             }
             let diagram = if e.hs_min_m.is_some() || e.hs_max_m.is_some() {
