@@ -212,7 +212,14 @@ mod tests {
         assert!((ship.propeller.open_water.thrust_coefficient(0.0) - 0.2923).abs() < 1e-4);
         let m = message(&text.replace("blades = 4", "blades = 9"));
         assert!(
-            m.contains("propeller.open_water") && m.contains("Z = 9"),
+            m.contains("key `propeller.open_water.blades` = 9: allowed range is 2 to 7"),
+            "{m}"
+        );
+        let m = message(&text.replace("pitch_ratio = 0.721", "pitch_ratio = 1e300"));
+        assert!(
+            m.contains(
+                "key `propeller.open_water.pitch_ratio` = 1e300: allowed range is 0.5 to 1.4"
+            ),
             "{m}"
         );
     }
