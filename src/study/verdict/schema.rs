@@ -556,6 +556,37 @@ impl Verdict {
                     power(format!("{at}.{key}"), x)?;
                 }
             }
+            if self.variants[..i].iter().any(|w| w.variant == v.variant) {
+                return Err(bad(
+                    format!("{at}.variant"),
+                    format_args!("\"{}\"", v.variant),
+                    "variant names are unique (study diff matches variants by name)",
+                ));
+            }
+            // What the minimum power means decides whether there is one (and its limited
+            // power beside it): a "found" minimum that reads as none was a silent loss.
+            let has_minimum = matches!(
+                v.minimum_power_status,
+                MinimumPowerStatus::Found | MinimumPowerStatus::AtOrBelowRangeMinimum
+            );
+            for (key, x) in [
+                ("minimum_power_kw", v.minimum_power_kw),
+                ("minimum_power_limited_kw", v.minimum_power_limited_kw),
+            ] {
+                if x.is_some() != has_minimum {
+                    return Err(bad(
+                        format!("{at}.{key}"),
+                        shown(x),
+                        format_args!(
+                            "a number of kW with minimum_power_status \"found\" or \"at_or_below_range_minimum\", null otherwise (the status is {})",
+                            serde_json::to_value(v.minimum_power_status)
+                                .ok()
+                                .and_then(|s| s.as_str().map(|s| format!("\"{s}\"")))
+                                .unwrap_or_default()
+                        ),
+                    ));
+                }
+            }
             if v.meets_target.is_some() != self.target_pass_probability.is_some() {
                 return Err(bad(
                     format!("{at}.meets_target"),
@@ -597,6 +628,13 @@ impl Verdict {
             for (j, s) in v.scenarios.iter().enumerate() {
                 let at = format!("{at}.scenarios[{j}]");
                 portable(format!("{at}.scenario"), &s.scenario)?;
+                if v.scenarios[..j].iter().any(|o| o.scenario == s.scenario) {
+                    return Err(bad(
+                        format!("{at}.scenario"),
+                        format_args!("\"{}\"", s.scenario),
+                        "scenario names are unique within a variant",
+                    ));
+                }
                 binomial(
                     &at,
                     s.runs,
@@ -790,6 +828,14 @@ mod tests {
             ),
             (vec![("/mcr_kw", json!(-1))], "variants[0].mcr_kw` = -1"),
             (vec![("/runs", json!(5))], "variants[0].runs` = 5"),
+            (
+                vec![("/minimum_power_status", json!("found"))],
+                "variants[0].minimum_power_kw` = null: a number of kW with minimum_power_status",
+            ),
+            (
+                vec![("/minimum_power_kw", json!(20000.0))],
+                "(the status is \"no_search\")",
+            ),
         ]
         .into_iter()
         .map(|(edits, needle)| {
@@ -833,6 +879,16 @@ mod tests {
                 "{needle}: {m}"
             );
         }
+        // Two variants of one name: study diff would match the wrong one.
+        let text = edited(|v| {
+            let first = v["variants"][0].clone();
+            v["variants"].as_array_mut().unwrap().push(first);
+        });
+        let m = read_text("twice", &text).unwrap_err().to_string();
+        assert!(
+            m.contains("variants[1].variant` = \"base\": variant names are unique"),
+            "{m}"
+        );
     }
 
     #[test]
