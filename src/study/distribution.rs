@@ -30,6 +30,7 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 #[cfg(test)]
 use super::stats::ln_gamma;
 use super::stats::{normal_cdf, normal_quantile};
+use crate::config::check::number;
 
 /// The distribution of one sampled input.
 ///
@@ -90,7 +91,7 @@ pub(crate) enum Distribution {
 #[non_exhaustive]
 pub(crate) enum DistributionError {
     /// A parameter that must be finite is not.
-    #[error("{parameter} must be finite (got {value})")]
+    #[error("{parameter} must be finite (got {})", number(*.value))]
     NotFinite {
         /// Family and parameter, e.g. `normal mean`.
         parameter: &'static str,
@@ -98,7 +99,7 @@ pub(crate) enum DistributionError {
         value: f64,
     },
     /// A parameter that must be positive is not.
-    #[error("{parameter} must be > 0 and finite (got {value})")]
+    #[error("{parameter} must be > 0 and finite (got {})", number(*.value))]
     NotPositive {
         /// Family and parameter, e.g. `normal sd`.
         parameter: &'static str,
@@ -106,7 +107,7 @@ pub(crate) enum DistributionError {
         value: f64,
     },
     /// min ≥ max.
-    #[error("{family}: min must be < max (got min = {min}, max = {max})")]
+    #[error("{family}: min must be < max (got min = {}, max = {})", number(*.min), number(*.max))]
     EmptyRange {
         /// `uniform` or `normal`.
         family: &'static str,
@@ -117,7 +118,9 @@ pub(crate) enum DistributionError {
     },
     /// A truncated normal whose truncation range holds no probability in f64.
     #[error(
-        "normal: the truncation range [{min}, {max}] lies too far in the tail (more than 37 sd from the mean) to hold any probability"
+        "normal: the truncation range [{}, {}] lies too far in the tail (more than 37 sd from the mean) to hold any probability",
+        number(*.min),
+        number(*.max)
     )]
     TruncationInTail {
         /// Lower truncation.
@@ -129,7 +132,7 @@ pub(crate) enum DistributionError {
     #[error("choice: empty choice list (values needs at least one value)")]
     EmptyChoice,
     /// A choice value that is not finite.
-    #[error("choice: values must be finite (got {value})")]
+    #[error("choice: values must be finite (got {})", number(*.value))]
     ChoiceNotFinite {
         /// The value.
         value: f64,
@@ -146,7 +149,9 @@ pub(crate) enum DistributionError {
     },
     /// Parameters so extreme that the end quantiles overflow.
     #[error(
-        "{distribution}: the quantile at u = {u:e} is {x}; the parameters are too extreme for finite samples"
+        "{distribution}: the quantile at u = {} is {}; the parameters are too extreme for finite samples",
+        quantile_level(*.u),
+        number(*.x)
     )]
     ExtremeQuantile {
         /// The distribution, as written.
@@ -211,6 +216,18 @@ impl fmt::Display for Distribution {
                 f.write_str(" }")
             }
         }
+    }
+}
+
+/// `u` as messages write it: the two clamping levels as `2^-53` and `1 - 2^-53` (printed as
+/// decimals they read 1.1102230246251565e-16 and 9.999999999999999e-1), others as numbers.
+fn quantile_level(u: f64) -> String {
+    if u == U_MIN {
+        "2^-53".to_string()
+    } else if u == U_MAX {
+        "1 - 2^-53".to_string()
+    } else {
+        number(u)
     }
 }
 
@@ -609,6 +626,55 @@ mod tests {
 
     fn parse(toml_text: &str) -> Result<Distribution, toml::de::Error> {
         toml::from_str::<Inputs>(toml_text).map(|i| i.hs_m)
+    }
+
+    #[test]
+    fn error_messages_print_numbers_compactly() {
+        let cases = [
+            (
+                Distribution::Uniform {
+                    min: 1e300,
+                    max: 1.0,
+                },
+                "uniform: min must be < max (got min = 1e300, max = 1)",
+            ),
+            (
+                Distribution::LogNormal {
+                    median: 4.0,
+                    sigma_ln: 1e300,
+                },
+                "the quantile at u = 1 - 2^-53 is inf",
+            ),
+            (
+                Distribution::LogNormal {
+                    median: -1e-300,
+                    sigma_ln: 1.0,
+                },
+                "lognormal median must be > 0 and finite (got -1e-300)",
+            ),
+            (
+                Distribution::Choice {
+                    values: vec![1.0, f64::INFINITY],
+                    weights: None,
+                },
+                "values must be finite (got inf)",
+            ),
+        ];
+        for (d, needle) in cases {
+            let m = d.validate().unwrap_err().to_string();
+            assert!(m.contains(needle), "{m}");
+            assert!(!m.contains("00000000") && !m.contains("e-1 "), "{m}");
+        }
+        let m = Distribution::Normal {
+            mean: 0.0,
+            sd: 1.0,
+            min: Some(1e300),
+            max: None,
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
+        assert!(m.contains("[1e300, inf]"), "{m}");
     }
 
     #[test]
