@@ -384,7 +384,8 @@ pub(crate) enum WamitError {
     },
     /// A scaling constant is not a finite positive number.
     #[error(
-        "WAMIT file `{file}`: scaling constant {field} = {found}; expected a finite number > 0"
+        "WAMIT file `{file}`: scaling constant {field} = {}; expected a finite number > 0",
+        crate::config::check::number(*.found)
     )]
     InvalidScaling {
         /// The file the scaling was meant for.
@@ -1417,6 +1418,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(m.contains("s.8") && m.contains("length_m = 0"), "{m}");
+        let s = WamitScaling {
+            length_m: -1e300,
+            ..scaling()
+        };
+        let m = parse_mean_drift("10 0 0 1 1 0 1 0\n", "s.8", &s)
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("length_m = -1e300;"), "{m}");
     }
 
     #[test]
