@@ -89,10 +89,22 @@ pub fn parse(text: &str, source: &str) -> Result<WaveDriftTable, TableError> {
         }
         let (omega, heading_deg, speed) = (v[0], v[1], v[2]);
         if omega <= 0.0 {
-            return Err(at(number, format!("omega_rad_s = {omega}: must be > 0")));
+            return Err(at(
+                number,
+                format!(
+                    "omega_rad_s = {}: must be > 0",
+                    crate::config::check::number(omega)
+                ),
+            ));
         }
         if speed < 0.0 {
-            return Err(at(number, format!("speed_mps = {speed}: must be ≥ 0")));
+            return Err(at(
+                number,
+                format!(
+                    "speed_mps = {}: must be ≥ 0",
+                    crate::config::check::number(speed)
+                ),
+            ));
         }
         let beta = wrap_angle(heading_deg.to_radians());
         let key = (speed.to_bits(), beta.to_bits(), omega.to_bits());
@@ -235,5 +247,15 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("header"), "{e}");
+        // Numbers in messages as written, not with hundreds of digits.
+        for (row, needle) in [
+            ("-1e300,0,0,0,0,0,0", "omega_rad_s = -1e300: must be > 0"),
+            ("1,0,-1e-300,0,0,0,0", "speed_mps = -1e-300: must be ≥ 0"),
+        ] {
+            let e = parse(&format!("{HEADER}\n{row}\n"), "f.csv")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{e}");
+        }
     }
 }
