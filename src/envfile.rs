@@ -4,7 +4,6 @@
 //! seed = 1                      # random streams derive from (seed, run index) only
 //!
 //! [waves]                       # [waves], [wind] or both; or `calm = true` and neither
-
 //! from_deg = 0.0                # true direction the waves come from (meteorological)
 //! components = 200              # number of regular wave components
 //! drift = "newman"              # "newman" (default), "mean" or "qtf" (full QTF; long-crested seas only)
