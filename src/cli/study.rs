@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
 
+use super::shown;
 use weatherly::study::resolve::{self, EMBEDDED_DEFAULT_STUDY, RunCount, Study};
 use weatherly::study::runner::{self, RunOptions, Shard};
 use weatherly::study::slurm::{self, SlurmPlan};
@@ -59,7 +60,7 @@ pub struct RunArgs {
     /// Output folder. Default: `reports/<study name>`.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads. Default: all cores.
+    /// Worker threads, 1 to 1024. Default: all cores.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Continue a study: keep the parts already written and run the rest.
@@ -90,8 +91,8 @@ pub fn report(a: &ReportArgs) -> Result<ExitCode> {
     writeln!(
         std::io::stdout(),
         "wrote {} and {}",
-        html.display(),
-        md.display()
+        shown(&html),
+        shown(&md)
     )?;
     Ok(ExitCode::SUCCESS)
 }
@@ -171,7 +172,7 @@ fn describe(study: &Study) -> String {
         .collect();
     let scenarios: Vec<&str> = study.scenarios.iter().map(|s| s.name.as_str()).collect();
     format!(
-        "study `{}`: {runs}, {} design, seed {}; variants: {}; scenarios: {}{}",
+        "study `{}`: {runs}, {} design, seed {}; variants: {}; scenarios: {}{}; at most {}",
         study.name,
         serde_json::to_value(study.sampling.design)
             .ok()
@@ -186,7 +187,8 @@ fn describe(study: &Study) -> String {
                 p.target_pass_probability, p.steps
             ),
             None => String::new(),
-        }
+        },
+        study.cost().describe()
     )
 }
 
@@ -230,26 +232,26 @@ fn shard_from(flag: Option<&str>) -> Result<Shard> {
     }
 }
 
-fn default_out(study: &Study, out: Option<&Path>) -> PathBuf {
-    out.map(Path::to_path_buf)
-        .unwrap_or_else(|| Path::new("reports").join(&study.name))
+/// `--out`, or `reports/<study name>` (placed by `output::names::file_in`, like every path
+/// built from a name).
+fn default_out(study: &Study, out: Option<&Path>) -> Result<PathBuf> {
+    match out {
+        Some(out) => Ok(out.to_path_buf()),
+        None => Ok(weatherly::output::names::file_in(
+            Path::new("reports"),
+            &study.name,
+        )?),
+    }
 }
 
+/// Worker threads of `study run` at most (as `study slurm --threads`): more than a node has
+/// cores only adds memory and scheduling, not speed.
+const MAX_THREADS: usize = 1024;
+
 fn run_study(a: &RunArgs) -> Result<ExitCode> {
-    let (study, study_file) = load(a.file.as_deref())?;
-    let shard = shard_from(a.shard.as_deref())?;
-    let out = default_out(&study, a.out.as_deref());
-    let threads = match a.threads {
-        Some(0) => bail!("--threads = 0: need at least 1"),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the worker threads")?;
     // The first Ctrl-C (or SIGTERM, which Slurm sends before it kills a job) stops new parts
-    // and lets the running ones finish; a second one exits at once.
+    // and lets the running ones finish; a second one exits at once. Installed first, so that
+    // a signal during start-up (reading the inputs, listing the parts) is honoured too.
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register_conditional_shutdown(signal, 130, stop.clone())
@@ -257,6 +259,30 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
         signal_hook::flag::register(signal, stop.clone())
             .context("installing the interrupt handler")?;
     }
+    let threads = match a.threads {
+        Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+        Some(n) => bail!("--threads = {n}: must be in [1, {MAX_THREADS}]"),
+        None => std::thread::available_parallelism().map_or(1, |n| n.get().min(MAX_THREADS)),
+    };
+    let shard = shard_from(a.shard.as_deref())?;
+    let (study, study_file) = load(a.file.as_deref())?;
+    let out = default_out(&study, a.out.as_deref())?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
+    let interrupted = |err: &mut std::io::Stderr, written: u64, skipped: u64| {
+        writeln!(
+            err,
+            "interrupted: {written} parts written this time ({skipped} were already there); every finished part is kept: continue with --resume"
+        )
+        .map(|_| ExitCode::from(130))
+    };
+    if stop.load(Ordering::Relaxed) {
+        return Ok(interrupted(&mut std::io::stderr(), 0, 0)?);
+    }
+    // Held until the reports are written: one process per output folder.
+    let lock = runner::OutputLock::acquire(&out, shard)?;
     let opts = RunOptions {
         out: out.clone(),
         resume: a.resume,
@@ -276,17 +302,23 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             } else {
                 format!(", shard {}/{}", shard.index, shard.count)
             },
-            out.display()
+            shown(&out)
         )?;
     }
-    let summary = pool.install(|| runner::run(&study, &opts, &stop))?;
+    let summary = pool.install(|| runner::run_locked(&study, &opts, &stop, &lock))?;
     if summary.interrupted || stop.load(Ordering::Relaxed) {
+        return Ok(interrupted(
+            &mut err,
+            summary.parts_written,
+            summary.parts_skipped,
+        )?);
+    }
+    for path in &summary.parts_recomputed {
         writeln!(
             err,
-            "interrupted: {} parts written this time ({} were already there); every finished part is kept: continue with --resume",
-            summary.parts_written, summary.parts_skipped
+            "note: run part `{}` could not be read (truncated or corrupt): recomputed",
+            path.display()
         )?;
-        return Ok(ExitCode::from(130));
     }
     let mut stdout = std::io::stdout().lock();
     if shard == Shard::WHOLE {
@@ -294,7 +326,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
         let md = weatherly::report::verdict_md::write(&out, &verdict)?;
         if !a.no_report {
             let (_, html) = weatherly::report::build::write(&out)?;
-            writeln!(stdout, "report: {}", html.display())?;
+            writeln!(stdout, "report: {}", shown(&html))?;
         }
         writeln!(
             stdout,
@@ -302,7 +334,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             summary.parts_written,
             summary.parts_skipped,
             summary.verdict_runs,
-            md.display()
+            shown(&md)
         )?;
         for v in &verdict.variants {
             let status = weatherly::report::cells::word(&v.minimum_power_status);
@@ -328,7 +360,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
             shard.count,
             summary.parts_written,
             summary.parts_skipped,
-            out.display()
+            shown(&out)
         )?;
     }
     Ok(ExitCode::SUCCESS)
@@ -348,7 +380,8 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
             None => resolve::load(Path::new(&manifest.study_file))?,
         },
     };
-    let runs = runner::merge(&study, &a.dir)?;
+    let lock = runner::OutputLock::acquire(&a.dir, Shard::WHOLE)?;
+    let runs = runner::merge(&study, &a.dir, &lock)?;
     let md =
         weatherly::report::verdict_md::write(&a.dir, &weatherly::study::verdict::read(&a.dir)?)?;
     let (_, html) = weatherly::report::build::write(&a.dir)?;
@@ -356,15 +389,15 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
         std::io::stdout(),
         "merged {runs} runs of study `{}`: {} and {}",
         study.name,
-        md.display(),
-        html.display()
+        shown(&md),
+        shown(&html)
     )?;
     Ok(ExitCode::SUCCESS)
 }
 
 fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
     let (study, _) = load(Some(&a.file))?;
-    let out = std::path::absolute(default_out(&study, a.out.as_deref()))?;
+    let out = std::path::absolute(default_out(&study, a.out.as_deref())?)?;
     let binary = std::env::current_exe().context("locating the weatherly binary")?;
     let study_file = std::path::absolute(&a.file)?;
     let plan = SlurmPlan {
@@ -396,7 +429,7 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
     writeln!(
         std::io::stdout(),
         "wrote {0}/study.sbatch ({1} array tasks), {0}/merge.sbatch and {0}/submit.sh; submit with `{0}/submit.sh` (add --wait to wait for the merge)",
-        dir.display(),
+        shown(&dir),
         a.shards
     )?;
     Ok(ExitCode::SUCCESS)
@@ -416,7 +449,13 @@ fn diff(a: &DiffArgs) -> Result<ExitCode> {
     if a.json {
         writeln!(out, "{}", serde_json::to_string(&d)?)?;
     } else {
-        writeln!(out, "{}", weatherly::study::diff::text(&d))?;
+        // Names come from the two verdict files: their control characters are shown escaped.
+        let text = weatherly::study::diff::text(&d);
+        writeln!(
+            out,
+            "{}",
+            weatherly::config::display::printable_lines(&text)
+        )?;
     }
     Ok(if d.any_flip {
         ExitCode::from(1)

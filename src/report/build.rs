@@ -11,7 +11,9 @@ use arrow_array::{Float64Array, RecordBatch};
 use super::cells::{
     counts_cell, imo_cell, meets_target_cell, minimum_power_cell, number_cell as num, word,
 };
+use super::markdown::cell;
 use super::svg::{Axis, Band, Heatmap, LineChart, Marker, Series, Style, escape};
+use crate::output::names::{self, PORTABLE_NAME_RULE, is_portable_name};
 use crate::output::read::{self, ReadError};
 use crate::output::timeseries::{column, meta};
 use crate::output::write_text_atomic;
@@ -432,6 +434,32 @@ fn phase_cell(p: Option<&PhaseCheck>) -> String {
     }
 }
 
+/// Refuses a verdict whose variant or scenario names are not portable names: the report's
+/// figure files are named after them, and a hand-edited `verdict.json` could otherwise name a
+/// file outside the study folder (`../../x`, an absolute path).
+fn check_names(v: &verdict::Verdict, file: &Path) -> Result<(), String> {
+    let bad = |key: String, name: &str| {
+        format!(
+            "`{}`: key `{key}` = \"{name}\": {PORTABLE_NAME_RULE}",
+            file.display()
+        )
+    };
+    for (i, var) in v.variants.iter().enumerate() {
+        if !is_portable_name(&var.variant) {
+            return Err(bad(format!("variants[{i}].variant"), &var.variant));
+        }
+        for (j, s) in var.scenarios.iter().enumerate() {
+            if !is_portable_name(&s.scenario) {
+                return Err(bad(
+                    format!("variants[{i}].scenarios[{j}].scenario"),
+                    &s.scenario,
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Builds the report of the study in `dir`.
 pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
     let err = |message: String| ReportError {
@@ -442,6 +470,7 @@ pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
         e @ VerdictError::Read { .. } => err(format!("{e} (run the study first)")),
         e => err(e.to_string()),
     })?;
+    check_names(&v, &dir.join(verdict::VERDICT_FILE)).map_err(err)?;
     let mut runs = Vec::new();
     if let Ok(entries) = std::fs::read_dir(dir.join("timeseries")) {
         let mut files: Vec<PathBuf> = entries
@@ -641,17 +670,19 @@ pub(crate) fn build(dir: &Path) -> Result<Document, ReportError> {
 }
 
 /// The report as Markdown, and its figures as (file name, SVG) to write into `report-files/`.
+/// The document holds plain text (study and ship names, descriptions, reasons and file paths
+/// among it), so every string is written escaped ([`super::markdown::text`]): none can add a table
+/// column, a heading or markup.
 pub(crate) fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
-    let mut md = format!("# {}\n\n", doc.title);
+    let mut md = format!("# {}\n\n", cell(&doc.title));
     let mut files = Vec::new();
-    let cell = |s: &str| s.replace('|', "\\|");
     for b in &doc.blocks {
         match b {
             Block::Heading(level, text) => {
-                let _ = writeln!(md, "{} {text}\n", "#".repeat(usize::from(*level)));
+                let _ = writeln!(md, "{} {}\n", "#".repeat(usize::from(*level)), cell(text));
             }
             Block::Paragraph(text) => {
-                let _ = writeln!(md, "{text}\n");
+                let _ = writeln!(md, "{}\n", cell(text));
             }
             Block::Table { header, rows } => {
                 let _ = writeln!(
@@ -675,6 +706,7 @@ pub(crate) fn to_markdown(doc: &Document) -> (String, Vec<(String, String)>) {
             }
             Block::Figure { name, caption, svg } => {
                 let file = format!("{name}.svg");
+                let caption = cell(caption);
                 let _ = writeln!(md, "![{caption}](report-files/{file})\n\n*{caption}*\n");
                 files.push((file, svg.clone()));
             }
@@ -742,7 +774,10 @@ pub fn write(dir: &Path) -> Result<(PathBuf, PathBuf), ReportError> {
     let figures = dir.join("report-files");
     std::fs::create_dir_all(&figures).map_err(|e| err(&figures, e))?;
     for (name, svg) in files {
-        let p = figures.join(name);
+        let p = names::file_in(&figures, &name).map_err(|e| ReportError {
+            dir: dir.to_path_buf(),
+            message: e.to_string(),
+        })?;
         write_text_atomic(&p, &svg).map_err(|e| err(&p, e))?;
     }
     let md_path = dir.join("report.md");

@@ -1,8 +1,8 @@
 //! `[sampling]` and `[output]`: the run count, the design, the intervals and the extra outputs.
 
 use super::{
-    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, FileError, OutputPlan, RunCount,
-    SCENARIO_DIMENSIONS, SamplingPlan,
+    DEFAULT_WORST_RUNS, ENVIRONMENT_DIMENSIONS, FileError, OutputPlan, PowerSearch, RunCount,
+    SCENARIO_DIMENSIONS, SamplingPlan, Study, StudyScenario,
 };
 use crate::config::Check;
 use crate::config::vocabulary::Word;
@@ -10,10 +10,177 @@ use crate::study::raw::RawStudy;
 use crate::study::sampling::{Design, Sampler};
 use crate::study::stats::IntervalMethod;
 
+/// Part files of one study at most. Start-up lists the part folder once, a resume or a merge
+/// opens every part, and one folder of 10⁵ files is still listed in well under a second on a
+/// local or a cluster file system; beyond it the file system, not the simulations, sets the pace.
+pub const MAX_PARTS: u64 = 100_000;
+
+/// Simulations (one row of the run tables each) of one study at most: 10⁹ rows are about
+/// 100 GB of run tables ([`ROW_BYTES`]) and, at a tenth of a CPU-second per simulation, more
+/// than three CPU-years.
+pub const MAX_SIMULATIONS: u64 = 1_000_000_000;
+
+/// Simulations (rows) of one part at most: a part is held in memory until it is written (a
+/// row some hundreds of bytes, and again as Parquet columns), and every worker thread may hold
+/// one, so 10⁶ rows keep a part below about a gigabyte.
+pub const MAX_PART_ROWS: u64 = 1_000_000;
+
+/// Size of one row of a run table [B] (zstd-compressed Parquet, measured on the run tables of
+/// small studies: about 90 B per row).
+const ROW_BYTES: u64 = 100;
+
+/// Size of a part file without its rows [B]: the schema with its units and descriptions and the
+/// study file in the metadata (measured: about 19 kB).
+const PART_BYTES: u64 = 20_000;
+
+/// What a study costs at most, for `study check` and for refusing absurd studies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyCost {
+    /// Part files.
+    pub parts: u64,
+    /// Simulations (rows) of the largest part.
+    pub part_rows: u64,
+    /// Simulations, the bisection's included (an upper bound with a power search).
+    pub simulations: u64,
+    /// Simulated time of all of them [s].
+    pub simulated_s: f64,
+    /// Expected size of the run tables [B].
+    pub bytes: u64,
+}
+
+impl StudyCost {
+    /// One line: parts, simulations, simulated time and storage.
+    pub fn describe(&self) -> String {
+        let hours = self.simulated_s / 3600.0;
+        format!(
+            "{} parts, {} simulations ({} simulated hours), about {} of run tables",
+            self.parts,
+            self.simulations,
+            if hours < 10.0 {
+                format!("{hours:.2}")
+            } else {
+                format!("{hours:.0}")
+            },
+            bytes(self.bytes)
+        )
+    }
+}
+
+fn bytes(b: u64) -> String {
+    match b {
+        0..1_000_000 => format!("{:.0} kB", b as f64 / 1e3),
+        1_000_000..1_000_000_000 => format!("{:.0} MB", b as f64 / 1e6),
+        _ => format!("{:.1} GB", b as f64 / 1e9),
+    }
+}
+
+/// The cost of `runs` runs in parts of `runs_per_part` of `variants` variants in `scenarios`
+/// (at most `steps + 2` simulations per run, variant and scenario with a bisection of `steps`
+/// steps: the nominal run, the two ends of the range and `steps − 1` midpoints).
+fn cost_of(
+    runs: u64,
+    runs_per_part: u64,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
+) -> StudyCost {
+    let per_case = search.map_or(1, |p| u64::from(p.steps) + 2);
+    let scenario_seconds: f64 = scenarios
+        .iter()
+        .flat_map(|s| s.templates.iter().map(|t| t.duration_s))
+        .sum();
+    let simulations = runs
+        .saturating_mul(variants as u64)
+        .saturating_mul(scenarios.len() as u64)
+        .saturating_mul(per_case);
+    let parts = runs.div_ceil(runs_per_part);
+    StudyCost {
+        parts,
+        part_rows: runs_per_part
+            .min(runs)
+            .saturating_mul(variants as u64)
+            .saturating_mul(scenarios.len() as u64)
+            .saturating_mul(per_case),
+        simulations,
+        simulated_s: runs as f64 * per_case as f64 * scenario_seconds,
+        bytes: simulations
+            .saturating_mul(ROW_BYTES)
+            .saturating_add(parts.saturating_mul(PART_BYTES)),
+    }
+}
+
+impl Study {
+    /// What running this study costs at most (with adaptive stopping: at its maximum).
+    pub fn cost(&self) -> StudyCost {
+        cost_of(
+            self.sampling.runs.max(),
+            self.sampling.runs_per_part,
+            self.variants.len(),
+            &self.scenarios,
+            self.power_search.as_ref(),
+        )
+    }
+}
+
+/// Refuses a study of more than [`MAX_PARTS`] parts, [`MAX_PART_ROWS`] simulations in a part
+/// or [`MAX_SIMULATIONS`] simulations, with its cost and the way out.
+pub(super) fn check_size(
+    ctx: &Check,
+    runs: u64,
+    runs_per_part: u64,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
+) -> Result<(), FileError> {
+    let cost = cost_of(runs, runs_per_part, variants, scenarios, search);
+    if cost.parts > MAX_PARTS {
+        return Err(ctx.invalid(
+            "sampling.runs_per_part",
+            runs_per_part,
+            format_args!(
+                "{runs} runs in parts of {runs_per_part} make {} parts, and a study has at most {MAX_PARTS} part files: give runs_per_part ≥ {} (this study: {})",
+                cost.parts,
+                runs.div_ceil(MAX_PARTS),
+                cost.describe()
+            ),
+        ));
+    }
+    if cost.part_rows > MAX_PART_ROWS {
+        return Err(ctx.invalid(
+            "sampling.runs_per_part",
+            runs_per_part,
+            format_args!(
+                "parts of {runs_per_part} runs hold {} simulations each, and a part has at most {MAX_PART_ROWS} (it is held in memory until written): give runs_per_part ≤ {}",
+                cost.part_rows,
+                (MAX_PART_ROWS / (cost.part_rows / runs_per_part.min(runs)).max(1)).max(1)
+            ),
+        ));
+    }
+    if cost.simulations > MAX_SIMULATIONS {
+        return Err(ctx.invalid(
+            "sampling.runs",
+            runs,
+            format_args!(
+                "{runs} runs × {variants} variants × {} scenarios{} are {} simulations, and a study has at most {MAX_SIMULATIONS}: give fewer runs, or split the study (this study: {})",
+                scenarios.len(),
+                match search {
+                    Some(p) => format!(" × up to {} with the power search", p.steps + 2),
+                    None => String::new(),
+                },
+                cost.simulations,
+                cost.describe()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn resolve_sampling(
     raw: &RawStudy,
     ctx: &Check,
-    scenarios: usize,
+    variants: usize,
+    scenarios: &[StudyScenario],
+    search: Option<&PowerSearch>,
 ) -> Result<SamplingPlan, FileError> {
     let s = &raw.sampling;
     let runs = match &s.runs {
@@ -109,6 +276,9 @@ pub(super) fn resolve_sampling(
             "must be in [1, 100000]",
         ));
     }
+    // Before the sampler, whose design may hold every run's point.
+    check_size(ctx, runs.max(), runs_per_part, variants, scenarios, search)?;
+    let scenarios = scenarios.len();
     let dimensions = ENVIRONMENT_DIMENSIONS + SCENARIO_DIMENSIONS * scenarios;
     let sampler = Sampler::new(s.design, raw.seed, dimensions, runs.max()).map_err(|e| {
         ctx.invalid(
@@ -171,4 +341,57 @@ impl Word for Design {
 
 impl Word for IntervalMethod {
     const ALL: &'static [Self] = &[IntervalMethod::Wilson, IntervalMethod::ClopperPearson];
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    use super::super::{FileSource, resolve_text};
+
+    /// `studies/nightly.toml` (3 variants, 2 scenarios, a 3-step search: at most 30 simulations
+    /// per run) with other runs and runs per part.
+    fn nightly(runs: u64, runs_per_part: u64) -> Result<super::Study, String> {
+        let studies = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies");
+        let text = std::fs::read_to_string(studies.join("nightly.toml"))
+            .unwrap()
+            .replace("runs = 12\n", &format!("runs = {runs}\n"))
+            .replace(
+                "runs_per_part = 4\n",
+                &format!("runs_per_part = {runs_per_part}\n"),
+            );
+        resolve_text(&text, Path::new("n.toml"), &FileSource::Disk(studies))
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn absurd_sizes_are_refused_with_their_cost() {
+        let ok = nightly(12, 4).unwrap().cost();
+        assert_eq!((ok.parts, ok.simulations, ok.part_rows), (3, 360, 120));
+        let m = nightly(100_000_000, 4).unwrap_err();
+        assert!(
+            m.contains("sampling.runs_per_part")
+                && m.contains("25000000 parts")
+                && m.contains("at most 100000")
+                && m.contains("runs_per_part ≥ 1000"),
+            "{m}"
+        );
+        let m = nightly(100_000, 100_000).unwrap_err();
+        assert!(
+            m.contains("sampling.runs_per_part")
+                && m.contains("3000000 simulations each")
+                && m.contains("≤ 33333"),
+            "{m}"
+        );
+        let m = nightly(100_000_000, 30_000).unwrap_err();
+        assert!(
+            m.contains("sampling.runs")
+                && m.contains("3000000000 simulations")
+                && m.contains("at most 1000000000")
+                && m.contains("GB of run tables"),
+            "{m}"
+        );
+        // At the limits, a study resolves (and its sampler is built only then).
+        assert!(nightly(33_333, 33_333).is_ok());
+    }
 }

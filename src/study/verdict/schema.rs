@@ -496,12 +496,12 @@ fn portable(key: String, name: &str) -> Result<(), BadValue> {
 
 impl Verdict {
     /// Checks the values a verdict read from a file holds against what a study can produce:
-    /// at least one run and one variant, portable names (they become file names and links in
-    /// the report), probabilities in [0, 1] that equal passes / runs, intervals in [0, 1] with
+    /// at least one run and one variant, portable variant and scenario names (they become file
+    /// names and links in the report; the study name is only text, which the report escapes),
+    /// probabilities in [0, 1] that equal passes / runs, intervals in [0, 1] with
     /// their bounds in order, finite positive powers, and a target exactly where a minimum
     /// power search gave one.
     pub fn check(&self) -> Result<(), BadValue> {
-        portable("study".into(), &self.study)?;
         if self.runs == 0 {
             return Err(bad("runs".into(), 0, "a verdict counts at least one run"));
         }
@@ -740,6 +740,12 @@ mod tests {
     fn a_written_verdict_reads_back_and_writes_the_same_keys() {
         let v = read_text("written", WRITTEN).unwrap();
         assert_eq!(v.variants[0].runs, 2);
+        // The study name is text only (the report escapes it); it need not be a file name.
+        let text = edited(|v| v["study"] = serde_json::json!("a | <b>\n# c"));
+        assert_eq!(
+            read_text("study-text", &text).unwrap().study,
+            "a | <b>\n# c"
+        );
         let again = v.to_json().unwrap();
         assert_eq!(read_text("again", &again).unwrap(), v);
     }
@@ -846,10 +852,6 @@ mod tests {
             (edits, needle)
         })
         .chain([
-            (
-                vec![("/study".to_string(), json!("# Heading"))],
-                "key `study`",
-            ),
             (vec![("/runs".to_string(), json!(0))], "key `runs` = 0"),
             (
                 vec![("/variants".to_string(), json!([]))],
