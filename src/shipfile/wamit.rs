@@ -384,7 +384,8 @@ pub(crate) enum WamitError {
     },
     /// A scaling constant is not a finite positive number.
     #[error(
-        "WAMIT file `{file}`: scaling constant {field} = {found}; expected a finite number > 0"
+        "WAMIT file `{file}`: scaling constant {field} = {}; expected a finite number > 0",
+        crate::config::check::number(*.found)
     )]
     InvalidScaling {
         /// The file the scaling was meant for.
@@ -420,7 +421,7 @@ pub(crate) fn read_difference_qtf(
 
 /// The text of a WAMIT file, unparsed (for [`parse_mean_drift`] and [`parse_difference_qtf`]).
 pub(crate) fn read_text(path: &Path) -> Result<String, WamitError> {
-    std::fs::read_to_string(path).map_err(|source| WamitError::Read {
+    crate::config::check::read_input(path).map_err(|source| WamitError::Read {
         path: path.to_path_buf(),
         source,
     })
@@ -1421,6 +1422,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(m.contains("s.8") && m.contains("length_m = 0"), "{m}");
+        let s = WamitScaling {
+            length_m: -1e300,
+            ..scaling()
+        };
+        let m = parse_mean_drift("10 0 0 1 1 0 1 0\n", "s.8", &s)
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("length_m = -1e300;"), "{m}");
     }
 
     #[test]
@@ -1452,5 +1461,43 @@ mod tests {
         let m = e.to_string();
         assert!(matches!(e, WamitError::Read { .. }), "{m}");
         assert!(m.contains(&missing.display().to_string()), "{m}");
+    }
+
+    #[test]
+    fn a_fifo_or_a_device_is_refused_instead_of_read_forever() {
+        let fifo =
+            std::env::temp_dir().join(format!("weatherly_wamit_fifo_{}.8", std::process::id()));
+        let _ = std::fs::remove_file(&fifo);
+        assert!(
+            std::process::Command::new("mkfifo")
+                .arg(&fifo)
+                .status()
+                .unwrap()
+                .success()
+        );
+        // Opening the FIFO blocked here until a writer came (none does): the test would hang.
+        let fifo_error = read_mean_drift(&fifo, &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        let qtf_error = read_difference_qtf(&fifo, &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        let _ = std::fs::remove_file(&fifo);
+        for m in [fifo_error, qtf_error] {
+            assert!(
+                m.contains("WAMIT file") && m.contains("a FIFO (named pipe)"),
+                "{m}"
+            );
+        }
+        let m = read_mean_drift(Path::new("/dev/zero"), &scaling())
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("/dev/zero") && m.contains("a character device"),
+            "{m}"
+        );
     }
 }
