@@ -284,37 +284,9 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
     let mut stdout = std::io::stdout().lock();
     if c.output.json {
         writeln!(stdout, "{json_out}")?;
-    } else if let Some(why) = &o.reason {
-        // No measures: what the run recorded before it stopped says nothing about them.
-        writeln!(
-            stdout,
-            "{kind:?}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
-             status           {status}\n\
-             measures         no measures: the run did not complete (--out still writes the time series up to then)\n\
-             verdict          FAIL ({failed})",
-            kind = s.kind,
-            ship = printable(&ship.name),
-            v0 = mps_to_knots(s.initial_speed_mps),
-            h0 = rad_to_deg(result.initial_heading_rad),
-            h1 = rad_to_deg(result.target_heading_rad),
-            from = rad_to_deg(from),
-            rpm = rps_to_rpm(commanded),
-            status = match o.status {
-                "diverged" => format!("DIVERGED {why}"),
-                other => format!("{}: {why}", other.to_uppercase()),
-            },
-            failed = o.failed.join(", "),
-        )?;
     } else {
-        writeln!(
-            stdout,
-            "{kind}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm\n\
-             speed            {speed:8.2} kn (required {req:.2} kn; headway mean {hw:.2}, min {hmin:.2} kn)\n\
-             heading error    {err:8.2} deg (max in the last {win:.0} s)\n\
-             rudder           {mr:8.2} deg mean, {pr:.2} deg peak\n\
-             time to turn     {turn}\n\
-             engine           {load}\n\
-             verdict          {verdict}",
+        let header = format!(
+            "{kind}, {ship}: from {v0:.1} kn, heading {h0:.0} -> {h1:.0} deg (weather from {from:.0} deg), commanded {rpm:.1} rpm",
             // The scenario's word as study files write it (`advance_into_weather`).
             kind = json!(s.kind).as_str().unwrap_or_default(),
             ship = printable(&ship.name),
@@ -323,6 +295,46 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
             h1 = rad_to_deg(result.target_heading_rad),
             from = rad_to_deg(from),
             rpm = rps_to_rpm(commanded),
+        );
+        print_summary(&mut stdout, &header, &s, o)?;
+    }
+    Ok(match o.status {
+        "ok" => ExitCode::SUCCESS,
+        _ => ExitCode::from(1),
+    })
+}
+
+/// The text summary of a scenario run under its `header` line.
+fn print_summary(
+    stdout: &mut impl Write,
+    header: &str,
+    s: &weatherly::scenario::Scenario,
+    o: &weatherly::scenario::Outcome,
+) -> std::io::Result<()> {
+    if let Some(why) = &o.reason {
+        // No measures: what the run recorded before it stopped says nothing about them.
+        writeln!(
+            stdout,
+            "{header}\n\
+             status           {status}\n\
+             measures         no measures: the run did not complete (--out still writes the time series up to then)\n\
+             verdict          FAIL ({failed})",
+            status = match o.status {
+                "diverged" => format!("DIVERGED {why}"),
+                other => format!("{}: {why}", other.to_uppercase()),
+            },
+            failed = o.failed.join(", "),
+        )
+    } else {
+        writeln!(
+            stdout,
+            "{header}\n\
+             speed            {speed:8.2} kn (required {req:.2} kn; headway mean {hw:.2}, min {hmin:.2} kn)\n\
+             heading error    {err:8.2} deg (max in the last {win:.0} s)\n\
+             rudder           {mr:8.2} deg mean, {pr:.2} deg peak\n\
+             time to turn     {turn}\n\
+             engine           {load}\n\
+             verdict          {verdict}",
             speed = mps_to_knots(o.speed_mps),
             req = mps_to_knots(s.criteria.min_speed_mps),
             hw = mps_to_knots(o.mean_headway_mps),
@@ -343,10 +355,6 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
             } else {
                 format!("FAIL ({})", o.failed.join(", "))
             },
-        )?;
+        )
     }
-    Ok(match o.status {
-        "ok" => ExitCode::SUCCESS,
-        _ => ExitCode::from(1),
-    })
 }

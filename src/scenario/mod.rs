@@ -22,7 +22,8 @@ use crate::physics::ship::ShipModel;
 use crate::physics::state::MotionState;
 use crate::physics::weather::Weather;
 use crate::units::knots_to_mps;
-use criteria::{Criteria, Outcome, SpeedMeasure};
+pub use criteria::Outcome;
+use criteria::{Criteria, SpeedMeasure};
 
 /// The three scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
