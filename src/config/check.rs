@@ -176,37 +176,11 @@ impl TableSource<'_> {
     }
 }
 
-/// Reads an input file as text if it is a regular file (after following symbolic links).
-///
-/// Anything else is refused before it is opened, with an error of kind `InvalidInput` that
-/// says what it is: opening a FIFO blocks until some other process writes to it, and a
-/// character device such as `/dev/zero` never ends, so either would hang the command; a folder
-/// cannot be read as text at all.
+/// Reads an input file as text if it is a regular file (after following symbolic links);
+/// anything else (a FIFO, a device, a folder) is refused before it is opened
+/// ([`crate::output::ensure_regular_file`]), so that no input can hang a command.
 pub fn read_input(path: &Path) -> std::io::Result<String> {
-    use std::os::unix::fs::FileTypeExt;
-    let kind = std::fs::metadata(path)?.file_type();
-    let what = if kind.is_file() {
-        None
-    } else if kind.is_dir() {
-        Some("a folder")
-    } else if kind.is_fifo() {
-        Some("a FIFO (named pipe)")
-    } else if kind.is_socket() {
-        Some("a socket")
-    } else if kind.is_char_device() {
-        Some("a character device")
-    } else if kind.is_block_device() {
-        Some("a block device")
-    } else {
-        Some("not a file")
-    };
-    if let Some(what) = what {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{what}, not a regular file; an input must be a regular file"),
-        ));
-    }
-    std::fs::read_to_string(path)
+    crate::output::read_regular_file(path)
 }
 
 /// The validator of one file: every check returns the value or a [`FileError`] that names the

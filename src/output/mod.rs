@@ -29,6 +29,41 @@ pub fn write_text_atomic(path: &std::path::Path, text: &str) -> std::io::Result<
         })
 }
 
+/// Refuses `path` unless it is a regular file (after following symbolic links), with an
+/// error of kind `InvalidInput` that says what it is. Every file weatherly reads goes through
+/// this first: opening a FIFO blocks until some other process writes to it, and a character
+/// device such as `/dev/zero` never ends, so either would hang the command; a folder cannot be
+/// read at all.
+pub fn ensure_regular_file(path: &std::path::Path) -> std::io::Result<()> {
+    use std::os::unix::fs::FileTypeExt;
+    let kind = std::fs::metadata(path)?.file_type();
+    let what = if kind.is_file() {
+        return Ok(());
+    } else if kind.is_dir() {
+        "a folder"
+    } else if kind.is_fifo() {
+        "a FIFO (named pipe)"
+    } else if kind.is_socket() {
+        "a socket"
+    } else if kind.is_char_device() {
+        "a character device"
+    } else if kind.is_block_device() {
+        "a block device"
+    } else {
+        "not a file"
+    };
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("{what}, not a regular file; an input must be a regular file"),
+    ))
+}
+
+/// Reads `path` as text if it is a regular file ([`ensure_regular_file`]).
+pub fn read_regular_file(path: &std::path::Path) -> std::io::Result<String> {
+    ensure_regular_file(path)?;
+    std::fs::read_to_string(path)
+}
+
 /// This host's name (for lock holders and temporary names), or `unknown host`.
 pub(crate) fn host_name() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")

@@ -33,6 +33,7 @@ pub(crate) fn open(
     path: &Path,
     batch_size: usize,
 ) -> Result<(Vec<(String, String)>, ParquetRecordBatchReader), ReadError> {
+    super::ensure_regular_file(path)?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path)?)?;
     let metadata = builder
         .metadata()

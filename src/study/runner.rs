@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use crate::output::names;
 use crate::output::parquet::write_table_atomic;
 use crate::output::timeseries::{self, meta};
-use crate::output::{host_name, write_text_atomic};
+use crate::output::{host_name, read_regular_file, write_text_atomic};
 
 use super::evaluate::{RunRow, evaluate, run_scenario, weather_of};
 use super::parts::{
@@ -117,7 +117,7 @@ fn shard_of_lock_name(name: &str) -> Option<Shard> {
 
 /// Who holds a lock, as its holder wrote it into the file.
 fn holder_of(path: &Path) -> String {
-    std::fs::read_to_string(path)
+    read_regular_file(path)
         .ok()
         .map(|t| t.trim().to_string())
         .filter(|t| !t.is_empty())
@@ -416,7 +416,7 @@ fn manifest_of(study: &Study, study_file: &str) -> Manifest {
 /// Reads `manifest.json` of `out`, if there is one.
 pub fn read_manifest(out: &Path) -> Result<Option<Manifest>, RunError> {
     let path = out.join("manifest.json");
-    match std::fs::read_to_string(&path) {
+    match read_regular_file(&path) {
         Ok(text) => serde_json::from_str(&text)
             .map(Some)
             .map_err(|e| io_error("reading", &path, e)),
@@ -474,7 +474,7 @@ fn prepare_output(study: &Study, opts: &RunOptions, on_disk: &PartsOnDisk) -> Re
         write_atomic(&opts.out.join("manifest.json"), &text)?;
     }
     let copy = opts.out.join("study.toml");
-    if std::fs::read_to_string(&copy).ok().as_deref() != Some(study.text.as_str()) {
+    if read_regular_file(&copy).ok().as_deref() != Some(study.text.as_str()) {
         write_atomic(&copy, &study.text)?;
     }
     Ok(())
@@ -989,5 +989,48 @@ mod tests {
             "{text}"
         );
         assert_eq!(text.matches("os error").count(), 1, "{text}");
+    }
+
+    /// Runs `f` in a thread and fails if it has not returned within 10 s (a blocked open).
+    fn within_seconds<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(f());
+        });
+        rx.recv_timeout(Duration::from_secs(10))
+            .expect("blocked: a FIFO in the output folder was opened for reading")
+    }
+
+    #[test]
+    fn a_fifo_in_the_output_folder_is_refused_instead_of_read_forever() {
+        let out = temp("fifo");
+        std::fs::create_dir_all(out.join(RUNS_DIR)).unwrap();
+        let mkfifo = |path: &Path| {
+            assert!(
+                std::process::Command::new("mkfifo")
+                    .arg(path)
+                    .status()
+                    .unwrap()
+                    .success()
+            )
+        };
+        mkfifo(&out.join("manifest.json"));
+        let part = parts::part_path(&out, 0);
+        mkfifo(&part);
+        // Opening either blocked until a writer came (none does).
+        let manifest = {
+            let out = out.clone();
+            within_seconds(move || read_manifest(&out).map(|_| ()))
+        };
+        let m = manifest.unwrap_err().to_string();
+        assert!(m.contains("manifest.json") && m.contains("a FIFO"), "{m}");
+        let read = within_seconds(move || {
+            crate::output::read::open(&part, 16)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        });
+        let m = read.unwrap_err();
+        assert!(m.contains("a FIFO"), "{m}");
+        let _ = std::fs::remove_dir_all(&out);
     }
 }
