@@ -4,6 +4,7 @@
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
 use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name};
+use crate::config::format::list;
 use crate::config::{Check, ranges};
 use crate::shipfile;
 use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
@@ -134,7 +135,8 @@ pub(super) fn search_range(
     ctx: &Check,
     mcr_w: f64,
 ) -> Result<(f64, f64), FileError> {
-    let (lo, hi, key) = match (p.mcr_kw, p.mcr_fraction) {
+    // The range as the user wrote it, for the message.
+    let (lo, hi, key, shown) = match (p.mcr_kw, p.mcr_fraction) {
         (Some(_), Some(_)) => {
             return Err(ctx.invalid(
                 "power_search",
@@ -145,21 +147,22 @@ pub(super) fn search_range(
         (Some([a, b]), None) => {
             ctx.range("power_search.mcr_kw[0]", a, ranges::MCR_KW)?;
             ctx.range("power_search.mcr_kw[1]", b, ranges::MCR_KW)?;
-            (a * 1e3, b * 1e3, "power_search.mcr_kw")
+            (a * 1e3, b * 1e3, "power_search.mcr_kw", list(&[a, b]))
         }
         (None, Some([a, b])) => {
             ctx.within("power_search.mcr_fraction[0]", a, 0.01, 10.0)?;
             ctx.within("power_search.mcr_fraction[1]", b, 0.01, 10.0)?;
-            (a * mcr_w, b * mcr_w, "power_search.mcr_fraction")
+            (
+                a * mcr_w,
+                b * mcr_w,
+                "power_search.mcr_fraction",
+                list(&[a, b]),
+            )
         }
-        (None, None) => (0.2 * mcr_w, 1.5 * mcr_w, "power_search"),
+        (None, None) => (0.2 * mcr_w, 1.5 * mcr_w, "power_search", String::new()),
     };
     if lo >= hi {
-        return Err(ctx.invalid(
-            key,
-            format!("[{lo}, {hi}] W"),
-            "the range must be non-empty: lower < upper",
-        ));
+        return Err(ctx.invalid(key, shown, "the range must be non-empty: lower < upper"));
     }
     Ok((lo, hi))
 }
