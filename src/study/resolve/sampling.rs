@@ -184,9 +184,8 @@ pub(super) fn resolve_sampling(
 ) -> Result<SamplingPlan, FileError> {
     let s = &raw.sampling;
     let runs = match &s.runs {
-        toml::Value::Integer(n) if *n >= 1 && *n <= 100_000_000 => RunCount::Fixed(*n as u64),
         toml::Value::Integer(n) => {
-            return Err(ctx.invalid("sampling.runs", n, "must be in [1, 100000000]"));
+            RunCount::Fixed(ctx.count("sampling.runs", *n, (1, 100_000_000))? as u64)
         }
         toml::Value::Table(t) => {
             let get = |k: &str| -> Result<&toml::Value, FileError> {
@@ -268,14 +267,11 @@ pub(super) fn resolve_sampling(
         0.5,
         0.999_999,
     )?;
-    let runs_per_part = s.runs_per_part.unwrap_or(32);
-    if !(1..=100_000).contains(&runs_per_part) {
-        return Err(ctx.invalid(
-            "sampling.runs_per_part",
-            runs_per_part,
-            "must be in [1, 100000]",
-        ));
-    }
+    let runs_per_part = ctx.count(
+        "sampling.runs_per_part",
+        s.runs_per_part.unwrap_or(32),
+        (1, 100_000),
+    )?;
     // Before the sampler, whose design may hold every run's point.
     check_size(ctx, runs.max(), runs_per_part, variants, scenarios, search)?;
     let scenarios = scenarios.len();
@@ -303,10 +299,11 @@ pub(super) fn resolve_output(
     max_runs: u64,
 ) -> Result<OutputPlan, FileError> {
     let o = &raw.output;
-    let worst_runs = o.worst_runs.unwrap_or(DEFAULT_WORST_RUNS);
-    if worst_runs > 100 {
-        return Err(ctx.invalid("output.worst_runs", worst_runs, "must be in [0, 100]"));
-    }
+    let worst_runs = ctx.count(
+        "output.worst_runs",
+        o.worst_runs.unwrap_or(DEFAULT_WORST_RUNS),
+        (0, 100),
+    )?;
     if let Some(r) = o.timeseries_runs.iter().find(|r| **r >= max_runs) {
         return Err(ctx.invalid(
             "output.timeseries_runs",
