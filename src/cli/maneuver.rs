@@ -11,7 +11,8 @@ use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
 use weatherly::config::display::printable;
-use weatherly::config::ranges;
+use weatherly::config::check::number;
+use weatherly::config::ranges::{self, Range};
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{
     DEFAULT_MAX_STEP_S, DEFAULT_MAX_STEPS, DEFAULT_RK4_STEP_S, DEFAULT_RTOL, IntegratorChoice,
@@ -133,6 +134,23 @@ pub(super) fn check_max_steps(n: u64) -> Result<u64> {
         Ok(n)
     } else {
         bail!("--max-steps = {n}: allowed range is 1 to {MAX_STEPS_LIMIT}")
+    }
+}
+
+/// `--rudder-deg` [deg] checked against the ship's steering limit (`steering.max_angle_deg`):
+/// the gear stops the rudder there, so a larger command would run a different manoeuvre from
+/// the one the summary reports. Returns the angle [rad].
+fn check_rudder(ship: &ShipModel, rudder_deg: f64) -> Result<f64> {
+    // The limit as the ship file gives it (degrees), without the round trip's last digits.
+    let limit_deg = (rad_to_deg(ship.steering.max_angle_rad) * 1e9).round() / 1e9;
+    if rudder_deg.is_finite() && rudder_deg.abs() <= limit_deg {
+        Ok(deg_to_rad(rudder_deg))
+    } else {
+        bail!(
+            "--rudder-deg = {}: {} (the ship's steering.max_angle_deg)",
+            number(rudder_deg),
+            Range::new(-limit_deg, limit_deg)
+        )
     }
 }
 
@@ -339,7 +357,7 @@ fn fmt_len(v: Option<f64>, lpp: f64) -> String {
 
 fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
     let p = prepare(&a.common, a.duration_s)?;
-    let rudder = deg_to_rad(check_flag("rudder-deg", a.rudder_deg, -90.0, 90.0)?);
+    let rudder = check_rudder(&p.ship, a.rudder_deg)?;
     let spec = turning::TurningSpec {
         approach_speed_mps: p.speed_mps,
         rudder_rad: rudder,
@@ -449,7 +467,7 @@ fn status_line(traj: &Trajectory) -> String {
 
 fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
     let p = prepare(&a.common, a.duration_s)?;
-    let rudder = deg_to_rad(check_flag("rudder-deg", a.rudder_deg, -90.0, 90.0)?);
+    let rudder = check_rudder(&p.ship, a.rudder_deg)?;
     if rudder == 0.0 {
         bail!("--rudder-deg = 0: a zig-zag needs a non-zero rudder angle");
     }

@@ -40,6 +40,7 @@ pub enum SpectrumName {
 
 /// `sea spectrum`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct SpectrumArgs {
     /// Spectrum family.
     #[arg(long, value_enum, default_value_t = SpectrumName::Jonswap)]
