@@ -225,10 +225,11 @@ impl<'a> Check<'a> {
     /// A parse error with `message` (trailing whitespace trimmed). The parser quotes the
     /// offending line, so control characters in it are escaped ([`printable_lines`]).
     pub(crate) fn parse_error(&self, message: &dyn fmt::Display) -> FileError {
+        let message = compact_floats(message.to_string().trim_end());
         FileError::Parse {
             kind: self.kind,
             path: self.path.to_path_buf(),
-            message: printable_lines(message.to_string().trim_end()).into_owned(),
+            message: printable_lines(&message).into_owned(),
         }
     }
 
@@ -303,6 +304,31 @@ impl<'a> Check<'a> {
     }
 }
 
+/// The parser's message with every "floating point `…`" it quotes (a number where another type
+/// belongs) in the shortest form: the parser writes 1e300 with 301 digits.
+fn compact_floats(message: &str) -> String {
+    const TAG: &str = "floating point `";
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(start) = rest.find(TAG) {
+        let after = &rest[start + TAG.len()..];
+        out.push_str(&rest[..start + TAG.len()]);
+        match after.find('`') {
+            Some(end) => {
+                let digits = &after[..end];
+                match digits.parse::<f64>() {
+                    Ok(x) => out.push_str(&number(x)),
+                    Err(_) => out.push_str(digits),
+                }
+                rest = &after[end..];
+            }
+            None => rest = after,
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -316,6 +342,13 @@ mod tests {
         assert_eq!(number(-2.5e-12), "-2.5e-12");
         assert_eq!(number(f64::NAN), "NaN");
         assert_eq!(rounded(59.99994399999999, 6), "59.9999");
+        let long = format!("invalid type: floating point `{}`, expected a string", 1e300);
+        assert_eq!(
+            compact_floats(&long),
+            "invalid type: floating point `1e300`, expected a string"
+        );
+        assert_eq!(compact_floats("floating point `2.5`"), "floating point `2.5`");
+        assert_eq!(compact_floats("floating point `x"), "floating point `x");
         assert_eq!(rounded(4.000056, 6), "4.00006");
         assert_eq!(optional(Some(19.0)), "19");
         assert_eq!(optional(None), "(not given)");

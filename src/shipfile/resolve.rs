@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::raw::*;
 use super::{InputFile, ResolvedShip};
-use crate::config::check::{number, optional};
+use crate::config::check::{number, optional, rounded};
 use crate::config::vocabulary::CrossFlow;
 use crate::config::{Check, FileError, FileKind, ranges};
 use crate::physics::equations::MassProperties;
@@ -53,12 +53,17 @@ pub(crate) fn resolve_reading(
     let volume = c.positive("ship.displacement_m3", s.displacement_m3)?;
     let block = volume / (lpp * beam * draught);
     if !(0.2..=1.0).contains(&block) {
+        // Three decimals as a naval architect quotes C_B; a value far outside gets the
+        // shortest form instead of hundreds of digits.
+        let shown = if (1e-3..1e7).contains(&block) {
+            format!("{block:.3}")
+        } else {
+            rounded(block, 3)
+        };
         return Err(c.invalid(
             "ship.displacement_m3",
-            volume,
-            format!(
-                "gives a block coefficient ∇/(L·B·d) = {block:.3}; allowed range is 0.2 to 1.0"
-            ),
+            number(volume),
+            format!("gives a block coefficient ∇/(L·B·d) = {shown}; allowed range is 0.2 to 1.0"),
         ));
     }
     let lcg = c.within("ship.lcg_m", s.lcg_m, -0.25 * lpp, 0.25 * lpp)?;
