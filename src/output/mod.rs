@@ -21,6 +21,7 @@ pub fn write_text_atomic(path: &std::path::Path, text: &str) -> std::io::Result<
             }
         })
         .collect();
+    ensure_replaceable(path)?;
     let tmp = path.with_extension(format!("tmp-{host}-{}", std::process::id()));
     std::fs::write(&tmp, text)
         .and_then(|_| std::fs::rename(&tmp, path))
@@ -35,11 +36,46 @@ pub fn write_text_atomic(path: &std::path::Path, text: &str) -> std::io::Result<
 /// device such as `/dev/zero` never ends, so either would hang the command; a folder cannot be
 /// read at all.
 pub fn ensure_regular_file(path: &std::path::Path) -> std::io::Result<()> {
-    use std::os::unix::fs::FileTypeExt;
     let kind = std::fs::metadata(path)?.file_type();
-    let what = if kind.is_file() {
+    if kind.is_file() {
         return Ok(());
-    } else if kind.is_dir() {
+    }
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!(
+            "{}, not a regular file; an input must be a regular file",
+            what_it_is(kind)
+        ),
+    ))
+}
+
+/// Refuses an output `path` that exists and is neither a regular file nor a symbolic link
+/// (which the rename replaces, leaving its target alone), with an error of kind
+/// `InvalidInput` that says what it is. An atomic write renames its temporary file over
+/// `path`: given a device node such as `/dev/null`, or a FIFO, it would replace the node
+/// itself with a regular file.
+pub fn ensure_replaceable(path: &std::path::Path) -> std::io::Result<()> {
+    let kind = match std::fs::symlink_metadata(path) {
+        Ok(m) => m.file_type(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e),
+    };
+    if kind.is_file() || kind.is_symlink() {
+        return Ok(());
+    }
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!(
+            "{}, not a regular file; an output replaces only a regular file",
+            what_it_is(kind)
+        ),
+    ))
+}
+
+/// What a file that is not a regular file is, for messages.
+fn what_it_is(kind: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_dir() {
         "a folder"
     } else if kind.is_fifo() {
         "a FIFO (named pipe)"
@@ -51,11 +87,7 @@ pub fn ensure_regular_file(path: &std::path::Path) -> std::io::Result<()> {
         "a block device"
     } else {
         "not a file"
-    };
-    Err(std::io::Error::new(
-        std::io::ErrorKind::InvalidInput,
-        format!("{what}, not a regular file; an input must be a regular file"),
-    ))
+    }
 }
 
 /// Reads `path` as text if it is a regular file ([`ensure_regular_file`]).
@@ -72,4 +104,33 @@ pub(crate) fn host_name() -> String {
         .map(|h| h.trim().to_string())
         .filter(|h| !h.is_empty())
         .unwrap_or_else(|| "unknown host".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_text_output_never_replaces_a_fifo() {
+        // The atomic rename replaced whatever `path` was: a FIFO, or a device node such as
+        // /dev/null given as an output, became a regular file.
+        let dir = std::env::temp_dir().join(format!("weatherly-text-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("table.csv");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let e = write_text_atomic(&fifo, "x").unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        assert!(e.to_string().starts_with("a FIFO (named pipe)"), "{e}");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        let file = dir.join("ok.csv");
+        write_text_atomic(&file, "a").unwrap();
+        write_text_atomic(&file, "b").unwrap();
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "b");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

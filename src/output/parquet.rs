@@ -350,6 +350,7 @@ pub fn write_table_atomic(
         "creating parent directory `{}`",
         dir.display()
     )))?;
+    super::ensure_replaceable(path).map_err(io_err("replacing it".to_string()))?;
 
     let mut tmp_name = file_name.to_os_string();
     tmp_name.push(format!(".tmp-{}", std::process::id()));
@@ -819,6 +820,30 @@ mod tests {
         write_table_atomic(&path, &sample_columns(), &[]).unwrap();
         assert_eq!(read_all(&path).num_rows(), f64_samples().len());
         assert_eq!(dir.entries(), vec!["run.parquet".to_owned()]);
+    }
+
+    #[test]
+    fn never_replaces_a_fifo_or_a_device() {
+        // `--out /dev/null` renamed the temporary file over the device node: /dev/null became
+        // a regular file. Only a regular file (or nothing) is replaced.
+        let dir = TestDir::new();
+        let fifo = dir.0.join("ts.parquet");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let e = write_table_atomic(&fifo, &sample_columns(), &sample_metadata()).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("ts.parquet"), "{msg}");
+        let cause = std::error::Error::source(&e).map(|c| c.to_string());
+        assert!(
+            cause.as_deref().is_some_and(|c| c.starts_with("a FIFO (named pipe)")),
+            "{cause:?}"
+        );
+        use std::os::unix::fs::FileTypeExt;
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        dir.assert_no_tmp();
     }
 
     #[test]
