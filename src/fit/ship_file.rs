@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use crate::config::display::printable;
 use super::{Coefficient, ComponentFit, FitError, captive_csv, fit_hull};
 use crate::physics::hull::{Hull, MmgHull};
 use crate::physics::ship::ShipModel;
@@ -67,6 +68,17 @@ pub enum ShipFitError {
     /// The least-squares fit failed.
     #[error(transparent)]
     Fit(#[from] FitError),
+    /// An excluded kind that no test point has: a typo would otherwise exclude nothing.
+    #[error(
+        "--exclude-kind = {kind}: matches no test point; the tests have the kinds {}",
+        present.join(", ")
+    )]
+    UnknownExclude {
+        /// The kind as given (terminal-safe).
+        kind: String,
+        /// The kinds of the test points, in order of first appearance.
+        present: Vec<String>,
+    },
 }
 
 /// Fits the MMG hull polynomials of `ship` to the captive tests in the CSV files `tests`
@@ -82,9 +94,21 @@ pub fn fit_ship_hull(
         return Err(ShipFitError::NotMmg);
     };
     let mut points = vec![];
+    let mut present: Vec<String> = vec![];
     for path in tests {
         let (p, _) = captive_csv::read(path, ship.lpp_m, ship.draught_m)?;
+        for point in &p {
+            if !present.contains(&point.kind) {
+                present.push(point.kind.clone());
+            }
+        }
         points.extend(p.into_iter().filter(|p| !exclude_kinds.contains(&p.kind)));
+    }
+    if let Some(kind) = exclude_kinds.iter().find(|k| !present.contains(k)) {
+        return Err(ShipFitError::UnknownExclude {
+            kind: printable(kind).into_owned(),
+            present,
+        });
     }
     Ok(ShipHullFit {
         points: points.len(),
