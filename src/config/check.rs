@@ -178,9 +178,16 @@ impl TableSource<'_> {
 
 /// Reads an input file as text if it is a regular file (after following symbolic links);
 /// anything else (a FIFO, a device, a folder) is refused before it is opened
-/// ([`crate::output::ensure_regular_file`]), so that no input can hang a command.
+/// ([`crate::output::ensure_regular_file`]), so that no input can hang a command. A leading
+/// UTF-8 byte-order mark (U+FEFF, which spreadsheets write at the start of a "UTF-8" CSV) is
+/// not part of the text (Unicode 15.0, §23.8) and is dropped, so the first line reads as
+/// written.
 pub fn read_input(path: &Path) -> std::io::Result<String> {
-    crate::output::read_regular_file(path)
+    let mut text = crate::output::read_regular_file(path)?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 /// The validator of one file: every check returns the value or a [`FileError`] that names the
