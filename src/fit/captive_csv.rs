@@ -32,6 +32,12 @@ pub const KINDS: [&str; 3] = ["static_drift", "cmt", "combined"];
 
 /// The test type of `kind` (one of [`KINDS`], alone or followed by `_` and a label of ASCII
 /// letters, digits and `_`), if it is one.
+/// Smallest and largest standard uncertainty of a load [-]: 1/u⁴ stays a finite, normal
+/// `f64` (binary64 spans about 1e±308).
+const UNCERTAINTY_MIN: f64 = 1e-75;
+/// See [`UNCERTAINTY_MIN`].
+const UNCERTAINTY_MAX: f64 = 1e75;
+
 fn test_type(kind: &str) -> Option<&'static str> {
     KINDS.into_iter().find(|base| {
         kind == *base
@@ -185,6 +191,23 @@ pub fn parse(
                 format!(
                     "uncertainty {} must be > 0",
                     crate::config::format::number(*u)
+                ),
+            ));
+        }
+        // The fit weights a point by 1/u², and its normal equations square that again: beyond
+        // these bounds a weight overflows (or vanishes), and the fit reported a "singular"
+        // problem instead of the value that caused it.
+        if let Some(u) = uncertainty
+            .iter()
+            .flatten()
+            .find(|u| !(UNCERTAINTY_MIN..=UNCERTAINTY_MAX).contains(*u))
+        {
+            return Err(at(
+                number,
+                format!(
+                    "uncertainty {}: {} (the fit weights by 1/u²)",
+                    crate::config::format::number(*u),
+                    crate::config::Range::new(UNCERTAINTY_MIN, UNCERTAINTY_MAX)
                 ),
             ));
         }
@@ -346,5 +369,26 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("line 3") && e.contains("v_prime"), "{e}");
+    }
+
+    #[test]
+    fn an_uncertainty_whose_weight_overflows_is_refused() {
+        // u_y = 1e-300 gave the weight 1/u = 1e300, whose square overflows: the fit then
+        // reported the tests as "singular" instead of naming the value.
+        let text = |u: &str| {
+            format!("# basis: mmg_ld\nkind,v_prime,r_prime,y_prime,u_y\nstatic_drift,0.1,0,1,{u}\n")
+        };
+        for u in ["1e-300", "1e-76", "1e300"] {
+            let e = parse(&text(u), "t.csv", 1.0, 1.0).unwrap_err().to_string();
+            assert!(
+                e.contains("line 3")
+                    && e.contains(&format!("uncertainty {u}"))
+                    && e.contains("allowed range is 1e-75 to 1e75"),
+                "{e}"
+            );
+        }
+        for u in ["1e-75", "0.01", "1e75"] {
+            parse(&text(u), "t.csv", 1.0, 1.0).unwrap();
+        }
     }
 }
