@@ -74,6 +74,16 @@ pub struct GridArgs {
     pub json: bool,
 }
 
+/// A coefficient for the summary table: five decimals, or five significant digits in
+/// scientific notation when plain digits would run to hundreds of characters (|x| ≥ 1e7).
+fn five_places(x: f64) -> String {
+    if x.abs() < 1e7 {
+        format!("{x:.5}")
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
 fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
     let ship = shipfile::load(&a.ship)?;
     let tests: Vec<&std::path::Path> = a.tests.iter().map(PathBuf::as_path).collect();
@@ -135,9 +145,11 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
                 match (c.value, c.standard_error) {
                     (Some(v), Some(se)) => writeln!(
                         out,
-                        "  {:<8} {v:>12.5} {se:>12.5} {:>14.5}",
+                        "  {:<8} {:>12} {:>12} {:>14}",
                         c.name,
-                        ship_value(c).unwrap_or(v)
+                        five_places(v),
+                        five_places(se),
+                        five_places(ship_value(c).unwrap_or(v))
                     )?,
                     _ => writeln!(
                         out,
@@ -159,8 +171,9 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
         {
             writeln!(
                 out,
-                "\nX'_0 = {x0:.5}: R'_0 = {:.5} at the test speed (not written: resistance is the [resistance] section's)",
-                -x0
+                "\nX'_0 = {}: R'_0 = {} at the test speed (not written: resistance is the [resistance] section's)",
+                five_places(x0),
+                five_places(-x0)
             )?;
         }
     }

@@ -175,6 +175,17 @@ pub fn parse(
         let kind_index = names.iter().position(|n| n == "kind").unwrap_or(0);
         let v = get("v_prime")?.ok_or_else(|| at(number, "`v_prime` is empty".to_string()))?;
         let r = get("r_prime")?.ok_or_else(|| at(number, "`r_prime` is empty".to_string()))?;
+        // v' = v/U with U = √(u² + v²) (MMG, Yasukawa & Yoshimura 2015, §2), so |v'| ≤ 1; a
+        // value beyond is a wrong column or unit, and made the fit look singular.
+        if !(-1.0..=1.0).contains(&v) {
+            return Err(at(
+                number,
+                format!(
+                    "v_prime = {}: allowed range is -1 to 1 (v' = v/U)",
+                    crate::config::format::number(v)
+                ),
+            ));
+        }
         let loads = [
             get("x_prime")?,
             get("y_prime")?,

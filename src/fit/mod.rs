@@ -119,6 +119,19 @@ pub enum FitError {
         /// Terms.
         terms: usize,
     },
+    /// The fit overflowed: a load is too large for its squares to be represented.
+    #[error(
+        "{component}: the fit is not finite; the largest load |{component}'| is {} on the MMG L·d basis, at test point #{point}",
+        crate::config::format::rounded(*.largest, 3)
+    )]
+    NotFinite {
+        /// Component prefix.
+        component: &'static str,
+        /// The largest |load| of the component, on the MMG L·d basis [-].
+        largest: f64,
+        /// Its test point (0-based, in the order of the files).
+        point: usize,
+    },
     /// The regressors are linearly dependent (e.g. repeated test conditions only).
     #[error(
         "{component}: the test conditions do not separate the terms {} (singular least-squares problem)",
@@ -219,6 +232,19 @@ pub fn fit_component(
         plain_ss += r * r;
     }
     let sigma2 = weighted_ss / (n - p) as f64;
+    // A load near the top of binary64 (1e300) overflows the sums of squares: the coefficients
+    // and their errors would be inf or garbage, reported as a fit.
+    if !(sigma2.is_finite() && plain_ss.is_finite() && solution.iter().all(|x| x.is_finite())) {
+        let (point, largest) = used
+            .iter()
+            .map(|(i, pt)| (*i, pt.loads[idx].unwrap_or(0.0).abs()))
+            .fold((0, 0.0), |best, c| if c.1 > best.1 { c } else { best });
+        return Err(FitError::NotFinite {
+            component: component.prefix(),
+            largest,
+            point,
+        });
+    }
     let coefficients = terms
         .iter()
         .enumerate()
