@@ -248,14 +248,36 @@ pub fn parse(text: &str, path: &Path) -> Result<EnvironmentSpec, FileError> {
     })
 }
 
+/// Steepest regular wave in deep water, H/λ (Michell 1893, "The highest waves in water",
+/// Phil. Mag. 36: 0.142).
+const MAX_REGULAR_STEEPNESS: f64 = 0.142;
+
 fn resolve_spectrum(c: &Check, spectrum: &RawSpectrum) -> Result<Sea, FileError> {
     let hs = |key: &str, v: f64| c.range(key, v, ranges::WAVE_HEIGHT_M);
     let period = |key: &str, v: f64| c.range(key, v, ranges::WAVE_PERIOD_S);
     Ok(match spectrum {
-        RawSpectrum::Regular { height_m, period_s } => Sea::Regular {
-            height_m: hs("waves.spectrum.height_m", *height_m)?,
-            period_s: period("waves.spectrum.period_s", *period_s)?,
-        },
+        RawSpectrum::Regular { height_m, period_s } => {
+            let height_m = hs("waves.spectrum.height_m", *height_m)?;
+            let period_s = period("waves.spectrum.period_s", *period_s)?;
+            // Deep-water wavelength λ = g T²/(2π); no wave is steeper than H/λ = 0.142
+            // without breaking (Michell 1893), so a steeper pair is a wrong height or period.
+            let wavelength_m = GRAVITY_MPS2 * period_s * period_s / (2.0 * std::f64::consts::PI);
+            let steepness = height_m / wavelength_m;
+            if steepness > MAX_REGULAR_STEEPNESS {
+                return Err(c.invalid(
+                    "waves.spectrum.height_m",
+                    number(height_m),
+                    format!(
+                        "with period_s = {} (deep-water wavelength {} m) the wave steepness is H/λ = {}; a wave breaks beyond H/λ = {MAX_REGULAR_STEEPNESS}, so height_m must be at most {} m",
+                        number(period_s),
+                        crate::config::check::rounded(wavelength_m, 4),
+                        crate::config::check::rounded(steepness, 3),
+                        crate::config::check::rounded(MAX_REGULAR_STEEPNESS * wavelength_m, 3)
+                    ),
+                ));
+            }
+            Sea::Regular { height_m, period_s }
+        }
         RawSpectrum::Jonswap { hs_m, tp_s, gamma } => {
             let hs = hs("waves.spectrum.hs_m", *hs_m)?;
             let tp = period("waves.spectrum.tp_s", *tp_s)?;
