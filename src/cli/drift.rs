@@ -37,6 +37,7 @@ pub struct DriftTableArgs {
 
 fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
     let ship = shipfile::load(&a.ship)?;
+    super::refuse_output_over_input("out", &a.out, &super::run_inputs(Some(&a.ship), None)?)?;
     let Some(drift) = &ship.wave_drift else {
         bail!("ship file `{}` has no [drift] section", a.ship.display());
     };

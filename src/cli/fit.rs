@@ -86,6 +86,11 @@ fn five_places(x: f64) -> String {
 
 fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
     let ship = shipfile::load(&a.ship)?;
+    if let Some(write) = &a.write {
+        let mut inputs = super::run_inputs(Some(&a.ship), None)?;
+        inputs.extend(a.tests.iter().map(|t| ("captive-test file", t.clone())));
+        super::refuse_output_over_input("write", write, &inputs)?;
+    }
     let tests: Vec<&std::path::Path> = a.tests.iter().map(PathBuf::as_path).collect();
     let sources: Vec<String> = a.tests.iter().map(|p| p.display().to_string()).collect();
     let result =

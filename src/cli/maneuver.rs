@@ -187,6 +187,10 @@ impl Prepared {
 
 fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
     let (ship, ship_label) = load_ship(c.ship.as_deref())?;
+    if let Some(out) = &c.output.out {
+        let inputs = super::run_inputs(c.ship.as_deref(), c.env.as_deref())?;
+        super::refuse_output_over_input("out", out, &inputs)?;
+    }
     let speed_kn = check_flag("speed-kn", c.speed_kn, 0.1, 40.0)?;
     let speed_mps = knots_to_mps(speed_kn);
     check_quantity("duration-s", duration_s, ranges::DURATION_S)?;

@@ -127,6 +127,46 @@ fn load_ship(path: Option<&Path>) -> Result<(ShipModel, String)> {
     })
 }
 
+/// Refuses an output path (`--{flag}`) that is one of the command's input files: the atomic
+/// write would replace the ship, environment or test file the user gave with the output.
+/// `inputs` are (what, path) pairs; files are compared by device and inode, so another
+/// spelling of the same path (`./ship.toml`, a hard link) is caught too.
+fn refuse_output_over_input(flag: &str, out: &Path, inputs: &[(&str, PathBuf)]) -> Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(o) = std::fs::metadata(out) else {
+        return Ok(()); // nothing there yet: no input can be replaced
+    };
+    for (what, input) in inputs {
+        if let Ok(i) = std::fs::metadata(input)
+            && (i.dev(), i.ino()) == (o.dev(), o.ino())
+        {
+            bail!(
+                "--{flag} `{}` is the {what} `{}`: writing the output there would replace it; choose another file",
+                shown(out),
+                shown(input)
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The inputs of a run for [`refuse_output_over_input`]: the ship file and the files it names,
+/// and the environment file.
+fn run_inputs(ship: Option<&Path>, env: Option<&Path>) -> Result<Vec<(&'static str, PathBuf)>> {
+    let mut inputs = vec![];
+    if let Some(ship) = ship {
+        let mut files = shipfile::input_files(ship)?.into_iter();
+        if let Some(first) = files.next() {
+            inputs.push(("ship file", first));
+        }
+        inputs.extend(files.map(|f| ("file named by the ship file", f)));
+    }
+    if let Some(env) = env {
+        inputs.push(("environment file", env.to_path_buf()));
+    }
+    Ok(inputs)
+}
+
 /// Writes the time series of `traj` to `path` (Parquet, atomic rename) with the run's
 /// description in the file metadata; `what` is (`maneuver` or `scenario`, its name).
 #[allow(clippy::too_many_arguments)]

@@ -143,6 +143,10 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
         ScenarioCommand::CourseKeeping(a) => &a.common,
     };
     let (ship, ship_label) = load_ship(c.ship.as_deref())?;
+    if let Some(out) = &c.output.out {
+        let inputs = super::run_inputs(c.ship.as_deref(), c.env.as_deref())?;
+        super::refuse_output_over_input("out", out, &inputs)?;
+    }
     let angle =
         |name: &str, v: f64| -> Result<f64> { Ok(deg_to_rad(check_flag(name, v, -180.0, 180.0)?)) };
     let mut s = match cmd {

@@ -31,6 +31,16 @@ pub struct ResolvedShip {
     pub particulars: Particulars,
 }
 
+/// The ship file at `path` and the files it names and that resolving it reads (drift tables,
+/// WAMIT files), so that a command can refuse to write its output over one of its inputs.
+pub fn input_files(path: &Path) -> Result<Vec<PathBuf>, FileError> {
+    let text = Check::new(FileKind::Ship, path).read()?;
+    let (_, read) = parse_and_resolve_with_overrides(&text, path, &toml::Table::new())?;
+    Ok(std::iter::once(path.to_path_buf())
+        .chain(read.into_iter().map(|f| f.path))
+        .collect())
+}
+
 /// Reads, parses and resolves a ship file into its ship model and particulars.
 pub fn load_ship(path: &Path) -> Result<ResolvedShip, FileError> {
     parse_and_resolve_ship(&Check::new(FileKind::Ship, path).read()?, path)
