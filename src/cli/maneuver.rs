@@ -10,8 +10,8 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_timeseries};
-use weatherly::config::display::printable;
 use weatherly::config::check::number;
+use weatherly::config::display::printable;
 use weatherly::config::ranges::{self, Range};
 use weatherly::envfile;
 use weatherly::maneuver::simulate::{

@@ -349,12 +349,18 @@ mod tests {
         assert_eq!(number(-2.5e-12), "-2.5e-12");
         assert_eq!(number(f64::NAN), "NaN");
         assert_eq!(rounded(59.99994399999999, 6), "59.9999");
-        let long = format!("invalid type: floating point `{}`, expected a string", 1e300);
+        let long = format!(
+            "invalid type: floating point `{}`, expected a string",
+            1e300
+        );
         assert_eq!(
             compact_floats(&long),
             "invalid type: floating point `1e300`, expected a string"
         );
-        assert_eq!(compact_floats("floating point `2.5`"), "floating point `2.5`");
+        assert_eq!(
+            compact_floats("floating point `2.5`"),
+            "floating point `2.5`"
+        );
         assert_eq!(compact_floats("floating point `x"), "floating point `x");
         assert_eq!(rounded(4.000056, 6), "4.00006");
         assert_eq!(optional(Some(19.0)), "19");

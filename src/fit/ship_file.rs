@@ -4,8 +4,8 @@
 
 use std::path::Path;
 
-use crate::config::display::printable;
 use super::{Coefficient, ComponentFit, FitError, captive_csv, fit_hull};
+use crate::config::display::printable;
 use crate::physics::hull::{Hull, MmgHull};
 use crate::physics::ship::ShipModel;
 

@@ -126,7 +126,12 @@ mod tests {
         assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
         assert!(e.to_string().starts_with("a FIFO (named pipe)"), "{e}");
         use std::os::unix::fs::FileTypeExt;
-        assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
         let file = dir.join("ok.csv");
         write_text_atomic(&file, "a").unwrap();
         write_text_atomic(&file, "b").unwrap();

@@ -838,7 +838,9 @@ mod tests {
         assert!(msg.contains("ts.parquet"), "{msg}");
         let cause = std::error::Error::source(&e).map(|c| c.to_string());
         assert!(
-            cause.as_deref().is_some_and(|c| c.starts_with("a FIFO (named pipe)")),
+            cause
+                .as_deref()
+                .is_some_and(|c| c.starts_with("a FIFO (named pipe)")),
             "{cause:?}"
         );
         use std::os::unix::fs::FileTypeExt;
