@@ -49,8 +49,8 @@ pub fn ensure_regular_file(path: &std::path::Path) -> std::io::Result<()> {
     ))
 }
 
-/// Refuses an output `path` that exists and is neither a regular file nor a symbolic link
-/// (which the rename replaces, leaving its target alone), with an error of kind
+/// Refuses an output `path` that exists and is neither a regular file, a symbolic link (which
+/// the rename replaces, leaving its target alone) nor a folder, with an error of kind
 /// `InvalidInput` that says what it is. An atomic write renames its temporary file over
 /// `path`: given a device node such as `/dev/null`, or a FIFO, it would replace the node
 /// itself with a regular file.
@@ -60,7 +60,9 @@ pub fn ensure_replaceable(path: &std::path::Path) -> std::io::Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
         Err(e) => return Err(e),
     };
-    if kind.is_file() || kind.is_symlink() {
+    // A folder is left to the rename, which cannot replace it with a file (POSIX rename:
+    // EISDIR) and fails with the OS cause.
+    if kind.is_file() || kind.is_symlink() || kind.is_dir() {
         return Ok(());
     }
     Err(std::io::Error::new(
