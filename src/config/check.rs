@@ -226,7 +226,12 @@ impl<'a> Check<'a> {
 
     /// Parses TOML text into `T`; the parser's message carries line and column.
     pub fn parse<T: serde::de::DeserializeOwned>(&self, text: &str) -> Result<T, FileError> {
-        toml::from_str(text).map_err(|e| self.parse_error(&e))
+        toml::from_str(text).map_err(|e| match key_of_table_error(text, &e) {
+            Some(key) => {
+                self.parse_error(&format_args!("{}\n(key `{key}`)", e.to_string().trim_end()))
+            }
+            None => self.parse_error(&e),
+        })
     }
 
     /// A parse error with `message` (trailing whitespace trimmed). The parser quotes the
@@ -311,6 +316,42 @@ impl<'a> Check<'a> {
     }
 }
 
+/// The key of a wrong-typed value that the parser reports at its table's header instead of at
+/// the value: a table chosen by its `model` word is read as a whole first, so the parser's
+/// message (`invalid type: string "x", expected f64`) names the table's line but not the key.
+/// The key is the one value of that table that has the type and the value the message quotes;
+/// `None` when the error is elsewhere or no single key matches.
+fn key_of_table_error(text: &str, e: &toml::de::Error) -> Option<String> {
+    let span = e.span()?;
+    let header = text.get(span.clone())?.trim();
+    let name = header.strip_prefix('[')?.strip_suffix(']')?.trim();
+    let message = e.message();
+    let found = message.strip_prefix("invalid type: ")?;
+    let document: toml::Table = toml::from_str(text).ok()?;
+    let mut table = &document;
+    for part in name.split('.') {
+        table = table.get(part.trim())?.as_table()?;
+    }
+    let matches = |value: &toml::Value| match value {
+        toml::Value::String(v) => found.starts_with(&format!("string {v:?}")),
+        toml::Value::Integer(v) => found.starts_with(&format!("integer `{v}`")),
+        // serde writes the float with a decimal point of its own (`1.0`, `1000…0.0`).
+        toml::Value::Float(v) => found
+            .strip_prefix("floating point `")
+            .and_then(|rest| rest.split('`').next())
+            .and_then(|x| x.parse::<f64>().ok())
+            .is_some_and(|x| x == *v || (x.is_nan() && v.is_nan())),
+        toml::Value::Boolean(v) => found.starts_with(&format!("boolean `{v}`")),
+        toml::Value::Array(_) => found.starts_with("sequence"),
+        _ => false,
+    };
+    let mut keys = table.iter().filter(|(_, v)| matches(v)).map(|(k, _)| k);
+    match (keys.next(), keys.next()) {
+        (Some(key), None) => Some(format!("{name}.{key}")),
+        _ => None,
+    }
+}
+
 /// The parser's message with every "floating point `…`" it quotes (a number where another type
 /// belongs) in the shortest form: the parser writes 1e300 with 301 digits.
 fn compact_floats(message: &str) -> String {
@@ -366,6 +407,33 @@ mod tests {
         assert_eq!(optional(Some(19.0)), "19");
         assert_eq!(optional(None), "(not given)");
         assert_eq!(list(&[0.0, 2.5, 1e9]), "[0, 2.5, 1e9]");
+    }
+
+    #[test]
+    fn a_type_error_at_a_table_header_names_its_key() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct File {
+            t: Tagged,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(tag = "model", rename_all = "snake_case")]
+        #[allow(dead_code)]
+        enum Tagged {
+            A { x: f64, y: f64 },
+        }
+        let c = Check::new(FileKind::Ship, Path::new("s.toml"));
+        let err = |text: &str| c.parse::<File>(text).unwrap_err().to_string();
+        let e = err("[t]\nmodel = \"a\"\nx = 1.0\ny = \"two\"\n");
+        assert!(e.contains("(key `t.y`)"), "{e}");
+        let e = err("[t]\nmodel = \"a\"\nx = 1e300\ny = [1]\n");
+        assert!(e.contains("(key `t.y`)"), "{e}");
+        // Two keys with the quoted value: no guess.
+        let e = err("[t]\nmodel = \"a\"\nx = \"z\"\ny = \"z\"\n");
+        assert!(!e.contains("(key"), "{e}");
+        // An error at the value itself already shows its line: no note.
+        let e = err("t = 1\n");
+        assert!(!e.contains("(key"), "{e}");
     }
 
     #[test]
