@@ -416,6 +416,8 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
         ("merge.sbatch", slurm::merge_script(&plan)?, false),
         ("submit.sh", slurm::submit_script(&plan)?, true),
     ];
+    // The scripts are written into `slurm/` in place: through a link they would land outside.
+    runner::check_no_links(&out)?;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating `{}`", dir.display()))?;
     for (name, text, exec) in scripts {

@@ -58,6 +58,32 @@ pub fn ensure_regular_file(path: &std::path::Path) -> std::io::Result<()> {
     ))
 }
 
+/// Refuses `path` if it is a symbolic link, with an error of kind `InvalidInput` naming its
+/// target. The entries weatherly creates in an output folder (`runs/`, `timeseries/`,
+/// `report-files/`, `locks/`, the lock file) are written through, not replaced: a link among
+/// them would put parts, figures or lock records outside the output folder, which every
+/// command promises never to write to. An absent path is fine (it will be created).
+pub fn ensure_not_a_link(path: &std::path::Path) -> std::io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => {
+            let target = std::fs::read_link(path)
+                .map(|t| format!(" to `{}`", t.display()))
+                .unwrap_or_default();
+            Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!(
+                    "a symbolic link{target}; weatherly writes only inside the output folder, so \
+                     replace the link with a folder, or give the folder it points to as the \
+                     output folder"
+                ),
+            ))
+        }
+        Ok(_) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
 /// Reads `path` as text if it is a regular file ([`ensure_regular_file`]).
 pub fn read_regular_file(path: &std::path::Path) -> std::io::Result<String> {
     ensure_regular_file(path)?;

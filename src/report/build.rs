@@ -772,6 +772,11 @@ pub fn write(dir: &Path) -> Result<(PathBuf, PathBuf), ReportError> {
     };
     let (md, files) = to_markdown(&doc);
     let figures = dir.join("report-files");
+    // The figures are written into the folder: through a link they would land outside it.
+    crate::output::ensure_not_a_link(&figures).map_err(|e| ReportError {
+        dir: dir.to_path_buf(),
+        message: format!("`{}` is {e}", figures.display()),
+    })?;
     std::fs::create_dir_all(&figures).map_err(|e| err(&figures, e))?;
     for (name, svg) in files {
         let p = names::file_in(&figures, &name).map_err(|e| ReportError {
@@ -797,5 +802,31 @@ mod tests {
         let u = unwrap(&[350.0 * d, 355.0 * d, 2.0 * d, 10.0 * d, 5.0 * d, 358.0 * d]);
         let deg: Vec<f64> = u.iter().map(|x| (x / d * 1e6).round() / 1e6).collect();
         assert_eq!(deg, vec![350.0, 355.0, 362.0, 370.0, 365.0, 358.0]);
+    }
+
+    #[test]
+    fn figures_are_not_written_through_a_link_out_of_the_folder() {
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let base =
+            std::env::temp_dir().join(format!("weatherly-report-link-{}", std::process::id()));
+        let (dir, outside) = (base.join("study"), base.join("outside"));
+        let _ = std::fs::remove_dir_all(&base);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::copy(
+            repo.join("tests/corpus/verdict-empty-object-is-accepted/good/verdict.json"),
+            dir.join("verdict.json"),
+        )
+        .unwrap();
+        std::os::unix::fs::symlink(&outside, dir.join("report-files")).unwrap();
+        let e = write(&dir).unwrap_err().to_string();
+        assert!(e.contains("report-files` is a symbolic link"), "{e}");
+        assert_eq!(std::fs::read_dir(&outside).unwrap().count(), 0);
+        assert!(!dir.join("report.html").exists());
+        // A real folder is written as before.
+        std::fs::remove_file(dir.join("report-files")).unwrap();
+        write(&dir).unwrap();
+        assert!(dir.join("report-files").is_dir());
+        let _ = std::fs::remove_dir_all(&base);
     }
 }

@@ -275,9 +275,36 @@ fn allowed_before_manifest(name: &str) -> bool {
         || name.starts_with("study.tmp-")
 }
 
+/// The entries of an output folder that weatherly writes through (into the folder, or into
+/// the file in place) rather than replacing by a rename.
+const WRITTEN_THROUGH: [&str; 6] = [
+    RUNS_DIR,
+    "timeseries",
+    "report-files",
+    "slurm",
+    SHARD_LOCKS_DIR,
+    LOCK_FILE,
+];
+
+/// Refuses an output folder in which any entry of [`WRITTEN_THROUGH`] is a symbolic link: its
+/// parts, time series, figures, scripts or lock records would land wherever the link points,
+/// outside the output folder (a link to a folder of another study would even have this study
+/// delete that study's parts beyond an adaptive stop). The output folder itself may be a link.
+pub fn check_no_links(out: &Path) -> Result<(), RunError> {
+    for name in WRITTEN_THROUGH {
+        let path = out.join(name);
+        crate::output::ensure_not_a_link(&path).map_err(|e| RunError::Output {
+            path: out.to_path_buf(),
+            message: format!("`{}` is {e}", path.display()),
+        })?;
+    }
+    Ok(())
+}
+
 /// Refuses an output folder that holds files but no `manifest.json`: it is not a study's
 /// output folder, and a run would overwrite whatever its `report.html` or `verdict.json` are.
 pub fn check_output_folder(out: &Path) -> Result<(), RunError> {
+    check_no_links(out)?;
     let entries = match std::fs::read_dir(out) {
         Ok(entries) => entries,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
@@ -973,6 +1000,42 @@ mod tests {
         std::fs::write(out.join("manifest.json"), "{}").unwrap();
         assert!(check_output_folder(&out).is_ok(), "a study's folder");
         let _ = std::fs::remove_dir_all(&out);
+    }
+
+    #[test]
+    fn a_link_among_the_folders_written_into_is_refused() {
+        // `runs`, `timeseries`, the lock file, ... as links to elsewhere: a study folder or an
+        // empty one, the parts or the lock record would be written outside it.
+        for name in [
+            "runs",
+            "timeseries",
+            "report-files",
+            "locks",
+            "slurm",
+            LOCK_FILE,
+        ] {
+            for with_manifest in [false, true] {
+                let out = temp(&format!("link-{name}-{with_manifest}"));
+                let outside = temp(&format!("outside-{name}-{with_manifest}"));
+                std::fs::create_dir_all(&out).unwrap();
+                std::fs::create_dir_all(&outside).unwrap();
+                if with_manifest {
+                    std::fs::write(out.join("manifest.json"), "{}").unwrap();
+                }
+                std::os::unix::fs::symlink(&outside, out.join(name)).unwrap();
+                let e = check_output_folder(&out).unwrap_err().to_string();
+                assert!(
+                    e.contains(&format!("{name}` is a symbolic link"))
+                        && e.contains(&outside.display().to_string()),
+                    "{e}"
+                );
+                let e = OutputLock::acquire(&out, Shard::WHOLE).unwrap_err();
+                assert!(e.to_string().contains("symbolic link"), "{e}");
+                assert_eq!(std::fs::read_dir(&outside).unwrap().count(), 0, "{name}");
+                let _ = std::fs::remove_dir_all(&out);
+                let _ = std::fs::remove_dir_all(&outside);
+            }
+        }
     }
 
     #[test]
