@@ -411,7 +411,6 @@ impl ScatterDiagram {
     }
 
     /// The cells, row-major by H_s then T_z.
-    #[cfg(test)]
     pub(crate) fn cells(&self) -> &[Cell] {
         &self.cells
     }

@@ -72,8 +72,10 @@ pub(super) fn resolve_environment(
                     )
                 })?;
                 digest.add(text.as_bytes());
-                ScatterDiagram::parse(&text, &p.display().to_string())
-                    .map_err(|m| ctx.invalid("environment.table", table, &m))?
+                let diagram = ScatterDiagram::parse(&text, &p.display().to_string())
+                    .map_err(|m| ctx.invalid("environment.table", table, &m))?;
+                check_scatter_classes(&diagram, table, &p.display().to_string(), ctx)?;
+                diagram
             };
             let lo = ctx.range(
                 "environment.hs_min_m",
@@ -302,6 +304,51 @@ pub(super) fn check_environment_needs(
         }
         if !windless && v.ship.wind.is_none() {
             return Err(lacks("[wind] section (wind loads)"));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a scatter table whose classes leave the ranges every other input of H_s and of a
+/// wave period is held to ([`ranges::WAVE_HEIGHT_M`], [`ranges::WAVE_PERIOD_S`]), or whose
+/// counts sum to infinity. The parser takes any finite number, so midpoints 0 and 1 m on a
+/// 1-m grid give a class from −0.5 m, and counts of 1e308 give every cell probability NaN;
+/// both were simulated without a word.
+fn check_scatter_classes(
+    diagram: &ScatterDiagram,
+    table: &str,
+    source: &str,
+    ctx: &Check,
+) -> Result<(), FileError> {
+    if !diagram.total().is_finite() {
+        return Err(ctx.invalid(
+            "environment.table",
+            table,
+            format!("{source}: the total of the counts is not finite; scale the counts down"),
+        ));
+    }
+    for c in diagram.cells() {
+        let class = format!(
+            "{source}: the class Hs from {} to {} m, Tz from {} to {} s",
+            number(c.hs_min_m),
+            number(c.hs_max_m),
+            number(c.tz_min_s),
+            number(c.tz_max_s)
+        );
+        let (hs, tz) = (ranges::WAVE_HEIGHT_M, ranges::WAVE_PERIOD_S);
+        if !(hs.contains(c.hs_min_m) && hs.contains(c.hs_max_m)) {
+            return Err(ctx.invalid(
+                "environment.table",
+                table,
+                format!("{class}: every Hs must lie in the wave-height range: {hs} m"),
+            ));
+        }
+        if !(tz.contains(c.tz_min_s) && tz.contains(c.tz_max_s)) {
+            return Err(ctx.invalid(
+                "environment.table",
+                table,
+                format!("{class}: every Tz must lie in the wave-period range: {tz} s"),
+            ));
         }
     }
     Ok(())
