@@ -196,10 +196,11 @@ pub(crate) struct RawSampling {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawPowerSearch {
-    /// MCR range searched [kW].
-    pub(crate) mcr_kw: Option<[f64; 2]>,
-    /// MCR range as fractions of each variant's MCR.
-    pub(crate) mcr_fraction: Option<[f64; 2]>,
+    /// MCR range searched [kW]: two values, checked at resolution (a fixed-size array would
+    /// drop a third value without a word).
+    pub(crate) mcr_kw: Option<Vec<f64>>,
+    /// MCR range as fractions of each variant's MCR (two values, as `mcr_kw`).
+    pub(crate) mcr_fraction: Option<Vec<f64>>,
     /// Bisection resolution [kW] (or as a fraction with `tolerance_fraction`).
     pub(crate) tolerance_kw: Option<f64>,
     /// Bisection resolution as a fraction of the range (default 1/64).

@@ -4,7 +4,7 @@
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
 use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name};
-use crate::config::format::list;
+use crate::config::format::{list, number, rounded};
 use crate::config::{Check, ranges};
 use crate::shipfile;
 use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
@@ -130,13 +130,34 @@ pub(super) fn resolve_variants(
     Ok(out)
 }
 
+/// `mcr_kw` and `mcr_fraction` as `[lower, upper]`: a range is exactly two values.
+fn search_pairs(
+    p: &RawPowerSearch,
+    ctx: &Check,
+) -> Result<(Option<[f64; 2]>, Option<[f64; 2]>), FileError> {
+    let pair = |key: &str, v: &Option<Vec<f64>>| match v.as_deref() {
+        None => Ok(None),
+        Some(&[a, b]) => Ok(Some([a, b])),
+        Some(other) => Err(ctx.invalid(
+            key,
+            list(other),
+            format!("a range is two values [lower, upper], not {}", other.len()),
+        )),
+    };
+    Ok((
+        pair("power_search.mcr_kw", &p.mcr_kw)?,
+        pair("power_search.mcr_fraction", &p.mcr_fraction)?,
+    ))
+}
+
 pub(super) fn search_range(
     p: &RawPowerSearch,
     ctx: &Check,
     mcr_w: f64,
 ) -> Result<(f64, f64), FileError> {
     // The range as the user wrote it, for the message.
-    let (lo, hi, key, shown) = match (p.mcr_kw, p.mcr_fraction) {
+    let (mcr_kw, mcr_fraction) = search_pairs(p, ctx)?;
+    let (lo, hi, key, shown) = match (mcr_kw, mcr_fraction) {
         (Some(_), Some(_)) => {
             return Err(ctx.invalid(
                 "power_search",
@@ -194,7 +215,7 @@ pub(super) fn resolve_search_target(
         }
         (Some(t), None) => {
             ctx.within("power_search.tolerance_kw", t, 1e-3, 1.0e6)?;
-            let span_kw = match (p.mcr_kw, p.mcr_fraction) {
+            let span_kw = match search_pairs(p, ctx)? {
                 (Some([a, b]), _) => b - a,
                 _ => {
                     return Err(ctx.invalid(
@@ -204,6 +225,20 @@ pub(super) fn resolve_search_target(
                     ));
                 }
             };
+            // The bisection halves the range at most MAX_SEARCH_STEPS times; say so in kW,
+            // as the user wrote the tolerance.
+            let finest_kw = span_kw / f64::from(1u32 << MAX_SEARCH_STEPS);
+            if span_kw > 0.0 && t < finest_kw {
+                return Err(ctx.invalid(
+                    "power_search.tolerance_kw",
+                    number(t),
+                    format!(
+                        "the bisection resolves at most 2^-{MAX_SEARCH_STEPS} of the range \
+                         mcr_kw, so the finest tolerance is {} kW",
+                        rounded(finest_kw, 3)
+                    ),
+                ));
+            }
             t / span_kw
         }
         (None, Some(f)) => ctx.within("power_search.tolerance_fraction", f, 1e-6, 0.5)?,
