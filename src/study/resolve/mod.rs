@@ -7,7 +7,6 @@
 //! [`types`] holds the resolved study, [`embedded`] the compiled-in files, [`digest`] the input
 //! digest; one file per section of the study file does the resolving.
 
-use std::collections::BTreeSet;
 use std::path::Path;
 
 use super::raw::RawStudy;
@@ -81,15 +80,26 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
     if raw.scenarios.is_empty() {
         return Err(ctx.invalid("scenarios", "[]", "give at least one [[scenarios]]"));
     }
-    let mut scenarios = Vec::new();
-    let mut names = BTreeSet::new();
+    let mut scenarios: Vec<StudyScenario> = Vec::new();
     for (i, s) in raw.scenarios.iter().enumerate() {
         let sc = scenarios::resolve_scenario(s, i, &ctx, &variants)?;
-        if !names.insert(sc.name.clone()) {
+        // Names name files, and the file systems of macOS and Windows ignore case.
+        if let Some(o) = scenarios
+            .iter()
+            .find(|o| o.name.eq_ignore_ascii_case(&sc.name))
+        {
             return Err(ctx.invalid(
                 &format!("scenarios[{i}].name"),
                 &sc.name,
-                "scenario names must be unique",
+                if o.name == sc.name {
+                    "scenario names must be unique".to_string()
+                } else {
+                    format!(
+                        "scenario names must be unique, also ignoring case (this one is `{}`'s): \
+                         they name files, and macOS and Windows file systems do not tell them apart",
+                        o.name
+                    )
+                },
             ));
         }
         scenarios.push(sc);

@@ -34,8 +34,21 @@ pub(super) fn resolve_variants(
     for (i, v) in raw_variants.iter().enumerate() {
         let key = |k: &str| format!("variants[{i}].{k}");
         check_name(ctx, &key("name"), &v.name)?;
-        if out.iter().any(|o| o.name == v.name) {
-            return Err(ctx.invalid(&key("name"), &v.name, "variant names must be unique"));
+        // Names name files, and the file systems of macOS and Windows ignore case.
+        if let Some(o) = out.iter().find(|o| o.name.eq_ignore_ascii_case(&v.name)) {
+            return Err(ctx.invalid(
+                &key("name"),
+                &v.name,
+                if o.name == v.name {
+                    "variant names must be unique".to_string()
+                } else {
+                    format!(
+                        "variant names must be unique, also ignoring case (this one is `{}`'s): \
+                         they name files, and macOS and Windows file systems do not tell them apart",
+                        o.name
+                    )
+                },
+            ));
         }
         let ship_name = v.ship.as_ref().or(raw.ship.as_ref()).ok_or_else(|| {
             ctx.invalid(
