@@ -79,7 +79,15 @@ pub fn ensure_not_a_link(path: &std::path::Path) -> std::io::Result<()> {
             ))
         }
         Ok(_) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        // Nothing there (or its folder is a file): nothing is written through a link.
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+            ) =>
+        {
+            Ok(())
+        }
         Err(e) => Err(e),
     }
 }

@@ -304,7 +304,6 @@ pub fn check_no_links(out: &Path) -> Result<(), RunError> {
 /// Refuses an output folder that holds files but no `manifest.json`: it is not a study's
 /// output folder, and a run would overwrite whatever its `report.html` or `verdict.json` are.
 pub fn check_output_folder(out: &Path) -> Result<(), RunError> {
-    check_no_links(out)?;
     let entries = match std::fs::read_dir(out) {
         Ok(entries) => entries,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
@@ -316,6 +315,7 @@ pub fn check_output_folder(out: &Path) -> Result<(), RunError> {
         }
         Err(e) => return Err(io_error("listing", out, e)),
     };
+    check_no_links(out)?;
     let mut foreign = Vec::new();
     for entry in entries {
         let entry = entry.map_err(|e| io_error("listing", out, e))?;
@@ -1036,6 +1036,13 @@ mod tests {
                 let _ = std::fs::remove_dir_all(&outside);
             }
         }
+        // A file as the output folder is still reported as such.
+        let file = temp("link-a-file");
+        std::fs::write(&file, "").unwrap();
+        let e = check_output_folder(&file).unwrap_err().to_string();
+        assert!(e.contains("it is a file, not a folder"), "{e}");
+        assert!(check_no_links(&file).is_ok());
+        let _ = std::fs::remove_file(&file);
     }
 
     #[test]
