@@ -5,6 +5,7 @@ use super::{
     SCENARIO_DIMENSIONS, SamplingPlan, Study, StudyScenario,
 };
 use crate::config::Check;
+use crate::config::format::number;
 use crate::config::vocabulary::Word;
 use crate::study::raw::RawStudy;
 use crate::study::sampling::{Design, Sampler};
@@ -212,8 +213,8 @@ pub(super) fn resolve_sampling(
                     toml::Value::Integer(n) if *n >= 1 && *n <= 100_000_000 => Ok(*n as u64),
                     v => Err(ctx.invalid(
                         &format!("sampling.runs.{k}"),
-                        v,
-                        "an integer in [1, 100000000]",
+                        as_written(v),
+                        "a whole number of runs in [1, 100000000]",
                     )),
                 }
             };
@@ -230,7 +231,11 @@ pub(super) fn resolve_sampling(
                 toml::Value::Float(h) => *h,
                 toml::Value::Integer(h) => *h as f64,
                 v => {
-                    return Err(ctx.invalid("sampling.runs.half_width", v, "a number in (0, 0.5]"));
+                    return Err(ctx.invalid(
+                        "sampling.runs.half_width",
+                        as_written(v),
+                        "a number in (0, 0.5]",
+                    ));
                 }
             };
             if !(half_width > 0.0 && half_width <= 0.5) {
@@ -249,8 +254,8 @@ pub(super) fn resolve_sampling(
         v => {
             return Err(ctx.invalid(
                 "sampling.runs",
-                v,
-                "a number of runs, or { min = .., max = .., half_width = .. } for adaptive stopping",
+                as_written(v),
+                "a whole number of runs, or { min = .., max = .., half_width = .. } for adaptive stopping",
             ));
         }
     };
@@ -338,6 +343,15 @@ impl Word for Design {
 
 impl Word for IntervalMethod {
     const ALL: &'static [Self] = &[IntervalMethod::Wilson, IntervalMethod::ClopperPearson];
+}
+
+/// A TOML value as the file has it: a float in its shortest form (`1e9`, not toml's
+/// `1000000000.0`), anything else as TOML writes it.
+fn as_written(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(x) => number(*x),
+        v => v.to_string(),
+    }
 }
 
 #[cfg(test)]
