@@ -309,6 +309,18 @@ pub(super) fn resolve_output(
         o.worst_runs.unwrap_or(DEFAULT_WORST_RUNS),
         (0, 100),
     )?;
+    // Each listed run is simulated again for every variant and scenario when the verdict is
+    // written, and writes one file each: as many as the largest worst_runs of ten variants.
+    if o.timeseries_runs.len() > MAX_TIMESERIES_RUNS {
+        return Err(ctx.invalid(
+            "output.timeseries_runs",
+            format!("{} run indices", o.timeseries_runs.len()),
+            format!(
+                "at most {MAX_TIMESERIES_RUNS} (each is simulated again for every variant and \
+                 scenario when the verdict is written, and written as a file)"
+            ),
+        ));
+    }
     if let Some(r) = o.timeseries_runs.iter().find(|r| **r >= max_runs) {
         return Err(ctx.invalid(
             "output.timeseries_runs",
@@ -344,6 +356,9 @@ impl Word for Design {
 impl Word for IntervalMethod {
     const ALL: &'static [Self] = &[IntervalMethod::Wilson, IntervalMethod::ClopperPearson];
 }
+
+/// Most run indices `output.timeseries_runs` may list.
+const MAX_TIMESERIES_RUNS: usize = 1000;
 
 /// A TOML value as the file has it: a float in its shortest form (`1e9`, not toml's
 /// `1000000000.0`), anything else as TOML writes it.
