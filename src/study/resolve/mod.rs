@@ -104,6 +104,28 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
         }
         scenarios.push(sc);
     }
+    // `<variant>-<scenario>` names a report figure (and, with the run, a time series): two
+    // pairs that join to the same text would share one file, the second replacing the first.
+    let mut joined: std::collections::HashMap<String, (&str, &str)> =
+        std::collections::HashMap::new();
+    for (i, v) in variants.iter().enumerate() {
+        for s in &scenarios {
+            let name = format!("{}-{}", v.name, s.name);
+            if let Some((ov, os)) = joined.get(&name.to_ascii_lowercase()) {
+                return Err(ctx.invalid(
+                    &format!("variants[{i}].name"),
+                    &v.name,
+                    format!(
+                        "variant `{ov}` with scenario `{os}` and variant `{}` with scenario `{}` \
+                         both name the files `{name}`: rename one so that no two \
+                         <variant>-<scenario> pairs read the same",
+                        v.name, s.name
+                    ),
+                ));
+            }
+            joined.insert(name.to_ascii_lowercase(), (&v.name, &s.name));
+        }
+    }
     environment::check_environment_needs(&environment, &variants, &ctx)?;
 
     let power_search = match &raw.power_search {
