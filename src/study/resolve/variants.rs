@@ -143,11 +143,11 @@ pub(super) fn resolve_variants(
     Ok(out)
 }
 
+/// A search range `[lower, upper]`, if given.
+type Pair = Option<[f64; 2]>;
+
 /// `mcr_kw` and `mcr_fraction` as `[lower, upper]`: a range is exactly two values.
-fn search_pairs(
-    p: &RawPowerSearch,
-    ctx: &Check,
-) -> Result<(Option<[f64; 2]>, Option<[f64; 2]>), FileError> {
+fn search_pairs(p: &RawPowerSearch, ctx: &Check) -> Result<(Pair, Pair), FileError> {
     let pair = |key: &str, v: &Option<Vec<f64>>| match v.as_deref() {
         None => Ok(None),
         Some(&[a, b]) => Ok(Some([a, b])),
