@@ -13,7 +13,7 @@ use crate::config::ranges;
 use crate::config::vocabulary::{
     GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WindSpeedFrom, Word,
 };
-use crate::environment::scatter::ScatterDiagram;
+use crate::environment::scatter::{Cell, ScatterDiagram};
 use crate::physics::waves::WaveDriftMode;
 use crate::study::distribution::Distribution;
 use crate::study::raw::RawEnvironment;
@@ -327,14 +327,18 @@ fn check_scatter_classes(
             format!("{source}: the total of the counts is not finite; scale the counts down"),
         ));
     }
-    for c in diagram.cells() {
-        let class = format!(
-            "{source}: the class Hs from {} to {} m, Tz from {} to {} s",
+    let class_of = |c: &Cell| {
+        format!(
+            "the class Hs from {} to {} m, Tz from {} to {} s",
             number(c.hs_min_m),
             number(c.hs_max_m),
             number(c.tz_min_s),
             number(c.tz_max_s)
-        );
+        )
+    };
+    let cells = diagram.cells();
+    for (i, c) in cells.iter().enumerate() {
+        let class = format!("{source}: {}", class_of(c));
         let (hs, tz) = (ranges::WAVE_HEIGHT_M, ranges::WAVE_PERIOD_S);
         if !(hs.contains(c.hs_min_m) && hs.contains(c.hs_max_m)) {
             return Err(ctx.invalid(
@@ -349,6 +353,29 @@ fn check_scatter_classes(
                 table,
                 format!("{class}: every Tz must lie in the wave-period range: {tz} s"),
             ));
+        }
+        // Cells are ordered by their lower Hs bound, so only the cells that start below this
+        // one's upper bound can overlap it. Bounds computed from midpoints may cross a shared
+        // edge by rounding, hence the tolerance of 1e-9 of the class width.
+        let overlap = |a0: f64, a1: f64, b0: f64, b1: f64| {
+            a1.min(b1) - a0.max(b0) > 1e-9 * (a1 - a0).min(b1 - b0)
+        };
+        for d in cells[i + 1..]
+            .iter()
+            .take_while(|d| d.hs_min_m < c.hs_max_m)
+        {
+            if overlap(c.hs_min_m, c.hs_max_m, d.hs_min_m, d.hs_max_m)
+                && overlap(c.tz_min_s, c.tz_max_s, d.tz_min_s, d.tz_max_s)
+            {
+                return Err(ctx.invalid(
+                    "environment.table",
+                    table,
+                    format!(
+                        "{class} and {} overlap, so the sea states in both are counted twice",
+                        class_of(d)
+                    ),
+                ));
+            }
         }
     }
     Ok(())
