@@ -376,7 +376,16 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
     let study = match &a.study {
         Some(f) => resolve::load(f)?,
         None => match manifest.study_file.strip_prefix("embedded:") {
-            Some(_) => resolve::embedded_default()?,
+            Some(name) if name == EMBEDDED_DEFAULT_STUDY.0 => resolve::embedded_default()?,
+            // Any other embedded name is not a study this binary holds: merging the default
+            // study instead would only fail later on a digest that says nothing of why.
+            Some(_) => bail!(
+                "`{}`: study_file = `{}` is not a study this weatherly embeds (it embeds \
+                 embedded:{}): give the study file with --study",
+                a.dir.join("manifest.json").display(),
+                shown(Path::new(&manifest.study_file)),
+                EMBEDDED_DEFAULT_STUDY.0
+            ),
             None => resolve::load(Path::new(&manifest.study_file))?,
         },
     };
