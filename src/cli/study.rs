@@ -376,7 +376,16 @@ fn merge(a: &MergeArgs) -> Result<ExitCode> {
     let study = match &a.study {
         Some(f) => resolve::load(f)?,
         None => match manifest.study_file.strip_prefix("embedded:") {
-            Some(_) => resolve::embedded_default()?,
+            Some(name) if name == EMBEDDED_DEFAULT_STUDY.0 => resolve::embedded_default()?,
+            // Any other embedded name is not a study this binary holds: merging the default
+            // study instead would only fail later on a digest that says nothing of why.
+            Some(_) => bail!(
+                "`{}`: study_file = `{}` is not a study this weatherly embeds (it embeds \
+                 embedded:{}): give the study file with --study",
+                a.dir.join("manifest.json").display(),
+                shown(Path::new(&manifest.study_file)),
+                EMBEDDED_DEFAULT_STUDY.0
+            ),
             None => resolve::load(Path::new(&manifest.study_file))?,
         },
     };
@@ -416,6 +425,8 @@ fn slurm_scripts(a: &SlurmArgs) -> Result<ExitCode> {
         ("merge.sbatch", slurm::merge_script(&plan)?, false),
         ("submit.sh", slurm::submit_script(&plan)?, true),
     ];
+    // The scripts are written into `slurm/` in place: through a link they would land outside.
+    runner::check_no_links(&out)?;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating `{}`", dir.display()))?;
     for (name, text, exec) in scripts {

@@ -7,7 +7,6 @@
 //! [`types`] holds the resolved study, [`embedded`] the compiled-in files, [`digest`] the input
 //! digest; one file per section of the study file does the resolving.
 
-use std::collections::BTreeSet;
 use std::path::Path;
 
 use super::raw::RawStudy;
@@ -81,18 +80,51 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
     if raw.scenarios.is_empty() {
         return Err(ctx.invalid("scenarios", "[]", "give at least one [[scenarios]]"));
     }
-    let mut scenarios = Vec::new();
-    let mut names = BTreeSet::new();
+    let mut scenarios: Vec<StudyScenario> = Vec::new();
     for (i, s) in raw.scenarios.iter().enumerate() {
         let sc = scenarios::resolve_scenario(s, i, &ctx, &variants)?;
-        if !names.insert(sc.name.clone()) {
+        // Names name files, and the file systems of macOS and Windows ignore case.
+        if let Some(o) = scenarios
+            .iter()
+            .find(|o| o.name.eq_ignore_ascii_case(&sc.name))
+        {
             return Err(ctx.invalid(
                 &format!("scenarios[{i}].name"),
                 &sc.name,
-                "scenario names must be unique",
+                if o.name == sc.name {
+                    "scenario names must be unique".to_string()
+                } else {
+                    format!(
+                        "scenario names must be unique, also ignoring case (this one is `{}`'s): \
+                         they name files, and macOS and Windows file systems do not tell them apart",
+                        o.name
+                    )
+                },
             ));
         }
         scenarios.push(sc);
+    }
+    // `<variant>-<scenario>` names a report figure (and, with the run, a time series): two
+    // pairs that join to the same text would share one file, the second replacing the first.
+    let mut joined: std::collections::HashMap<String, (&str, &str)> =
+        std::collections::HashMap::new();
+    for (i, v) in variants.iter().enumerate() {
+        for s in &scenarios {
+            let name = format!("{}-{}", v.name, s.name);
+            if let Some((ov, os)) = joined.get(&name.to_ascii_lowercase()) {
+                return Err(ctx.invalid(
+                    &format!("variants[{i}].name"),
+                    &v.name,
+                    format!(
+                        "variant `{ov}` with scenario `{os}` and variant `{}` with scenario `{}` \
+                         both name the files `{name}`: rename one so that no two \
+                         <variant>-<scenario> pairs read the same",
+                        v.name, s.name
+                    ),
+                ));
+            }
+            joined.insert(name.to_ascii_lowercase(), (&v.name, &s.name));
+        }
     }
     environment::check_environment_needs(&environment, &variants, &ctx)?;
 

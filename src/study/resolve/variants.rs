@@ -4,7 +4,7 @@
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
 use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name};
-use crate::config::format::list;
+use crate::config::format::{list, number, rounded};
 use crate::config::{Check, ranges};
 use crate::shipfile;
 use crate::study::raw::{RawPowerSearch, RawStudy, RawVariant};
@@ -34,8 +34,21 @@ pub(super) fn resolve_variants(
     for (i, v) in raw_variants.iter().enumerate() {
         let key = |k: &str| format!("variants[{i}].{k}");
         check_name(ctx, &key("name"), &v.name)?;
-        if out.iter().any(|o| o.name == v.name) {
-            return Err(ctx.invalid(&key("name"), &v.name, "variant names must be unique"));
+        // Names name files, and the file systems of macOS and Windows ignore case.
+        if let Some(o) = out.iter().find(|o| o.name.eq_ignore_ascii_case(&v.name)) {
+            return Err(ctx.invalid(
+                &key("name"),
+                &v.name,
+                if o.name == v.name {
+                    "variant names must be unique".to_string()
+                } else {
+                    format!(
+                        "variant names must be unique, also ignoring case (this one is `{}`'s): \
+                         they name files, and macOS and Windows file systems do not tell them apart",
+                        o.name
+                    )
+                },
+            ));
         }
         let ship_name = v.ship.as_ref().or(raw.ship.as_ref()).ok_or_else(|| {
             ctx.invalid(
@@ -130,13 +143,34 @@ pub(super) fn resolve_variants(
     Ok(out)
 }
 
+/// A search range `[lower, upper]`, if given.
+type Pair = Option<[f64; 2]>;
+
+/// `mcr_kw` and `mcr_fraction` as `[lower, upper]`: a range is exactly two values.
+fn search_pairs(p: &RawPowerSearch, ctx: &Check) -> Result<(Pair, Pair), FileError> {
+    let pair = |key: &str, v: &Option<Vec<f64>>| match v.as_deref() {
+        None => Ok(None),
+        Some(&[a, b]) => Ok(Some([a, b])),
+        Some(other) => Err(ctx.invalid(
+            key,
+            list(other),
+            format!("a range is two values [lower, upper], not {}", other.len()),
+        )),
+    };
+    Ok((
+        pair("power_search.mcr_kw", &p.mcr_kw)?,
+        pair("power_search.mcr_fraction", &p.mcr_fraction)?,
+    ))
+}
+
 pub(super) fn search_range(
     p: &RawPowerSearch,
     ctx: &Check,
     mcr_w: f64,
 ) -> Result<(f64, f64), FileError> {
     // The range as the user wrote it, for the message.
-    let (lo, hi, key, shown) = match (p.mcr_kw, p.mcr_fraction) {
+    let (mcr_kw, mcr_fraction) = search_pairs(p, ctx)?;
+    let (lo, hi, key, shown) = match (mcr_kw, mcr_fraction) {
         (Some(_), Some(_)) => {
             return Err(ctx.invalid(
                 "power_search",
@@ -194,7 +228,7 @@ pub(super) fn resolve_search_target(
         }
         (Some(t), None) => {
             ctx.within("power_search.tolerance_kw", t, 1e-3, 1.0e6)?;
-            let span_kw = match (p.mcr_kw, p.mcr_fraction) {
+            let span_kw = match search_pairs(p, ctx)? {
                 (Some([a, b]), _) => b - a,
                 _ => {
                     return Err(ctx.invalid(
@@ -204,6 +238,20 @@ pub(super) fn resolve_search_target(
                     ));
                 }
             };
+            // The bisection halves the range at most MAX_SEARCH_STEPS times; say so in kW,
+            // as the user wrote the tolerance.
+            let finest_kw = span_kw / f64::from(1u32 << MAX_SEARCH_STEPS);
+            if span_kw > 0.0 && t < finest_kw {
+                return Err(ctx.invalid(
+                    "power_search.tolerance_kw",
+                    number(t),
+                    format!(
+                        "the bisection resolves at most 2^-{MAX_SEARCH_STEPS} of the range \
+                         mcr_kw, so the finest tolerance is {} kW",
+                        rounded(finest_kw, 3)
+                    ),
+                ));
+            }
             t / span_kw
         }
         (None, Some(f)) => ctx.within("power_search.tolerance_fraction", f, 1e-6, 0.5)?,
