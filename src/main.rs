@@ -1,5 +1,6 @@
 //! `weatherly` binary: parse the command line, run, map errors to exit code 2.
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -20,8 +21,11 @@ fn main() -> ExitCode {
         }
         // Messages echo file names and values from the user; their control characters (an
         // escape sequence in a ship name) are printed escaped, never obeyed by the terminal.
+        // Written, not `eprintln!`ed: a reader that closed stderr (`2>&1 | head -1`) loses the
+        // message, and the exit code still says what happened (eprintln! panicked).
         Err(e) => {
-            eprintln!(
+            let _ = writeln!(
+                std::io::stderr(),
                 "error: {}",
                 weatherly::config::display::printable_lines(&message(&e))
             );

@@ -759,3 +759,19 @@ fn fit_hull_write_keeps_the_ship_files_comments() {
     assert!(!keys_out.is_empty());
     assert_eq!(kept_in, kept_out);
 }
+
+#[test]
+fn a_closed_stderr_pipe_is_no_panic() {
+    // `weatherly ... 2>&1 | head -1`: the reader closed the pipe before the error message was
+    // written; printing it with eprintln! panicked (exit 101). The message is lost, the exit
+    // code still says what happened.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_weatherly"))
+        .args(["maneuver", "turning", "--ship", "no-such-ship.toml"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run weatherly");
+    drop(child.stderr.take());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(2), "{status:?}");
+}

@@ -1,5 +1,6 @@
 //! `weatherly drift table`: a ship's mean wave drift table as CSV.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -52,7 +53,9 @@ fn run_drift_table(a: &DriftTableArgs) -> Result<ExitCode> {
     );
     let comment = printable(&comment);
     shipfile::wave_drift_csv::write(&a.out, &drift.table, &comment)?;
-    eprintln!(
+    // A closed stderr loses the note, not the table (eprintln! would panic).
+    let _ = writeln!(
+        std::io::stderr(),
         "wrote {} ({} speeds × {} headings × {} frequencies)",
         shown(&a.out),
         drift.table.speeds_mps.len(),

@@ -192,7 +192,13 @@ fn run_fit_hull(a: &FitHullArgs) -> Result<ExitCode> {
         shipfile::parse_and_resolve(&edited, path)?;
         weatherly::output::write_text_atomic(path, &edited)
             .map_err(|e| anyhow::anyhow!("cannot write `{}`: {e}", path.display()))?;
-        eprintln!("wrote {} ({} coefficients)", shown(path), values.len());
+        // A closed stderr loses the note, not the edit (eprintln! would panic).
+        let _ = writeln!(
+            std::io::stderr(),
+            "wrote {} ({} coefficients)",
+            shown(path),
+            values.len()
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -543,9 +543,12 @@ impl Progress {
                     } else {
                         "–".to_string()
                     };
-                    eprint!("\r  {n}/{total} run-variants  {rate:.1}/s  ETA {eta}     ");
+                    let _ = write!(
+                        std::io::stderr(),
+                        "\r  {n}/{total} run-variants  {rate:.1}/s  ETA {eta}     "
+                    );
                 }
-                eprintln!();
+                let _ = writeln!(std::io::stderr());
             })
         });
         Progress { done, stop, thread }
