@@ -199,6 +199,20 @@ impl ScatterDiagram {
             return Err(whole("no header line (and no data)".to_string()));
         };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        // A repeated column would be read from its first copy only, silently.
+        if let Some((i, name)) = names
+            .iter()
+            .enumerate()
+            .find(|(i, n)| !n.is_empty() && names[..*i].contains(n))
+        {
+            return Err(at(
+                header_line,
+                format!(
+                    "column '{name}' appears twice (field {} repeats an earlier one)",
+                    i + 1
+                ),
+            ));
+        }
         let find = |name: &str| names.iter().position(|&n| n == name);
         let missing_text =
             |name: &str| format!("header has no column '{name}' (found: {})", names.join(","));
@@ -913,6 +927,12 @@ hs_m,tz_s,count
 
         let e = err("hs_m,tz_s,count\n0.5,1.5,1\n1.5,2.5\n");
         assert!(e.starts_with("t.csv:3:") && e.contains("2 fields"), "{e}");
+
+        let e = err("hs_m,tz_s,count,hs_m\n0.5,1.5,1,9.5\n");
+        assert!(
+            e.starts_with("t.csv:1:") && e.contains("'hs_m' appears twice"),
+            "{e}"
+        );
 
         let e = err("# only comments\n\n");
         assert!(e.contains("t.csv") && e.contains("no header"), "{e}");
