@@ -83,25 +83,13 @@ pub fn resolve_text(text: &str, path: &Path, files: &FileSource) -> Result<Study
     let mut scenarios: Vec<StudyScenario> = Vec::new();
     for (i, s) in raw.scenarios.iter().enumerate() {
         let sc = scenarios::resolve_scenario(s, i, &ctx, &variants)?;
-        // Names name files, and the file systems of macOS and Windows ignore case.
-        if let Some(o) = scenarios
-            .iter()
-            .find(|o| o.name.eq_ignore_ascii_case(&sc.name))
-        {
-            return Err(ctx.invalid(
-                &format!("scenarios[{i}].name"),
-                &sc.name,
-                if o.name == sc.name {
-                    "scenario names must be unique".to_string()
-                } else {
-                    format!(
-                        "scenario names must be unique, also ignoring case (this one is `{}`'s): \
-                         they name files, and macOS and Windows file systems do not tell them apart",
-                        o.name
-                    )
-                },
-            ));
-        }
+        check_unique_name(
+            &ctx,
+            &format!("scenarios[{i}].name"),
+            "scenario",
+            &sc.name,
+            scenarios.iter().map(|o| o.name.as_str()),
+        )?;
         scenarios.push(sc);
     }
     // `<variant>-<scenario>` names a report figure (and, with the run, a time series): two
@@ -161,6 +149,32 @@ fn check_name(ctx: &Check, key: &str, name: &str) -> Result<(), FileError> {
         return Err(ctx.invalid(key, format!("\"{name}\""), names::PORTABLE_NAME_RULE));
     }
     Ok(())
+}
+
+/// A `what` name (`variant`, `scenario`) must differ from the `earlier` ones of its kind, also
+/// ignoring case: names name files, and the file systems of macOS and Windows ignore case.
+fn check_unique_name<'a>(
+    ctx: &Check,
+    key: &str,
+    what: &str,
+    name: &str,
+    mut earlier: impl Iterator<Item = &'a str>,
+) -> Result<(), FileError> {
+    let Some(other) = earlier.find(|o| o.eq_ignore_ascii_case(name)) else {
+        return Ok(());
+    };
+    Err(ctx.invalid(
+        key,
+        name,
+        if other == name {
+            format!("{what} names must be unique")
+        } else {
+            format!(
+                "{what} names must be unique, also ignoring case (this one is `{other}`'s): \
+                 they name files, and macOS and Windows file systems do not tell them apart"
+            )
+        },
+    ))
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 
 use super::digest::Fnv1a;
 use super::embedded::FileSource;
-use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name};
+use super::{FileError, MAX_SEARCH_STEPS, PowerSearch, Variant, check_name, check_unique_name};
 use crate::config::format::{list, number, rounded};
 use crate::config::{Check, ranges};
 use crate::shipfile;
@@ -34,22 +34,13 @@ pub(super) fn resolve_variants(
     for (i, v) in raw_variants.iter().enumerate() {
         let key = |k: &str| format!("variants[{i}].{k}");
         check_name(ctx, &key("name"), &v.name)?;
-        // Names name files, and the file systems of macOS and Windows ignore case.
-        if let Some(o) = out.iter().find(|o| o.name.eq_ignore_ascii_case(&v.name)) {
-            return Err(ctx.invalid(
-                &key("name"),
-                &v.name,
-                if o.name == v.name {
-                    "variant names must be unique".to_string()
-                } else {
-                    format!(
-                        "variant names must be unique, also ignoring case (this one is `{}`'s): \
-                         they name files, and macOS and Windows file systems do not tell them apart",
-                        o.name
-                    )
-                },
-            ));
-        }
+        check_unique_name(
+            ctx,
+            &key("name"),
+            "variant",
+            &v.name,
+            out.iter().map(|o| o.name.as_str()),
+        )?;
         let ship_name = v.ship.as_ref().or(raw.ship.as_ref()).ok_or_else(|| {
             ctx.invalid(
                 &key("ship"),
