@@ -333,6 +333,24 @@ pub trait Pilot {
     }
 }
 
+/// The pilot of a fixed rudder angle [rad], held to the end (a turning circle).
+pub(crate) struct HoldRudder(pub(crate) f64);
+
+impl Pilot for HoldRudder {
+    fn initial_command(&self) -> f64 {
+        self.0
+    }
+    fn switch_time(&self, _: &Sample, _: &Sample) -> Option<f64> {
+        None
+    }
+    fn switch(&mut self, _: f64, _: &StateVector) -> f64 {
+        self.0
+    }
+    fn finished(&self) -> bool {
+        false
+    }
+}
+
 enum Stepper {
     Rk4(Rk4),
     Adaptive(DormandPrince<STATE_DIM>),
@@ -569,23 +587,6 @@ mod tests {
         crate::shipfile::load(&path).expect("shipped ship file loads")
     }
 
-    struct Hold(f64);
-
-    impl Pilot for Hold {
-        fn initial_command(&self) -> f64 {
-            self.0
-        }
-        fn switch_time(&self, _: &Sample, _: &Sample) -> Option<f64> {
-            None
-        }
-        fn switch(&mut self, _: f64, _: &StateVector) -> f64 {
-            self.0
-        }
-        fn finished(&self) -> bool {
-            false
-        }
-    }
-
     fn run(ship: &ShipModel, integrator: IntegratorChoice, max_steps: u64) -> Trajectory {
         let initial = MotionState::straight_ahead(8.0, 0.0).to_vector();
         simulate(
@@ -593,7 +594,7 @@ mod tests {
             &Weather::calm(),
             initial,
             1.0,
-            &mut Hold(0.0),
+            &mut HoldRudder(0.0),
             integrator,
             3000.0,
             max_steps,
@@ -783,7 +784,7 @@ mod tests {
             &Weather::calm(),
             initial,
             1.0,
-            &mut Hold(0.1),
+            &mut HoldRudder(0.1),
             IntegratorChoice::default(),
             100.0,
             DEFAULT_MAX_STEPS,

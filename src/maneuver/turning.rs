@@ -13,7 +13,7 @@
 //!
 //! Distances are reported as magnitudes; `turn_to_starboard` says which way the ship turned.
 
-use super::simulate::{IntegratorChoice, Pilot, Sample, Trajectory, max_abs, simulate};
+use super::simulate::{HoldRudder, IntegratorChoice, Trajectory, max_abs, simulate};
 use crate::physics::ship::ShipModel;
 use crate::physics::state::*;
 use crate::physics::weather::Weather;
@@ -63,23 +63,6 @@ pub struct TurningResult {
     pub max_heel_rad: f64,
     /// Speed loss 1 − U_steady/U₀ [-].
     pub speed_loss: f64,
-}
-
-struct HoldRudder(f64);
-
-impl Pilot for HoldRudder {
-    fn initial_command(&self) -> f64 {
-        self.0
-    }
-    fn switch_time(&self, _: &Sample, _: &Sample) -> Option<f64> {
-        None
-    }
-    fn switch(&mut self, _: f64, _: &StateVector) -> f64 {
-        self.0
-    }
-    fn finished(&self) -> bool {
-        false
-    }
 }
 
 /// Runs the turning circle in calm water and returns the trajectory.
