@@ -108,7 +108,7 @@ pub(crate) enum Fuel {
 }
 
 impl Fuel {
-    /// C_F [t CO₂ / t fuel] (MEPC.364(79) §2.2.1 table; regulation.md §3.1, [M]).
+    /// C_F [t CO₂ / t fuel] (MEPC.364(79), 2022 EEDI Calculation Guidelines, §2.2.1 table).
     pub(crate) fn carbon_factor(self) -> f64 {
         match self {
             Fuel::DieselGasOil => 3.206,

@@ -47,7 +47,7 @@ pub(super) fn resolve_environment(
             not_for("hs_max_m", e.hs_max_m.is_some())?;
             let tp = match &e.tp_s {
                 Some(d) => ctx.dist("environment.tp_s", d, ranges::WAVE_PERIOD_S)?,
-                // Rev.3: T_p from 7.0 to 15.0 s (regulation.md §1.4).
+                // MEPC.1/Circ.850/Rev.3, adverse conditions: T_p from 7.0 to 15.0 s.
                 None => Distribution::Uniform {
                     min: 7.0,
                     max: 15.0,
