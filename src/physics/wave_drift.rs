@@ -10,7 +10,11 @@
 //! stays defined as U → 0 where the encounter frequency is ill-conditioned (`model.md` §5, S10).
 
 use std::f64::consts::PI;
+use std::fmt;
+use std::ops::Deref;
+use std::sync::{Arc, OnceLock};
 
+use super::wave_drift_empirical::{HullForm, SpeedTerm, Waterline, snnm_surge_drift};
 use crate::math::{bracket, segment_index};
 
 /// Number of load components in a drift table (surge, sway, roll, yaw).
@@ -226,12 +230,175 @@ pub(crate) enum WaveDriftTableError {
 /// A ship's second-order wave data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WaveDriftData {
-    /// Mean drift coefficients (also the diagonal used by Newman's approximation).
-    pub table: WaveDriftTable,
+    /// Mean drift coefficients (also the diagonal used by Newman's approximation); it derefs
+    /// to the [`WaveDriftTable`], an empirical one computed on first use.
+    pub table: LazyWaveDriftTable,
     /// Full difference-frequency QTF, if one was given.
     pub qtf: Option<QuadraticTransferFunction>,
     /// Where the data came from, for reports.
     pub source: String,
+}
+
+/// Frequencies of an empirical table [rad/s]: 0.10 to 3.00 rad/s every 0.05 rad/s
+/// (wavelengths from 6.8 m to 6 km: covers every ship and sea state of interest; SNNM and the
+/// short-wave formula both fade to zero in long waves).
+pub(crate) fn empirical_frequencies() -> Vec<f64> {
+    (2..=60).map(|k| k as f64 * 0.05).collect()
+}
+
+/// Headings of an empirical table [rad]: −170° to 180° every 10°.
+pub(crate) fn empirical_headings() -> Vec<f64> {
+    (-17..=18).map(|k| (k as f64 * 10.0).to_radians()).collect()
+}
+
+/// Speeds of an empirical table [m/s]: 0 to 10 m/s (19.4 kn).
+pub(crate) const EMPIRICAL_SPEEDS_MPS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0];
+
+/// The empirical mean drift table of a hull form on the standard grid: SNNM (Liu &
+/// Papanikolaou 2020) for surge, the Faltinsen et al. (1980) short-wave asymptote for sway and
+/// yaw, no roll moment (the reflected-wave pressure acts at the waterline). `density_kg_m3` is
+/// the water density [kg/m³]. Cannot fail: the hull form is checked where it is read.
+pub(crate) fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
+    let waterline = Waterline::from_hull(form);
+    let omegas = empirical_frequencies();
+    let headings = empirical_headings();
+    let mut values = Vec::with_capacity(EMPIRICAL_SPEEDS_MPS.len() * headings.len() * omegas.len());
+    for &u in &EMPIRICAL_SPEEDS_MPS {
+        for &beta in &headings {
+            for &w in &omegas {
+                let short = waterline.drift(w, u, beta, density_kg_m3, SpeedTerm::HeadingCosine);
+                let surge = snnm_surge_drift(form, w, u, beta, density_kg_m3);
+                values.push([surge, short.sway_n_m2, 0.0, short.yaw_nm_m2]);
+            }
+        }
+    }
+    WaveDriftTable {
+        speeds_mps: EMPIRICAL_SPEEDS_MPS.to_vec(),
+        headings_rad: headings,
+        omegas_rad_s: omegas,
+        values,
+    }
+}
+
+/// A mean drift table that is computed when it is first read. An empirical table
+/// ([`empirical_table`]: 19 116 grid points, each an SNNM evaluation and a waterline integral)
+/// costs about 25 ms, which a calm-water manoeuvre, the Level 1 check or a study without waves
+/// never needs. It derefs to the [`WaveDriftTable`]; reading it is the first use. The table is
+/// built at most once per ship-file resolution: clones of the ship (one per study variant,
+/// bisection level or thread) share it, and whichever reads it first builds it for all. The
+/// lazily built table is the eager one, the same function of the same inputs, so no result
+/// changes.
+///
+/// Equality is that of the tables; two empirical tables of the same hull form and density are
+/// equal without building either.
+#[derive(Clone)]
+pub struct LazyWaveDriftTable(DriftTableSource);
+
+/// Where a [`LazyWaveDriftTable`] comes from.
+#[derive(Clone)]
+enum DriftTableSource {
+    /// Given as data (a drift-table CSV, WAMIT output): stored as read.
+    Given(Arc<WaveDriftTable>),
+    /// Computed from the hull form by [`empirical_table`] on first use.
+    Empirical {
+        /// The hull form (checked where it was read).
+        form: HullForm,
+        /// Water density [kg/m³].
+        density_kg_m3: f64,
+        /// The table once built, shared by every clone.
+        table: Arc<OnceLock<WaveDriftTable>>,
+    },
+}
+
+impl LazyWaveDriftTable {
+    /// A table given as data.
+    pub fn given(table: WaveDriftTable) -> LazyWaveDriftTable {
+        LazyWaveDriftTable(DriftTableSource::Given(Arc::new(table)))
+    }
+
+    /// The empirical table of `form` in water of `density_kg_m3` [kg/m³], built on first use.
+    pub(crate) fn empirical(form: HullForm, density_kg_m3: f64) -> LazyWaveDriftTable {
+        LazyWaveDriftTable(DriftTableSource::Empirical {
+            form,
+            density_kg_m3,
+            table: Arc::new(OnceLock::new()),
+        })
+    }
+
+    /// The table, built now if this is its first use.
+    pub fn get(&self) -> &WaveDriftTable {
+        match &self.0 {
+            DriftTableSource::Given(table) => table,
+            DriftTableSource::Empirical {
+                form,
+                density_kg_m3,
+                table,
+            } => table.get_or_init(|| empirical_table(form, *density_kg_m3)),
+        }
+    }
+
+    /// Whether the table exists yet: a given table always does, an empirical one once it has
+    /// been read (here or through a clone).
+    pub fn is_built(&self) -> bool {
+        match &self.0 {
+            DriftTableSource::Given(_) => true,
+            DriftTableSource::Empirical { table, .. } => table.get().is_some(),
+        }
+    }
+}
+
+impl From<WaveDriftTable> for LazyWaveDriftTable {
+    fn from(table: WaveDriftTable) -> LazyWaveDriftTable {
+        LazyWaveDriftTable::given(table)
+    }
+}
+
+impl Deref for LazyWaveDriftTable {
+    type Target = WaveDriftTable;
+
+    fn deref(&self) -> &WaveDriftTable {
+        self.get()
+    }
+}
+
+impl PartialEq for LazyWaveDriftTable {
+    fn eq(&self, other: &LazyWaveDriftTable) -> bool {
+        use DriftTableSource as S;
+        match (&self.0, &other.0) {
+            (
+                S::Empirical {
+                    form: f1,
+                    density_kg_m3: r1,
+                    ..
+                },
+                S::Empirical {
+                    form: f2,
+                    density_kg_m3: r2,
+                    ..
+                },
+            ) if f1 == f2 && r1 == r2 => true,
+            _ => self.get() == other.get(),
+        }
+    }
+}
+
+impl fmt::Debug for LazyWaveDriftTable {
+    /// A given table prints as its data; an empirical one as the inputs it is computed from
+    /// (built or not), which say more than its 19 116 grid values.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.0 {
+            DriftTableSource::Given(table) => f.debug_tuple("Given").field(table).finish(),
+            DriftTableSource::Empirical {
+                form,
+                density_kg_m3,
+                ..
+            } => f
+                .debug_struct("Empirical")
+                .field("form", form)
+                .field("density_kg_m3", density_kg_m3)
+                .finish(),
+        }
+    }
 }
 
 /// A difference-frequency QTF for long-crested seas, T⁻(ω_i, ω_j; β_w) per ζ_a², complex

@@ -1126,7 +1126,7 @@ mod tests {
             resistance_n: vec![0.0, 2.0e5],
         };
         ship.wave_drift = Some(WaveDriftData {
-            table: heading_table(|_| -drift_c),
+            table: heading_table(|_| -drift_c).into(),
             qtf: None,
             source: "constant (test)".into(),
         });

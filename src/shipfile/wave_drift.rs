@@ -14,25 +14,10 @@ use serde::Deserialize;
 use super::{InputFile, wamit, wave_drift_csv};
 use crate::config::{Check, FileError, FileKind};
 use crate::physics::wave_drift::{
-    QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftData, WaveDriftTable,
+    LazyWaveDriftTable, QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftData, WaveDriftTable,
 };
-use crate::physics::wave_drift_empirical::{HullForm, SpeedTerm, Waterline, snnm_surge_drift};
+use crate::physics::wave_drift_empirical::HullForm;
 use crate::units::GRAVITY_MPS2;
-
-/// Frequencies of a generated table: 0.10 to 3.00 rad/s every 0.05 rad/s (wavelengths from
-/// 6.8 m to 6 km: covers every ship and sea state of interest; SNNM and the short-wave formula
-/// both fade to zero in long waves).
-pub(crate) fn empirical_frequencies() -> Vec<f64> {
-    (2..=60).map(|k| k as f64 * 0.05).collect()
-}
-
-/// Headings of a generated table: −170° to 180° every 10°.
-pub(crate) fn empirical_headings() -> Vec<f64> {
-    (-17..=18).map(|k| (k as f64 * 10.0).to_radians()).collect()
-}
-
-/// Speeds of a generated table [m/s]: 0 to 10 m/s (19.4 kn).
-pub(crate) const EMPIRICAL_SPEEDS_MPS: [f64; 9] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0];
 
 /// `[drift]` as written.
 #[derive(Debug, Clone, Deserialize)]
@@ -136,29 +121,6 @@ pub(crate) fn hull_form(
     })
 }
 
-/// The empirical drift table of a hull form on the standard grid.
-pub(crate) fn empirical_table(form: &HullForm, density_kg_m3: f64) -> WaveDriftTable {
-    let waterline = Waterline::from_hull(form);
-    let omegas = empirical_frequencies();
-    let headings = empirical_headings();
-    let mut values = Vec::with_capacity(EMPIRICAL_SPEEDS_MPS.len() * headings.len() * omegas.len());
-    for &u in &EMPIRICAL_SPEEDS_MPS {
-        for &beta in &headings {
-            for &w in &omegas {
-                let short = waterline.drift(w, u, beta, density_kg_m3, SpeedTerm::HeadingCosine);
-                let surge = snnm_surge_drift(form, w, u, beta, density_kg_m3);
-                values.push([surge, short.sway_n_m2, 0.0, short.yaw_nm_m2]);
-            }
-        }
-    }
-    WaveDriftTable {
-        speeds_mps: EMPIRICAL_SPEEDS_MPS.to_vec(),
-        headings_rad: headings,
-        omegas_rad_s: omegas,
-        values,
-    }
-}
-
 /// Moves the phase reference of one difference-frequency QTF element T(ω_i, ω_j; β_w) from the
 /// WAMIT origin, `x_o` \[m\] forward of midship, to midship.
 ///
@@ -212,7 +174,8 @@ pub(crate) fn resolve(
                 *draught_aft_m,
             )?;
             Ok(WaveDriftData {
-                table: empirical_table(&form, hull.density_kg_m3),
+                // Checked now, built when first read (a calm-water run never reads it).
+                table: LazyWaveDriftTable::empirical(form, hull.density_kg_m3),
                 qtf: None,
                 source: format!(
                     "empirical: SNNM surge, Faltinsen short-wave sway/yaw (L_E {entrance_length_m} m, L_R {run_length_m} m)"
@@ -228,7 +191,7 @@ pub(crate) fn resolve(
             read.push(InputFile::of(&full, &text));
             let table = wave_drift_csv::parse(&text, &full.display().to_string()).map_err(bad)?;
             Ok(WaveDriftData {
-                table,
+                table: LazyWaveDriftTable::given(table),
                 qtf: None,
                 source: format!("table {}", full.display()),
             })
@@ -343,7 +306,7 @@ pub(crate) fn resolve(
                 }
             };
             Ok(WaveDriftData {
-                table,
+                table: LazyWaveDriftTable::given(table),
                 qtf,
                 source: format!(
                     "WAMIT {mean_file}{}",
@@ -551,6 +514,110 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    const KVLCC2: &str = include_str!("../../studies/ships/kvlcc2.toml");
+
+    fn kvlcc2() -> crate::physics::ship::ShipModel {
+        crate::shipfile::parse_and_resolve(KVLCC2, Path::new("kvlcc2.toml")).unwrap()
+    }
+
+    #[test]
+    fn the_lazily_built_empirical_table_is_the_eager_one_and_is_shared_by_clones() {
+        let ship = kvlcc2();
+        let lazy = &ship.wave_drift.as_ref().unwrap().table;
+        assert!(!lazy.is_built(), "resolving the ship file built the table");
+        // What resolving the ship file computed before the table was lazy: the particulars of
+        // `kvlcc2.toml` formed as `resolve` forms them (C_B = ∇/(L·B·d), k_yy = k_zz), the
+        // `[drift]` lengths, draughts defaulting to the mean, and the same function.
+        let (lpp, beam, draught) = (320.0, 58.0, 20.8);
+        let hull = HullParticulars {
+            lpp_m: lpp,
+            beam_m: beam,
+            draught_m: draught,
+            block_coefficient: 312600.0 / (lpp * beam * draught),
+            pitch_gyration_lpp: 80.0 / lpp,
+            density_kg_m3: 1025.0,
+        };
+        let form = hull_form(Path::new("kvlcc2.toml"), &hull, 55.0, 75.0, None, None).unwrap();
+        let eager = crate::physics::wave_drift::empirical_table(&form, ship.density_kg_m3);
+        // A clone (as a study makes per variant and bisection level) reads it first: the
+        // original sees it built, and it is the one built table, not a second one.
+        let clone = ship.clone();
+        let through_clone = clone.wave_drift.as_ref().unwrap().table.get();
+        assert!(lazy.is_built(), "a clone built its own table");
+        assert!(std::ptr::eq(through_clone, lazy.get()));
+        let bits = |t: &WaveDriftTable| -> Vec<u64> {
+            let axes = t
+                .speeds_mps
+                .iter()
+                .chain(&t.headings_rad)
+                .chain(&t.omegas_rad_s);
+            axes.chain(t.values.iter().flatten())
+                .map(|v| v.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(lazy.get()), bits(&eager), "not bit-identical");
+        assert_eq!(lazy.get(), &eager);
+    }
+
+    #[test]
+    fn a_calm_water_manoeuvre_never_builds_the_drift_table() {
+        use crate::maneuver::simulate::{DEFAULT_MAX_STEPS, IntegratorChoice};
+        use crate::maneuver::{trim, turning, zigzag};
+        let ship = kvlcc2();
+        let speed = 7.97;
+        let rate = trim::self_propulsion_rate(&ship, speed).unwrap();
+        let turn = turning::TurningSpec {
+            approach_speed_mps: speed,
+            rudder_rad: 35f64.to_radians(),
+            propeller_rate_rps: rate,
+            duration_s: 300.0,
+            integrator: IntegratorChoice::default(),
+            max_steps: DEFAULT_MAX_STEPS,
+        };
+        let _ = turning::run(&ship, &turn);
+        let zig = zigzag::ZigzagSpec {
+            approach_speed_mps: speed,
+            rudder_rad: 10f64.to_radians(),
+            switch_rad: 10f64.to_radians(),
+            propeller_rate_rps: rate,
+            duration_s: 300.0,
+            integrator: IntegratorChoice::default(),
+            max_steps: DEFAULT_MAX_STEPS,
+        };
+        let _ = zigzag::run(&ship, &zig);
+        assert!(!ship.wave_drift.as_ref().unwrap().table.is_built());
+    }
+
+    #[test]
+    fn bad_empirical_drift_inputs_are_refused_at_load_with_the_key() {
+        // The table is built later and cannot fail, so its inputs are checked when the ship
+        // file is read.
+        for (from, to, key) in [
+            (
+                "entrance_length_m = 55.0",
+                "entrance_length_m = 500.0",
+                "drift.entrance_length_m",
+            ),
+            (
+                "run_length_m = 75.0",
+                "run_length_m = 250.0",
+                "drift.run_length_m",
+            ),
+            (
+                "run_length_m = 75.0",
+                "run_length_m = 75.0\ndraught_fore_m = -1.0",
+                "drift.draught_fore_m",
+            ),
+        ] {
+            let text = KVLCC2.replacen(from, to, 1);
+            assert_ne!(text, KVLCC2, "{from} not in the ship file");
+            let e = crate::shipfile::parse_and_resolve(&text, Path::new("bad.toml"))
+                .expect_err("bad [drift] input accepted")
+                .to_string();
+            assert!(e.contains("bad.toml") && e.contains(key), "{key}: {e}");
         }
     }
 
