@@ -1,7 +1,9 @@
 //! One KVLCC2 35° turning circle of 3000 s simulated (full scale, self-propulsion point),
 //! with the adaptive Dormand–Prince 5(4) integrator at its default tolerance and with
 //! fixed-step RK4 at 0.5 s. Also one derivative evaluation (all force models plus the 4×4
-//! solve), for the 4-DOF S175 as well.
+//! solve), for the 4-DOF S175 as well, and one KVLCC2 evaluation in the wind and gusts of the
+//! escape study's beam storm with its waves removed (`derivative_kvlcc2_in_wind`), so that the
+//! wind path (NPD gust sum, wind-load coefficients) is measured apart from the wave drift.
 
 use std::hint::black_box;
 
@@ -61,5 +63,39 @@ fn derivative(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, turning_circle, derivative);
+fn derivative_in_wind(c: &mut Criterion) {
+    let ship = ship("kvlcc2.toml");
+    let env_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("studies/environments/beam-sea-storm.toml");
+    let env = weatherly::envfile::load(&env_path).expect("environment file");
+    let storm = env.weather_for(&ship, 0, 3600.0).expect("weather");
+    let wind_only = weatherly::physics::weather::Weather {
+        waves: None,
+        ..storm
+    };
+    let mut y = MotionState::straight_ahead(6.0, 0.4).to_vector();
+    y[4] = -0.8;
+    y[5] = 0.004;
+    y[IX_SHAFT_RATE] = 1.2;
+    let controls = Controls {
+        rudder_angle_rad: 0.3,
+        commanded_rate_rps: 1.2,
+    };
+    // A time inside the hour, so the gust sum is evaluated as the escape run evaluates it.
+    let t_s = 1234.5;
+    c.bench_function("derivative_kvlcc2_in_wind", |b| {
+        b.iter(|| {
+            black_box(&ship)
+                .evaluate_in(
+                    black_box(&wind_only),
+                    black_box(t_s),
+                    black_box(&y),
+                    &controls,
+                )
+                .derivative
+        })
+    });
+}
+
+criterion_group!(benches, turning_circle, derivative, derivative_in_wind);
 criterion_main!(benches);

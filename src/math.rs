@@ -49,35 +49,90 @@ pub(crate) fn lerp(a: f64, b: f64, t: f64) -> f64 {
 /// Gaussian elimination with partial pivoting for a 4×4 system. The mass matrix of a validated
 /// ship is symmetric positive definite, so a zero pivot cannot occur; should one appear the
 /// corresponding unknown is set to zero rather than dividing by zero.
-pub(crate) fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
-    for col in 0..4 {
-        let pivot = (col..4)
-            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
-            .unwrap_or(col);
-        a.swap(col, pivot);
-        b.swap(col, pivot);
-        let d = a[col][col];
-        if d == 0.0 {
-            continue;
-        }
-        for row in col + 1..4 {
-            let f = a[row][col] / d;
-            if f != 0.0 {
-                let pivot_row = a[col];
-                for (entry, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
-                    *entry -= f * p;
+pub(crate) fn solve4(a: [[f64; 4]; 4], b: [f64; 4]) -> [f64; 4] {
+    Factorised4::new(a).solve(b)
+}
+
+/// The elimination of [`solve4`] done once for a matrix, to be applied to many right-hand
+/// sides: the row swaps, the multipliers and the reduced upper triangle. [`Factorised4::solve`]
+/// performs on b exactly the operations, in the same order, that [`solve4`] interleaves with the
+/// elimination of the matrix (those depend on the matrix alone), so its result is bit-identical
+/// to `solve4(matrix, b)`. It keeps the matrix it was built from, so that a caller can check
+/// that it still holds for the matrix at hand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Factorised4 {
+    /// The matrix that was factorised.
+    matrix: [[f64; 4]; 4],
+    /// Row swapped with row `col` at elimination step `col`.
+    pivots: [usize; 4],
+    /// Multiplier f of row `row` at step `col`, `multipliers[col][row]` (0 where the step
+    /// subtracted nothing).
+    multipliers: [[f64; 4]; 4],
+    /// The eliminated matrix; its upper triangle is used by the back-substitution.
+    upper: [[f64; 4]; 4],
+}
+
+impl Factorised4 {
+    /// Eliminates `a` with partial pivoting (the steps of [`solve4`]).
+    pub(crate) fn new(a: [[f64; 4]; 4]) -> Self {
+        let matrix = a;
+        let mut a = a;
+        let mut pivots = [0; 4];
+        let mut multipliers = [[0.0; 4]; 4];
+        for col in 0..4 {
+            let pivot = (col..4)
+                .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+                .unwrap_or(col);
+            a.swap(col, pivot);
+            pivots[col] = pivot;
+            let d = a[col][col];
+            if d == 0.0 {
+                continue;
+            }
+            for row in col + 1..4 {
+                let f = a[row][col] / d;
+                if f != 0.0 {
+                    let pivot_row = a[col];
+                    for (entry, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                        *entry -= f * p;
+                    }
+                    multipliers[col][row] = f;
                 }
-                b[row] -= f * b[col];
             }
         }
+        Factorised4 {
+            matrix,
+            pivots,
+            multipliers,
+            upper: a,
+        }
     }
-    let mut x = [0.0; 4];
-    for row in (0..4).rev() {
-        let d = a[row][row];
-        let tail: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
-        x[row] = if d == 0.0 { 0.0 } else { (b[row] - tail) / d };
+
+    /// The matrix this factorisation was built from.
+    pub(crate) fn matrix(&self) -> &[[f64; 4]; 4] {
+        &self.matrix
     }
-    x
+
+    /// x with A x = b, bit-identical to `solve4(A, b)`.
+    pub(crate) fn solve(&self, mut b: [f64; 4]) -> [f64; 4] {
+        for col in 0..4 {
+            b.swap(col, self.pivots[col]);
+            for row in col + 1..4 {
+                let f = self.multipliers[col][row];
+                if f != 0.0 {
+                    b[row] -= f * b[col];
+                }
+            }
+        }
+        let a = &self.upper;
+        let mut x = [0.0; 4];
+        for row in (0..4).rev() {
+            let d = a[row][row];
+            let tail: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
+            x[row] = if d == 0.0 { 0.0 } else { (b[row] - tail) / d };
+        }
+        x
+    }
 }
 
 /// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant and
@@ -161,6 +216,92 @@ pub(crate) fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The elimination with the right-hand side carried along, as `solve4` was written before
+    /// the factorisation was split from it: the reference the split must reproduce bit for bit.
+    fn interleaved_elimination(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> [f64; 4] {
+        for col in 0..4 {
+            let pivot = (col..4)
+                .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+                .unwrap_or(col);
+            a.swap(col, pivot);
+            b.swap(col, pivot);
+            let d = a[col][col];
+            if d == 0.0 {
+                continue;
+            }
+            for row in col + 1..4 {
+                let f = a[row][col] / d;
+                if f != 0.0 {
+                    let pivot_row = a[col];
+                    for (entry, p) in a[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                        *entry -= f * p;
+                    }
+                    b[row] -= f * b[col];
+                }
+            }
+        }
+        let mut x = [0.0; 4];
+        for row in (0..4).rev() {
+            let d = a[row][row];
+            let tail: f64 = (row + 1..4).map(|k| a[row][k] * x[k]).sum();
+            x[row] = if d == 0.0 { 0.0 } else { (b[row] - tail) / d };
+        }
+        x
+    }
+
+    #[test]
+    fn a_factorisation_solves_with_the_bits_of_the_interleaved_elimination() {
+        // A 3-DOF mass matrix (roll row replaced), a heeled 4-DOF one, one that needs row
+        // swaps, and a singular one (a zero column: the unknown is set to 0).
+        let matrices = [
+            [
+                [3.4e8, 0.0, 0.0, 0.0],
+                [0.0, 5.6e8, 0.0, 3.6e9],
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 3.6e9, 0.0, 2.3e12],
+            ],
+            [
+                [1.0e7, 0.0, 0.0, 1.9e6],
+                [0.0, 1.6e7, -8.0e6, 2.0e6],
+                [0.0, -8.0e6, 3.1e9, -1.6e7],
+                [1.9e6, 2.0e6, -1.6e7, 5.2e10],
+            ],
+            [
+                [1.0e-3, 2.0, 3.0, 4.0],
+                [5.0, 1.0e-2, 7.0, 8.0],
+                [9.0, 10.0, 0.5, 12.0],
+                [13.0, 14.0, 15.0, 0.25],
+            ],
+            [
+                [1.0, 0.0, 2.0, 3.0],
+                [4.0, 0.0, 5.0, 6.0],
+                [7.0, 0.0, 8.0, 9.5],
+                [1.5, 0.0, 2.5, 3.5],
+            ],
+        ];
+        for a in matrices {
+            let f = Factorised4::new(a);
+            assert_eq!(f.matrix(), &a);
+            for k in 0..50 {
+                let t = k as f64;
+                let b = [
+                    1.0e6 * (0.37 * t).sin(),
+                    -2.0e6 + 1.0e5 * t,
+                    3.0e9 * (0.11 * t).cos(),
+                    -1.0e9 * t.sqrt(),
+                ];
+                let expected = interleaved_elimination(a, b);
+                for (got, want) in [f.solve(b), solve4(a, b)]
+                    .into_iter()
+                    .flatten()
+                    .zip(expected.into_iter().cycle())
+                {
+                    assert_eq!(got.to_bits(), want.to_bits(), "{a:?} {b:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn bracket_finds_the_segment_and_clamps() {

@@ -16,6 +16,7 @@
 //! fraction of MCR.
 
 use std::f64::consts::PI;
+use std::sync::LazyLock;
 
 use crate::math::segment_index;
 
@@ -27,6 +28,15 @@ pub(crate) const CONTINUOUS_LIMIT: [(f64, f64); 4] =
 /// (constant MEP, 102.3/96 = 110/103.2) to the 110 % power cap.
 pub(crate) const TRANSIENT_LIMIT: [(f64, f64); 4] =
     [(40.0, 24.0), (60.0, 40.0), (96.0, 102.3), (103.2, 110.0)];
+
+/// ln(P₁/P₀)/ln(n₁/n₀) of each of the three segments between the four break points `pts`
+/// (speed %, power %): the exponent i of P ∝ nⁱ on the segment.
+fn segment_exponents(pts: &[(f64, f64); 4]) -> [f64; 3] {
+    std::array::from_fn(|i| {
+        let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
+        (p1 / p0).ln() / (n1 / n0).ln()
+    })
+}
 
 /// Speed limit in % of the MCR speed (WinGD line 3, 104 %).
 pub(crate) const SPEED_LIMIT_PERCENT: f64 = 104.0;
@@ -64,6 +74,20 @@ impl Engine {
         }
     }
 
+    /// The power-law exponent ln(P₁/P₀)/ln(n₁/n₀) of each segment of the limit line: constants
+    /// of the line, computed once per process instead of two logarithms per evaluation (the
+    /// same expression, so the same bits as computing it in place).
+    fn segment_exponents(&self) -> &'static [f64; 3] {
+        static CONTINUOUS: LazyLock<[f64; 3]> =
+            LazyLock::new(|| segment_exponents(&CONTINUOUS_LIMIT));
+        static TRANSIENT: LazyLock<[f64; 3]> =
+            LazyLock::new(|| segment_exponents(&TRANSIENT_LIMIT));
+        match self.line {
+            EnvelopeLine::Continuous => &CONTINUOUS,
+            EnvelopeLine::Transient => &TRANSIENT,
+        }
+    }
+
     /// Maximum available power [W] at engine speed `rate_rps` [rev/s].
     pub(crate) fn max_power_w(&self, rate_rps: f64) -> f64 {
         if rate_rps.is_nan() || rate_rps <= 0.0 || self.rated_rps <= 0.0 {
@@ -81,9 +105,8 @@ impl Engine {
             pts[pts.len() - 1].1
         } else {
             let i = segment_index(pts, |p| p.0 <= speed_pct);
-            let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
-            let exponent = (p1 / p0).ln() / (n1 / n0).ln();
-            p0 * (speed_pct / n0).powf(exponent)
+            let (n0, p0) = pts[i];
+            p0 * (speed_pct / n0).powf(self.segment_exponents()[i])
         };
         let mut power = self.mcr_w * power_pct / 100.0;
         if let Some(f) = self.power_limit_fraction {
@@ -306,6 +329,28 @@ mod tests {
             rated_rps: 73.0 / 60.0,
             line: EnvelopeLine::Continuous,
             power_limit_fraction: None,
+        }
+    }
+
+    #[test]
+    fn the_precomputed_envelope_exponents_give_the_in_place_power_law_bit_for_bit() {
+        // The exponent ln(P1/P0)/ln(n1/n0) of a segment was computed at every call; it is now
+        // computed once per line. The power must not change in any bit.
+        for line in [EnvelopeLine::Continuous, EnvelopeLine::Transient] {
+            let e = Engine { line, ..engine() };
+            let pts = e.points();
+            for k in 0..=2000 {
+                let rate = e.rated_rps * 1.05 * k as f64 / 2000.0;
+                let speed_pct = 100.0 * rate / e.rated_rps;
+                if speed_pct <= pts[0].0 || speed_pct >= pts[3].0 {
+                    continue;
+                }
+                let i = segment_index(pts, |p| p.0 <= speed_pct);
+                let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
+                let in_place = p0 * (speed_pct / n0).powf((p1 / p0).ln() / (n1 / n0).ln());
+                let expected = e.mcr_w * in_place / 100.0;
+                assert_eq!(e.max_power_w(rate).to_bits(), expected.to_bits(), "{rate}");
+            }
         }
     }
 

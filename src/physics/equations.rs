@@ -30,7 +30,7 @@
 
 use super::Loads;
 use super::hull::Matrix4;
-use crate::math::solve4;
+use crate::math::{Factorised4, solve4};
 
 /// Rigid-body mass properties about O.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,17 +66,39 @@ pub(crate) struct Accelerations {
 ///
 /// `loads` are the external loads about O, `added_mass` the hull's added-mass matrix about O
 /// (DOF order u, v, p, r), `(u, v, r, p, phi)` the current motion. With `with_roll == false`
-/// the roll acceleration is zero and the roll loads are ignored.
+/// the roll acceleration is zero and the roll loads are ignored. (The simulation calls
+/// [`accelerations_with`] and the ship's factorised upright matrix; this is its reference.)
+#[cfg(test)]
 pub(crate) fn accelerations(
     mass: &MassProperties,
     added_mass: &Matrix4,
     loads: &Loads,
-    (u, v, r, p, phi): (f64, f64, f64, f64, f64),
+    motion: (f64, f64, f64, f64, f64),
     with_roll: bool,
 ) -> Accelerations {
+    accelerations_with(mass, added_mass, None, loads, motion, with_roll)
+}
+
+/// sin φ and cos φ; upright (φ = +0, always so in 3-DOF) without the libm call, whose result
+/// there is exactly (+0, 1).
+fn heel_sin_cos(phi: f64) -> (f64, f64) {
+    if phi.to_bits() == 0 {
+        (0.0, 1.0)
+    } else {
+        phi.sin_cos()
+    }
+}
+
+/// The left-hand side of the equations of motion: rigid-body plus added mass, with the roll
+/// row replaced by ṗ = 0 when `with_roll` is false. (s, c) = (sin φ, cos φ).
+fn mass_matrix(
+    mass: &MassProperties,
+    added_mass: &Matrix4,
+    (s, c): (f64, f64),
+    with_roll: bool,
+) -> Matrix4 {
     let m = mass.mass_kg;
     let (xg, zg) = (mass.lcg_m, mass.vcg_below_waterline_m);
-    let (s, c) = phi.sin_cos();
     let mut a: Matrix4 = [
         [m, 0.0, 0.0, m * zg * s],
         [0.0, m, -m * zg * c, m * xg],
@@ -101,6 +123,42 @@ pub(crate) fn accelerations(
             *entry += added;
         }
     }
+    if !with_roll {
+        a[2] = [0.0, 0.0, 1.0, 0.0];
+        for row in [0, 1, 3] {
+            a[row][2] = 0.0;
+        }
+    }
+    a
+}
+
+/// The factorised mass matrix of an upright ship (φ = 0): constant for a ship, and the matrix
+/// of every evaluation of a 3-DOF one, so that [`accelerations_with`] need not eliminate it
+/// again.
+pub(crate) fn upright_mass_matrix(
+    mass: &MassProperties,
+    added_mass: &Matrix4,
+    with_roll: bool,
+) -> Factorised4 {
+    Factorised4::new(mass_matrix(mass, added_mass, heel_sin_cos(0.0), with_roll))
+}
+
+/// [`accelerations`] with an optional factorisation of a mass matrix (usually
+/// [`upright_mass_matrix`]): used when it was built from exactly the matrix of this motion
+/// (compared entry by entry, so that a changed ship or a heeled state is solved afresh). Either
+/// way the result is bit-identical to [`accelerations`].
+pub(crate) fn accelerations_with(
+    mass: &MassProperties,
+    added_mass: &Matrix4,
+    factorised: Option<&Factorised4>,
+    loads: &Loads,
+    (u, v, r, p, phi): (f64, f64, f64, f64, f64),
+    with_roll: bool,
+) -> Accelerations {
+    let m = mass.mass_kg;
+    let (xg, zg) = (mass.lcg_m, mass.vcg_below_waterline_m);
+    let (s, c) = heel_sin_cos(phi);
+    let a = mass_matrix(mass, added_mass, (s, c), with_roll);
     let bx = -r * v + 2.0 * zg * r * p * c - xg * r * r;
     let by = r * u + zg * (p * p + r * r) * s;
     let mut b = [
@@ -110,13 +168,12 @@ pub(crate) fn accelerations(
         loads.yaw_nm - m * xg * by - m * zg * s * bx,
     ];
     if !with_roll {
-        a[2] = [0.0, 0.0, 1.0, 0.0];
-        for row in [0, 1, 3] {
-            a[row][2] = 0.0;
-        }
         b[2] = 0.0;
     }
-    let x = solve4(a, b);
+    let x = match factorised {
+        Some(f) if same_bits(f.matrix(), &a) => f.solve(b),
+        _ => solve4(a, b),
+    };
     Accelerations {
         surge: x[0],
         sway: x[1],
@@ -125,9 +182,66 @@ pub(crate) fn accelerations(
     }
 }
 
+/// Whether two matrices hold the same bits in every entry (so that −0 and +0 differ, and a NaN
+/// matches only itself).
+fn same_bits(a: &Matrix4, b: &Matrix4) -> bool {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_factorised_upright_matrix_gives_the_bits_of_a_fresh_solve() {
+        // Ahead, astern, sideways, turning and rolling, upright; heeled and at −0 heel the
+        // upright factorisation does not apply and the matrix is eliminated afresh.
+        let mp = mass();
+        let mut added = [[0.0; 4]; 4];
+        added[0][0] = 1.0e7;
+        added[1][1] = 7.0e7;
+        added[2][2] = 1.0e10;
+        added[3][3] = 2.0e12;
+        added[1][3] = 3.0e8;
+        added[3][1] = 3.0e8;
+        let loads = Loads {
+            surge_n: 1.0e6,
+            sway_n: -2.0e6,
+            roll_nm: 5.0e8,
+            yaw_nm: 3.0e8,
+        };
+        let motions = [
+            (7.0, -0.5, 0.003, 0.0, 0.0),
+            (-2.0, 0.3, -0.001, 0.02, 0.0),
+            (0.0, 1.5, 0.0, -0.01, 0.0),
+            (0.0, 0.0, 0.0, 0.0, 0.0),
+            (6.0, -0.8, 0.004, 0.05, 0.2),
+            (6.0, -0.8, 0.004, 0.05, -0.0),
+        ];
+        for with_roll in [false, true] {
+            let upright = upright_mass_matrix(&mp, &added, with_roll);
+            // A factorisation of another ship's matrix must not be used either.
+            let other =
+                upright_mass_matrix(&MassProperties { lcg_m: 3.0, ..mp }, &added, with_roll);
+            for motion in motions {
+                let fresh = accelerations(&mp, &added, &loads, motion, with_roll);
+                for f in [&upright, &other] {
+                    let got = accelerations_with(&mp, &added, Some(f), &loads, motion, with_roll);
+                    for (g, w) in [
+                        (got.surge, fresh.surge),
+                        (got.sway, fresh.sway),
+                        (got.roll, fresh.roll),
+                        (got.yaw, fresh.yaw),
+                    ] {
+                        assert_eq!(g.to_bits(), w.to_bits(), "{motion:?} {with_roll}");
+                    }
+                }
+            }
+        }
+    }
 
     fn mass() -> MassProperties {
         MassProperties {

@@ -265,7 +265,13 @@ impl Rudder {
     fn lateral_inflow(&self, input: &ForceInput, axial_mps: f64) -> (f64, f64) {
         let k = &input.kinematics;
         let local = -(k.v + self.position_m * k.r);
-        let weight = ahead_flow_weight(local.abs().atan2(axial_mps));
+        // Well inside the full-weight sector (|v_R| ≤ 0.75 u_R: γ ≤ 36.9° < 45°) the weight
+        // is exactly 1 without the angle; on and near the sector's edge the angle decides.
+        let weight = if axial_mps > 0.0 && local.abs() <= 0.75 * axial_mps {
+            1.0
+        } else {
+            ahead_flow_weight(local.abs().atan2(axial_mps))
+        };
         if weight == 0.0 {
             return (local, weight);
         }
@@ -278,8 +284,13 @@ impl Rudder {
             } => {
                 // The drift folded to ahead motion, atan2(−v, |u|): equal to β ahead, and
                 // continuous as u passes through zero where a slipstream keeps the weight up.
+                // With u ≥ +0 that is the kinematics' β = atan2(−v, u) itself.
                 let drift_ahead = if k.speed > 0.0 {
-                    (-k.v).atan2(k.u.abs())
+                    if k.u.is_sign_positive() {
+                        k.drift
+                    } else {
+                        (-k.v).atan2(k.u.abs())
+                    }
                 } else {
                     0.0
                 };
@@ -314,16 +325,22 @@ impl Rudder {
         (weight * straightened + (1.0 - weight) * local, weight)
     }
 
-    /// Inflow and normal force for the given input.
+    /// [`Rudder::flow_at`] for the input's rudder angle.
+    #[cfg(test)]
+    pub(crate) fn flow(&self, input: &ForceInput) -> RudderFlow {
+        self.flow_at(input, input.rudder_angle_rad.sin_cos())
+    }
+
+    /// Inflow and normal force for the given input, with (sin δ, cos δ) of its rudder angle
+    /// (computed once by the caller, which needs them for the loads too).
     ///
     /// The water moves past the rudder at (−u_R, v_R) in body axes. Its components along the
     /// chord (leading edge first) and along the rudder normal give the angle of attack
     /// α = atan2(u_R sin δ − v_R cos δ, u_R cos δ + v_R sin δ), which in ahead flow is the MMG
     /// α_R = δ − atan(v_R/u_R) and in any flow is continuous except where the flow vanishes.
-    pub(crate) fn flow(&self, input: &ForceInput) -> RudderFlow {
+    fn flow_at(&self, input: &ForceInput, (s, c): (f64, f64)) -> RudderFlow {
         let axial_mps = self.axial_inflow(input);
         let (lateral_mps, ahead_weight) = self.lateral_inflow(input, axial_mps);
-        let (s, c) = input.rudder_angle_rad.sin_cos();
         let along_chord = axial_mps * c + lateral_mps * s;
         let across_chord = axial_mps * s - lateral_mps * c;
         let angle_of_attack_rad = across_chord.atan2(along_chord);
@@ -345,12 +362,12 @@ impl Rudder {
 
 impl ForceModel for Rudder {
     fn loads(&self, input: &ForceInput) -> Loads {
-        let flow = self.flow(input);
+        let (s, c) = input.rudder_angle_rad.sin_cos();
+        let flow = self.flow_at(input, (s, c));
         let f = flow.normal_force_n;
         // The hull–rudder interaction a_H is the force the rudder induces on the afterbody ahead
         // of it in ahead flow; astern the rudder is upstream of the hull and it fades out.
         let a_h = flow.ahead_weight * self.interaction_factor;
-        let (s, c) = input.rudder_angle_rad.sin_cos();
         let sway = -(1.0 + a_h) * f * c;
         Loads {
             surge_n: -(1.0 - flow.ahead_weight * self.drag_factor) * f * s,
@@ -370,6 +387,36 @@ pub(crate) fn fujii_lift_slope(aspect_ratio: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::physics::{Kinematics, PropellerOperatingPoint};
+
+    #[test]
+    fn the_shortcuts_of_the_lateral_inflow_are_exact() {
+        // |v_R| ≤ 0.75 u_R: the weight is exactly 1 without forming the angle.
+        for i in 0..=400 {
+            let axial = 1e-3 * 1.07f64.powi(i);
+            for k in 0..=100 {
+                let local = 0.75 * axial * (k as f64 / 100.0);
+                assert_eq!(
+                    ahead_flow_weight(local.atan2(axial)),
+                    1.0,
+                    "{local} {axial}"
+                );
+            }
+        }
+        // u ≥ +0: the drift folded to ahead motion is the kinematics' β, bit for bit.
+        for u in [0.0, 1e-9, 0.3, 7.97, 20.0] {
+            for k in -50..=50 {
+                let v = 0.2 * k as f64;
+                let kin = Kinematics::new(u, v, 0.0, 0.0, 0.0);
+                if kin.speed > 0.0 {
+                    assert_eq!(
+                        kin.drift.to_bits(),
+                        (-v).atan2(u.abs()).to_bits(),
+                        "{u} {v}"
+                    );
+                }
+            }
+        }
+    }
 
     fn kvlcc2() -> Rudder {
         // ships.md §1.3 (MMG KVLCC2 set), full scale.

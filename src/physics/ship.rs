@@ -14,6 +14,7 @@ use super::wave_drift::WaveDriftData;
 use super::weather::Weather;
 use super::wind::WindLoadModel;
 use super::{ForceInput, ForceModel, Kinematics, Loads, Pose, PropellerOperatingPoint};
+use crate::math::Factorised4;
 
 /// Actuator positions and commands at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -105,6 +106,11 @@ pub struct ShipModel {
     pub hydrostatics: Option<Hydrostatics>,
     /// Added-mass matrix about O (from the hull), cached.
     pub added_mass: Matrix4,
+    /// The mass matrix (rigid body plus `added_mass`) of the upright ship, factorised once
+    /// (`equations::upright_mass_matrix`): every evaluation of a 3-DOF ship solves with it
+    /// instead of eliminating the same matrix again. An evaluation uses it only where it was
+    /// built from exactly that evaluation's matrix, so a stale one costs time, never accuracy.
+    pub upright_mass_matrix: Factorised4,
     /// Second-order wave drift data, if the ship file gives them.
     pub wave_drift: Option<WaveDriftData>,
     /// Wind-load model, if the ship file gives one.
@@ -197,26 +203,36 @@ impl ShipModel {
         y: &StateVector,
         c: &Controls,
     ) -> Evaluation {
-        let k = Self::kinematics(y);
+        // The velocities alone, read from the state: `loads` builds the kinematics (with the
+        // speed and drift angle, a hypot and an atan2) for the force models.
+        let k = (
+            y[IX_SURGE],
+            y[IX_SWAY],
+            y[IX_YAW_RATE],
+            y[IX_ROLL_RATE],
+            y[IX_HEEL],
+        );
         let (loads, propeller) = self.loads(weather, t_s, y, c);
         let with_roll = self.has_roll();
-        let acc = equations::accelerations(
+        let acc = equations::accelerations_with(
             &self.mass,
             &self.added_mass,
+            Some(&self.upright_mass_matrix),
             &loads.total(),
-            (k.u, k.v, k.r, k.p, k.phi),
+            k,
             with_roll,
         );
+        let (u, v, r, p) = (k.0, k.1, k.2, k.3);
         let (s, co) = y[IX_HEADING].sin_cos();
         let mut d = [0.0; STATE_DIM];
-        d[IX_NORTH] = k.u * co - k.v * s;
-        d[IX_EAST] = k.u * s + k.v * co;
-        d[IX_HEADING] = k.r;
+        d[IX_NORTH] = u * co - v * s;
+        d[IX_EAST] = u * s + v * co;
+        d[IX_HEADING] = r;
         d[IX_SURGE] = acc.surge;
         d[IX_SWAY] = acc.sway;
         d[IX_YAW_RATE] = acc.yaw;
         if with_roll {
-            d[IX_HEEL] = k.p;
+            d[IX_HEEL] = p;
             d[IX_ROLL_RATE] = acc.roll;
         }
         let engine = self.engine_at(&propeller, y, c);

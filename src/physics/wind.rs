@@ -98,61 +98,81 @@ pub(crate) struct FujiwaraInputs {
     pub(crate) lateral_centroid_x_m: f64,
 }
 
-impl FujiwaraInputs {
+/// The terms of the Fujiwara regression that depend on the ship alone (C_LF, C_XLI, C_ALF and
+/// C_YLI for the fore and the aft sector, C_CF, and the centroid term 0.297 C/L of C_N),
+/// computed once for a ship instead of at every evaluation: the same expressions, so
+/// [`FujiwaraRegression::published`] gives the bits of evaluating them in place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FujiwaraRegression {
+    /// (C_LF, C_XLI, C_ALF, C_YLI) for ψ ≤ 90° (wind from ahead of the beam).
+    fore: [f64; 4],
+    /// (C_LF, C_XLI, C_ALF, C_YLI) for ψ > 90°.
+    aft: [f64; 4],
+    /// C_CF [-].
+    c_cf: f64,
+    /// 0.297 C/L [-], the ψ-independent part of C_N/C_Y.
+    centroid_term: f64,
+}
+
+impl FujiwaraRegression {
+    /// The ship-dependent terms of `inputs`.
+    pub(crate) fn new(inputs: &FujiwaraInputs) -> Self {
+        let l = inputs.length_m;
+        let b = inputs.breadth_m;
+        let a_x = inputs.frontal_area_m2;
+        let a_y = inputs.lateral_area_m2;
+        let a_od = inputs.superstructure_lateral_area_m2;
+        let h_br = inputs.superstructure_height_m;
+        let h_c = inputs.lateral_centroid_height_m;
+        let c = inputs.lateral_centroid_x_m;
+        // C_X, ISO 15016 script coefficients in the resistance sign (wind.md §2.1), preferred
+        // over ShipMMG.jl's, which carry two apparent transcription errors (wind.md §2.2).
+        // C_Y, C_N: ShipMMG.jl `src/data.jl` (wind.md §2.3; the only public transcription).
+        let fore = [
+            0.922 - 0.507 * a_y / (l * b) - 1.162 * c / l,
+            -0.458 - 3.245 * a_y / (l * h_br) + 2.313 * a_x / (b * h_br),
+            0.585 + 0.906 * a_od / a_y - 3.239 * b / l,
+            PI * a_y / (l * l) + 0.116 + 3.345 * a_x / (l * b),
+        ];
+        let aft = [
+            -0.018 + 5.091 * b / l - 10.367 * h_c / l
+                + 3.011 * a_od / (l * l)
+                + 0.341 * a_x / (b * b),
+            1.901 - 12.727 * a_y / (l * h_br) - 24.407 * a_x / a_y
+                + 40.310 * b / l
+                + 5.481 * a_x / (b * h_br),
+            0.314 + 1.117 * a_od / a_y,
+            PI * a_y / (l * l) + 0.446 + 2.192 * a_x / (l * l),
+        ];
+        FujiwaraRegression {
+            fore,
+            aft,
+            c_cf: 0.404 + 0.368 * a_x / (b * h_br) + 0.902 * h_br / l,
+            centroid_term: FUJIWARA_CN_CENTROID_FACTOR * c / l,
+        }
+    }
+
     /// The published coefficients at ψ ∈ [0, π] (0 = head wind), in the published signs:
     /// (C_X as a resistance, C_Y ≥ 0 towards the lee side, C_N > 0 bow to the lee side).
     fn published(&self, psi: f64) -> (f64, f64, f64) {
-        let l = self.length_m;
-        let b = self.breadth_m;
-        let a_x = self.frontal_area_m2;
-        let a_y = self.lateral_area_m2;
-        let a_od = self.superstructure_lateral_area_m2;
-        let h_br = self.superstructure_height_m;
-        let h_c = self.lateral_centroid_height_m;
-        let c = self.lateral_centroid_x_m;
         let (s, co) = psi.sin_cos();
-
         // Both branches of every coefficient agree at ψ = 90°: each term that differs between
         // them carries a factor cos ψ. The coefficients are therefore continuous there (only
         // their slope jumps), and the formula is used as it stands. The ISO script's 90° entry,
         // the mean of its 80° and 100° values (−0.004 for the wind.md §2.4 tanker), is an
         // artefact of its 10° grid, not a property of the regression.
-        let fore = psi <= FRAC_PI_2;
-
-        // C_X, ISO 15016 script coefficients in the resistance sign (wind.md §2.1), preferred
-        // over ShipMMG.jl's, which carry two apparent transcription errors (wind.md §2.2).
-        let (c_lf, c_xli, c_alf) = if fore {
-            (
-                0.922 - 0.507 * a_y / (l * b) - 1.162 * c / l,
-                -0.458 - 3.245 * a_y / (l * h_br) + 2.313 * a_x / (b * h_br),
-                0.585 + 0.906 * a_od / a_y - 3.239 * b / l,
-            )
+        let [c_lf, c_xli, c_alf, c_yli] = if psi <= FRAC_PI_2 {
+            self.fore
         } else {
-            (
-                -0.018 + 5.091 * b / l - 10.367 * h_c / l
-                    + 3.011 * a_od / (l * l)
-                    + 0.341 * a_x / (b * b),
-                1.901 - 12.727 * a_y / (l * h_br) - 24.407 * a_x / a_y
-                    + 40.310 * b / l
-                    + 5.481 * a_x / (b * h_br),
-                0.314 + 1.117 * a_od / a_y,
-            )
+            self.aft
         };
         // C_X = C_LF cos ψ + C_XLI (sin ψ − ½ sin ψ cos²ψ) sin ψ cos ψ + C_ALF sin ψ cos³ψ
         let c_x_resistance =
             c_lf * co + c_xli * (s - 0.5 * s * co * co) * s * co + c_alf * s * co * co * co;
-
-        // C_Y, C_N: ShipMMG.jl `src/data.jl` (wind.md §2.3; the only public transcription).
-        let c_cf = 0.404 + 0.368 * a_x / (b * h_br) + 0.902 * h_br / l;
-        let c_yli = if fore {
-            PI * a_y / (l * l) + 0.116 + 3.345 * a_x / (l * b)
-        } else {
-            PI * a_y / (l * l) + 0.446 + 2.192 * a_x / (l * l)
-        };
         // C_Y = C_CF sin²ψ + C_YLI (cos ψ + ½ sin²ψ cos ψ) sin ψ cos ψ
-        let c_y = c_cf * s * s + c_yli * (co + 0.5 * s * s * co) * s * co;
+        let c_y = self.c_cf * s * s + c_yli * (co + 0.5 * s * s * co) * s * co;
         // C_N = C_Y [0.297 C/L − 0.149 (ψ − π/2)]
-        let c_n = c_y * (FUJIWARA_CN_CENTROID_FACTOR * c / l - 0.149 * (psi - FRAC_PI_2));
+        let c_n = c_y * (self.centroid_term - 0.149 * (psi - FRAC_PI_2));
         (c_x_resistance, c_y, c_n)
     }
 }
@@ -444,7 +464,7 @@ pub(crate) enum WindCoefficients {
     /// Fujiwara et al. (2005): C_X from the ISO 15016 script's coefficients (wind.md §2.1,
     /// converted from the resistance sign), C_Y and C_N from ShipMMG.jl (wind.md §2.3).
     /// The regression has no heel coefficient (wind.md §2.3: "not found"), so C_K = 0.
-    Fujiwara(FujiwaraInputs),
+    Fujiwara(FujiwaraRegression),
     /// Blendermann (1994) as coded in MSS (wind.md §3), with C_K = κ (s_H/H_m) C_Y.
     Blendermann(BlendermannInputs),
     /// A user table in weatherly signs ([`WindTable`]).
@@ -483,7 +503,7 @@ impl WindLoadModel {
             frontal_area_m2: inputs.frontal_area_m2,
             lateral_area_m2: inputs.lateral_area_m2,
             length_m: inputs.length_m,
-            coefficients: WindCoefficients::Fujiwara(inputs),
+            coefficients: WindCoefficients::Fujiwara(FujiwaraRegression::new(&inputs)),
             air_density_kg_m3: DEFAULT_AIR_DENSITY_KG_M3,
             reference_x_m: 0.0,
         }
@@ -615,6 +635,86 @@ impl WindLoadModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The regression evaluated in place, every ship-dependent term at every call, as it was
+    /// written before those terms were computed once per ship: the reference for the bits.
+    fn published_in_place(inputs: &FujiwaraInputs, psi: f64) -> (f64, f64, f64) {
+        let l = inputs.length_m;
+        let b = inputs.breadth_m;
+        let a_x = inputs.frontal_area_m2;
+        let a_y = inputs.lateral_area_m2;
+        let a_od = inputs.superstructure_lateral_area_m2;
+        let h_br = inputs.superstructure_height_m;
+        let h_c = inputs.lateral_centroid_height_m;
+        let c = inputs.lateral_centroid_x_m;
+        let (s, co) = psi.sin_cos();
+
+        // Both branches of every coefficient agree at ψ = 90°: each term that differs between
+        // them carries a factor cos ψ. The coefficients are therefore continuous there (only
+        // their slope jumps), and the formula is used as it stands. The ISO script's 90° entry,
+        // the mean of its 80° and 100° values (−0.004 for the wind.md §2.4 tanker), is an
+        // artefact of its 10° grid, not a property of the regression.
+        let fore = psi <= FRAC_PI_2;
+
+        // C_X, ISO 15016 script coefficients in the resistance sign (wind.md §2.1), preferred
+        // over ShipMMG.jl's, which carry two apparent transcription errors (wind.md §2.2).
+        let (c_lf, c_xli, c_alf) = if fore {
+            (
+                0.922 - 0.507 * a_y / (l * b) - 1.162 * c / l,
+                -0.458 - 3.245 * a_y / (l * h_br) + 2.313 * a_x / (b * h_br),
+                0.585 + 0.906 * a_od / a_y - 3.239 * b / l,
+            )
+        } else {
+            (
+                -0.018 + 5.091 * b / l - 10.367 * h_c / l
+                    + 3.011 * a_od / (l * l)
+                    + 0.341 * a_x / (b * b),
+                1.901 - 12.727 * a_y / (l * h_br) - 24.407 * a_x / a_y
+                    + 40.310 * b / l
+                    + 5.481 * a_x / (b * h_br),
+                0.314 + 1.117 * a_od / a_y,
+            )
+        };
+        // C_X = C_LF cos ψ + C_XLI (sin ψ − ½ sin ψ cos²ψ) sin ψ cos ψ + C_ALF sin ψ cos³ψ
+        let c_x_resistance =
+            c_lf * co + c_xli * (s - 0.5 * s * co * co) * s * co + c_alf * s * co * co * co;
+
+        // C_Y, C_N: ShipMMG.jl `src/data.jl` (wind.md §2.3; the only public transcription).
+        let c_cf = 0.404 + 0.368 * a_x / (b * h_br) + 0.902 * h_br / l;
+        let c_yli = if fore {
+            PI * a_y / (l * l) + 0.116 + 3.345 * a_x / (l * b)
+        } else {
+            PI * a_y / (l * l) + 0.446 + 2.192 * a_x / (l * l)
+        };
+        // C_Y = C_CF sin²ψ + C_YLI (cos ψ + ½ sin²ψ cos ψ) sin ψ cos ψ
+        let c_y = c_cf * s * s + c_yli * (co + 0.5 * s * s * co) * s * co;
+        // C_N = C_Y [0.297 C/L − 0.149 (ψ − π/2)]
+        let c_n = c_y * (FUJIWARA_CN_CENTROID_FACTOR * c / l - 0.149 * (psi - FRAC_PI_2));
+        (c_x_resistance, c_y, c_n)
+    }
+
+    #[test]
+    fn the_prepared_fujiwara_regression_gives_the_in_place_coefficients_bit_for_bit() {
+        let inputs = FujiwaraInputs {
+            length_m: 320.0,
+            breadth_m: 58.0,
+            frontal_area_m2: 1720.0,
+            lateral_area_m2: 4300.0,
+            superstructure_lateral_area_m2: 1358.0,
+            superstructure_height_m: 38.9,
+            lateral_centroid_height_m: 10.7,
+            lateral_centroid_x_m: -43.3,
+        };
+        let prepared = FujiwaraRegression::new(&inputs);
+        for k in 0..=3600 {
+            let psi = PI * k as f64 / 3600.0;
+            let (x0, y0, n0) = published_in_place(&inputs, psi);
+            let (x1, y1, n1) = prepared.published(psi);
+            for (a, b) in [(x0, x1), (y0, y1), (n0, n1)] {
+                assert_eq!(a.to_bits(), b.to_bits(), "{psi}");
+            }
+        }
+    }
 
     /// wind.md §2.4 generic tanker (m, m²).
     fn fujiwara_tanker() -> WindLoadModel {

@@ -191,6 +191,20 @@ pub(crate) fn resolve_reading(
         deadweight_t,
         eedi,
     };
+    let mass = MassProperties {
+        mass_kg: mass,
+        lcg_m: lcg,
+        vcg_below_waterline_m: vcg,
+        roll_inertia_kgm2: roll_inertia,
+        pitch_inertia_kgm2: mass * k_yy * k_yy,
+        yaw_inertia_kgm2: mass * k_zz * k_zz,
+    };
+    // Roll is simulated as `ShipModel::has_roll` decides: a roll-capable hull and hydrostatics.
+    let upright_mass_matrix = crate::physics::equations::upright_mass_matrix(
+        &mass,
+        &added_mass,
+        hull.has_roll() && hydrostatics.is_some(),
+    );
     let model = ShipModel {
         name: s.name.clone(),
         lpp_m: lpp,
@@ -198,14 +212,7 @@ pub(crate) fn resolve_reading(
         draught_m: draught,
         displacement_m3: volume,
         density_kg_m3: rho,
-        mass: MassProperties {
-            mass_kg: mass,
-            lcg_m: lcg,
-            vcg_below_waterline_m: vcg,
-            roll_inertia_kgm2: roll_inertia,
-            pitch_inertia_kgm2: mass * k_yy * k_yy,
-            yaw_inertia_kgm2: mass * k_zz * k_zz,
-        },
+        mass,
         hull,
         resistance,
         propeller,
@@ -213,6 +220,7 @@ pub(crate) fn resolve_reading(
         steering,
         hydrostatics,
         added_mass,
+        upright_mass_matrix,
         wave_drift: drift,
         wind,
         engine,
