@@ -327,11 +327,24 @@ impl SonNomotoHull {
         }
     }
 
+    /// The velocities at the reference point, as `Kinematics::at_depth` gives them (the same
+    /// v_ref = v − p·z_ref), without its speed and drift angle: the added-mass terms use
+    /// neither, the polynomial forms the speed itself and never uses the drift (an atan2 saved
+    /// per evaluation). `speed` and `drift` are NaN, so that any use would show.
+    fn velocities_at_reference(&self, k: &super::Kinematics) -> super::Kinematics {
+        super::Kinematics {
+            v: k.v - k.p * self.reference_depth_m,
+            speed: f64::NAN,
+            drift: f64::NAN,
+            ..*k
+        }
+    }
+
     /// The added-mass (Coriolis) terms about O: m_y·v·r in X, −m_x·u·r in Y and m_x·l_x·u·r
     /// in K at the reference point, moved to O. Kinematic, so they hold at any speed and drift
     /// and are kept outside the blend.
     fn coriolis_loads(&self, k: &super::Kinematics) -> Loads {
-        let k = k.at_depth(self.reference_depth_m);
+        let k = self.velocities_at_reference(k);
         Loads {
             surge_n: self.added_mass_sway_kg * k.v * k.r,
             sway_n: -self.added_mass_surge_kg * k.u * k.r,
@@ -355,8 +368,8 @@ impl SonNomotoHull {
 
     /// The Son & Nomoto polynomial with its added-mass terms, about O.
     fn polynomial_and_coriolis_loads(&self, input: &ForceInput) -> Loads {
-        let k = input.kinematics.at_depth(self.reference_depth_m);
-        let speed = k.speed_for_scaling();
+        let k = self.velocities_at_reference(&input.kinematics);
+        let speed = k.u.hypot(k.v).max(super::SPEED_FLOOR_MPS);
         let l = self.lpp_m;
         let (vp, rp, pp) = (k.v / speed, k.r * l / speed, k.p * l / speed);
         let terms = son_nomoto_terms(vp, rp, pp, k.phi);
@@ -661,6 +674,38 @@ mod tests {
             rudder_angle_rad: 0.0,
             propeller: Default::default(),
         })
+    }
+
+    #[test]
+    fn the_reference_point_velocities_are_those_of_at_depth_bit_for_bit() {
+        // The polynomial and the added-mass terms read u, v_ref, r, p, φ and the scaling
+        // speed; they used to take them from `Kinematics::at_depth`, which also forms the
+        // drift angle. Ahead, astern, sideways, rolling, heeled and stopped.
+        let hull = s175();
+        for (u, v, r, p, phi) in [
+            (7.0, -0.5, 0.003, 0.02, 0.1),
+            (-2.0, 0.3, -0.001, -0.05, -0.2),
+            (0.0, 1.5, 0.0, 0.01, 0.0),
+            (0.0, 0.0, 0.0, 0.0, 0.0),
+            (1e-8, 0.0, 0.0, 1e-9, 0.0),
+        ] {
+            let k = Kinematics::new(u, v, r, p, phi);
+            let old = k.at_depth(hull.reference_depth_m);
+            let new = hull.velocities_at_reference(&k);
+            for (a, b) in [
+                (new.u, old.u),
+                (new.v, old.v),
+                (new.r, old.r),
+                (new.p, old.p),
+                (new.phi, old.phi),
+                (
+                    new.u.hypot(new.v).max(super::super::SPEED_FLOOR_MPS),
+                    old.speed_for_scaling(),
+                ),
+            ] {
+                assert_eq!(a.to_bits(), b.to_bits(), "{k:?}");
+            }
+        }
     }
 
     #[test]
