@@ -13,7 +13,9 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use weatherly::maneuver::simulate::{IntegratorChoice, Pilot, Sample, simulate};
+use weatherly::maneuver::simulate::{
+    AdaptiveMethod, DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice, Pilot, Sample, simulate,
+};
 use weatherly::physics::ship::ShipModel;
 use weatherly::physics::state::{MotionState, StateVector};
 use weatherly::physics::weather::Weather;
@@ -68,6 +70,27 @@ fn escape(c: &mut Criterion) {
         )
     };
     let full = scenario::run(&ship, &weather, from, &sc, full_ahead);
+    let mut bs = sc.clone();
+    bs.integrator = IntegratorChoice::adaptive(
+        AdaptiveMethod::BogackiShampine,
+        DEFAULT_RTOL,
+        DEFAULT_MAX_STEP_S,
+    );
+    for (name, run) in [
+        ("full (default: dormand_prince)", &full),
+        (
+            "full, bogacki_shampine",
+            &scenario::run(&ship, &weather, from, &bs, full_ahead),
+        ),
+    ] {
+        let t = &run.trajectory;
+        eprintln!(
+            "{name}: {} steps, {} rejected, {} right-hand-side evaluations",
+            t.samples.len() - 1,
+            t.cost.rejected_steps,
+            t.cost.rhs_evaluations
+        );
+    }
     eprintln!(
         "steps: full {}, no engine {}, no autopilot {}, bare {}",
         full.trajectory.samples.len() - 1,

@@ -298,6 +298,8 @@ fn common_json(p: &Prepared, traj: &Trajectory) -> serde_json::Map<String, Value
             IntegratorChoice::Rk4 { step_s } => format!("rk4 (step {step_s} s)"),
             IntegratorChoice::Adaptive { rtol, .. } =>
                 format!("dormand-prince 5(4) (rtol {rtol:e})"),
+            IntegratorChoice::BogackiShampine { rtol, .. } =>
+                format!("bogacki-shampine 3(2) (rtol {rtol:e})"),
         }),
     );
     m.insert("steps".into(), json!(traj.samples.len() - 1));

@@ -11,6 +11,7 @@
 //! | study wind from the sea | `environment.wind_speed_from` | `pierson_moskowitz`, `imo_adverse` | |
 //! | scenario | `scenarios.kind` | [`ScenarioKind`] | |
 //! | speed criterion | `scenarios.criteria.speed_measure` | [`SpeedMeasure`] | |
+//! | adaptive integrator pair | `scenarios.integrator` | [`AdaptiveMethod`]: `dormand_prince`, `bogacki_shampine` | |
 //! | sampling design | `sampling.design` | `monte_carlo`, `latin_hypercube`, `sobol` (required) | |
 //! | confidence interval | `sampling.interval` | `wilson` (default), `clopper_pearson` | |
 //! | engine envelope (ship file) | `engine.envelope` | `continuous`, `transient` | |
@@ -34,6 +35,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::environment::gust::GustSpectrum;
+use crate::maneuver::simulate::AdaptiveMethod;
 use crate::physics::engine::EnvelopeLine;
 use crate::physics::waves::WaveDriftMode;
 use crate::physics::wind::BlendermannShipType;
@@ -220,6 +222,13 @@ pub(crate) enum CrossFlow {
     Yoshimura,
     /// Hoerner's cross-flow drag coefficient with strip theory (C_r = 1).
     Hoerner,
+}
+
+impl Word for AdaptiveMethod {
+    const ALL: &'static [Self] = &[
+        AdaptiveMethod::DormandPrince,
+        AdaptiveMethod::BogackiShampine,
+    ];
 }
 
 impl Word for CrossFlow {

@@ -2,7 +2,7 @@
 //! steering gear and a constant propeller rate, lets a [`Pilot`] change the rudder command at
 //! events located inside steps, and records every accepted step for dense output.
 
-use crate::physics::integrator::{DormandPrince, Rk4, Step, hermite};
+use crate::physics::integrator::{BogackiShampine, DormandPrince, Rk4, Step, hermite};
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::{
     IX_CHARGE_AIR, IX_HEADING, IX_HEEL, IX_ROLL_RATE, IX_SHAFT_RATE, IX_SURGE, IX_SWAY,
@@ -54,6 +54,24 @@ const COMPONENT_NAMES: [&str; STATE_DIM] = [
     "charge-air state s",
 ];
 
+/// Which embedded Runge–Kutta pair an adaptive run uses (scenario key `integrator`).
+///
+/// Dormand–Prince 5(4) is the default everywhere, also under the autopilot: on the 1-h
+/// KVLCC2 storm escape (`benches/escape.rs`, rtol 1e-6) the weather's own content, not the
+/// autopilot's 1-s sample, sets the step (2828 steps without the autopilot), and
+/// Bogacki–Shampine 3(2) needed 13843 steps with 4445 rejected, 54865 evaluations against
+/// Dormand–Prince's 4100 steps, 58 rejected, 24949 evaluations. The lower-order pair pays
+/// only for loose tolerances or smooth inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdaptiveMethod {
+    /// Dormand–Prince 5(4) (6 right-hand-side evaluations per step).
+    #[default]
+    DormandPrince,
+    /// Bogacki–Shampine 3(2) (3 evaluations per step).
+    BogackiShampine,
+}
+
 /// Which integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IntegratorChoice {
@@ -71,6 +89,40 @@ pub enum IntegratorChoice {
         /// Largest step [s].
         max_step_s: f64,
     },
+    /// Adaptive Bogacki–Shampine 3(2), with the error control and tolerances of
+    /// [`IntegratorChoice::Adaptive`].
+    BogackiShampine {
+        /// Relative tolerance [-].
+        rtol: f64,
+        /// Largest step [s].
+        max_step_s: f64,
+    },
+}
+
+impl IntegratorChoice {
+    /// The adaptive integrator of `method` with relative tolerance `rtol` [-] and largest
+    /// step `max_step_s` [s].
+    pub fn adaptive(method: AdaptiveMethod, rtol: f64, max_step_s: f64) -> IntegratorChoice {
+        match method {
+            AdaptiveMethod::DormandPrince => IntegratorChoice::Adaptive { rtol, max_step_s },
+            AdaptiveMethod::BogackiShampine => {
+                IntegratorChoice::BogackiShampine { rtol, max_step_s }
+            }
+        }
+    }
+
+    /// The adaptive method, relative tolerance [-] and largest step [s]; `None` for RK4.
+    pub fn adaptive_parts(&self) -> Option<(AdaptiveMethod, f64, f64)> {
+        match *self {
+            IntegratorChoice::Rk4 { .. } => None,
+            IntegratorChoice::Adaptive { rtol, max_step_s } => {
+                Some((AdaptiveMethod::DormandPrince, rtol, max_step_s))
+            }
+            IntegratorChoice::BogackiShampine { rtol, max_step_s } => {
+                Some((AdaptiveMethod::BogackiShampine, rtol, max_step_s))
+            }
+        }
+    }
 }
 
 impl Default for IntegratorChoice {
@@ -247,6 +299,17 @@ pub struct Trajectory {
     /// Times [s] at which the pilot changed the rudder command: the executes of a manoeuvre, or
     /// every sample of an autopilot.
     pub executes: Vec<f64>,
+    /// Cost of the run: right-hand-side evaluations and rejected integrator steps.
+    pub cost: RunCost,
+}
+
+/// What a run cost the integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunCost {
+    /// Evaluations of the state derivative f(t, y).
+    pub rhs_evaluations: u64,
+    /// Integrator steps tried and rejected by the error control.
+    pub rejected_steps: u64,
 }
 
 impl Trajectory {
@@ -352,9 +415,11 @@ impl Pilot for HoldRudder {
     }
 }
 
+#[derive(Clone, Copy)]
 enum Stepper {
     Rk4(Rk4),
     Adaptive(DormandPrince<STATE_DIM>),
+    Cheap(BogackiShampine<STATE_DIM>),
 }
 
 impl Stepper {
@@ -367,6 +432,16 @@ impl Stepper {
         match self {
             Stepper::Rk4(rk) => rk.step(f, s.t, &s.y, &s.dydt, limit),
             Stepper::Adaptive(dp) => dp.step(f, s.t, &s.y, &s.dydt, limit),
+            Stepper::Cheap(bs) => bs.step(f, s.t, &s.y, &s.dydt, limit),
+        }
+    }
+
+    /// Steps rejected so far.
+    fn rejected(&self) -> u64 {
+        match self {
+            Stepper::Rk4(_) => 0,
+            Stepper::Adaptive(dp) => dp.rejected as u64,
+            Stepper::Cheap(bs) => bs.rejected as u64,
         }
     }
 }
@@ -411,19 +486,32 @@ pub fn simulate(
     initial[IX_CHARGE_AIR] = ship.charge_air_equilibrium(&initial);
     let mut gear = ship.steering;
     gear.command(0.0, pilot.initial_command());
-    let mut stepper = match integrator {
-        IntegratorChoice::Rk4 { step_s } => Stepper::Rk4(Rk4 { step_s }),
-        IntegratorChoice::Adaptive { rtol, max_step_s } => {
+    let mut stepper = match integrator.adaptive_parts() {
+        None => match integrator {
+            IntegratorChoice::Rk4 { step_s } => Stepper::Rk4(Rk4 { step_s }),
+            _ => unreachable!("only RK4 has no adaptive parts"),
+        },
+        Some((method, rtol, max_step_s)) => {
             let speed = initial[IX_SURGE].hypot(initial[IX_SURGE + 1]);
             let atol = tolerance_scales(ship, speed, rate_rps).map(|s| rtol * s);
-            Stepper::Adaptive(DormandPrince::new(
-                rtol,
-                atol,
-                FIRST_ADAPTIVE_STEP_S,
-                max_step_s,
-            ))
+            match method {
+                AdaptiveMethod::BogackiShampine => Stepper::Cheap(BogackiShampine::new(
+                    rtol,
+                    atol,
+                    FIRST_ADAPTIVE_STEP_S,
+                    max_step_s,
+                )),
+                AdaptiveMethod::DormandPrince => Stepper::Adaptive(DormandPrince::new(
+                    rtol,
+                    atol,
+                    FIRST_ADAPTIVE_STEP_S,
+                    max_step_s,
+                )),
+            }
         }
     };
+    // Right-hand-side evaluations, counted for the run's cost.
+    let evaluations = std::cell::Cell::new(1u64);
     let controls = |gear: &SteeringGear, t: f64| Controls {
         rudder_angle_rad: gear.angle_at(t),
         commanded_rate_rps: rate_rps,
@@ -438,10 +526,12 @@ pub fn simulate(
         commanded_rate_rps: rate_rps,
         status: RunStatus::Completed,
         executes: vec![0.0],
+        cost: RunCost::default(),
     };
     let mut current = traj.samples[0];
     if let Some(reason) = check_state(ship, &current.y, &current.dydt) {
         traj.status = RunStatus::Diverged { t_s: 0.0, reason };
+        traj.cost.rhs_evaluations = evaluations.get();
         return traj;
     }
     // Steps tried so far, accepted and rejected.
@@ -468,12 +558,11 @@ pub fn simulate(
             .into_iter()
             .flatten()
             .fold(duration_s, f64::min);
-        let mut rhs =
-            |t: f64, y: &StateVector| ship.derivative_in(weather, t, y, &controls(&gear, t));
-        let backup = match &stepper {
-            Stepper::Adaptive(dp) => Some(*dp),
-            Stepper::Rk4(_) => None,
+        let mut rhs = |t: f64, y: &StateVector| {
+            evaluations.set(evaluations.get() + 1);
+            ship.derivative_in(weather, t, y, &controls(&gear, t))
         };
+        let backup = stepper;
         let step = stepper.step(&mut rhs, &current, limit);
         tried += step.attempts;
         let mut next = Sample {
@@ -493,9 +582,7 @@ pub fn simulate(
             .filter(|&te| te > current.t && te < next.t);
         if let Some(te) = switch_at {
             // Redo the step so that it ends exactly at the event; the command changes there.
-            if let (Some(dp), Stepper::Adaptive(live)) = (backup, &mut stepper) {
-                *live = dp;
-            }
+            stepper = backup;
             let mut from = current;
             while from.t < te {
                 if let Some(status) = budget_spent(tried, from.t) {
@@ -526,14 +613,25 @@ pub fn simulate(
         let sampled = switch_at.is_none() && scheduled.is_some_and(|ts| current.t >= ts);
         if switch_at.is_some() || sampled {
             let command = pilot.switch(current.t, &current.y);
+            let before = gear.angle_at(current.t);
             gear.command(current.t, command);
-            current.dydt =
-                ship.derivative_in(weather, current.t, &current.y, &controls(&gear, current.t));
+            // The rudder angle is continuous through a command (only its rate jumps), and f
+            // depends on the angle, not the rate: when the angle is bit for bit the same, so
+            // is f, and the evaluation is saved.
+            if gear.angle_at(current.t).to_bits() != before.to_bits() {
+                evaluations.set(evaluations.get() + 1);
+                current.dydt =
+                    ship.derivative_in(weather, current.t, &current.y, &controls(&gear, current.t));
+            }
             traj.steering.push((current.t, gear));
             traj.executes.push(current.t);
         }
         traj.samples.push(current);
     }
+    traj.cost = RunCost {
+        rhs_evaluations: evaluations.get(),
+        rejected_steps: stepper.rejected(),
+    };
     traj
 }
 
@@ -775,6 +873,43 @@ mod tests {
                         let _ = ship.derivative_in(&weather, 10.0, &y, &controls);
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn an_autopilot_sample_costs_no_evaluation_and_the_cost_is_counted() {
+        // The rudder angle is continuous through every autopilot command, so f at a sample is
+        // the f the step ended with: before, it was evaluated again at each of the 600
+        // samples (1 + 6·tries + 600 evaluations with Dormand–Prince).
+        let ship = ship("kvlcc2.toml");
+        let initial = MotionState::straight_ahead(6.0, 0.0)
+            .with_propeller_rate(1.0)
+            .to_vector();
+        let gains = crate::scenario::default_autopilot(ship.steering.max_angle_rad);
+        for (method, per_try) in [
+            (AdaptiveMethod::DormandPrince, 6),
+            (AdaptiveMethod::BogackiShampine, 3),
+        ] {
+            let mut pilot = crate::maneuver::autopilot::HeadingAutopilot::new(gains, 0.5, &initial);
+            let traj = simulate(
+                &ship,
+                &Weather::calm(),
+                initial,
+                1.0,
+                &mut pilot,
+                IntegratorChoice::adaptive(method, DEFAULT_RTOL, DEFAULT_MAX_STEP_S),
+                600.0,
+                DEFAULT_MAX_STEPS,
+            );
+            assert!(traj.status.completed(), "{:?}", traj.status);
+            assert_eq!(traj.executes.len(), 601, "{method:?}");
+            let tries = (traj.samples.len() - 1) as u64 + traj.cost.rejected_steps;
+            assert_eq!(traj.cost.rhs_evaluations, 1 + per_try * tries, "{method:?}");
+            // And f of every recorded sample is f of its state with the controls then in force.
+            for s in traj.samples.iter().step_by(37) {
+                let f = ship.derivative_in(&Weather::calm(), s.t, &s.y, &traj.controls_at(s.t));
+                assert_eq!(f, s.dydt, "{method:?} at t = {}", s.t);
             }
         }
     }

@@ -1,9 +1,9 @@
-//! Time integrators: fixed-step classical Runge–Kutta (RK4) and the adaptive embedded
-//! Dormand–Prince 5(4) pair, plus cubic Hermite dense output.
+//! Time integrators: fixed-step classical Runge–Kutta (RK4), the adaptive embedded
+//! Dormand–Prince 5(4) and Bogacki–Shampine 3(2) pairs, plus cubic Hermite dense output.
 //!
-//! Both take `(t, y, f(t, y))` and return the end of one accepted step together with f there,
+//! All take `(t, y, f(t, y))` and return the end of one accepted step together with f there,
 //! so f is never evaluated twice at the same point (RK4: 4 evaluations per step; DP5(4): 6,
-//! first-same-as-last). Neither may step past `t_limit`, which the caller sets to the next
+//! BS3(2): 3, both first-same-as-last). Neither may step past `t_limit`, which the caller sets to the next
 //! kink of the inputs (rudder command changes, rudder reaching its target) so that no step
 //! straddles a discontinuity of the right-hand side.
 //!
@@ -57,6 +57,25 @@ mod dp {
     ];
 }
 
+/// Bogacki–Shampine 3(2) tableau (Bogacki & Shampine 1989, "A 3(2) pair of Runge–Kutta
+/// formulas", Appl. Math. Lett. 2(4), 321–325): the 3rd-order solution is propagated (local
+/// extrapolation) and its last stage is f at the end of the step (first-same-as-last).
+mod bs {
+    pub(crate) const C: [f64; 3] = [0.0, 1.0 / 2.0, 3.0 / 4.0];
+    /// Stage coefficients of k2 and k3.
+    pub(crate) const A21: f64 = 1.0 / 2.0;
+    pub(crate) const A32: f64 = 3.0 / 4.0;
+    /// 3rd-order weights of k1, k2, k3.
+    pub(crate) const B: [f64; 3] = [2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0];
+    /// 3rd-order weights minus the 2nd-order weights (7/24, 1/4, 1/3, 1/8), for k1..k4.
+    pub(crate) const E: [f64; 4] = [
+        2.0 / 9.0 - 7.0 / 24.0,
+        1.0 / 3.0 - 1.0 / 4.0,
+        4.0 / 9.0 - 1.0 / 3.0,
+        -1.0 / 8.0,
+    ];
+}
+
 /// Smallest step [s] the adaptive integrator will try; below it a step is accepted whatever
 /// its error (the caller then sees the non-finite or diverging state and stops, or its step
 /// budget runs out).
@@ -96,6 +115,38 @@ pub(crate) struct DormandPrince<const N: usize> {
     pub(crate) proposed_step_s: f64,
     /// Number of rejected steps so far.
     pub(crate) rejected: usize,
+}
+
+/// Adaptive Bogacki–Shampine 3(2): the same error norm, step limits and safety factor as
+/// [`DormandPrince`], with the step factor err^(−1/3) of an embedded pair whose lower order is
+/// 2 (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4, eq. 4.12). Three new right-hand-side
+/// evaluations per try instead of six: cheaper where something other than the error (a
+/// sampled pilot's update interval) keeps the steps short.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BogackiShampine<const N: usize> {
+    /// Relative tolerance [-].
+    pub(crate) rtol: f64,
+    /// Absolute tolerance per component (state units).
+    pub(crate) atol: [f64; N],
+    /// Largest step [s].
+    pub(crate) max_step_s: f64,
+    /// Next step to try [s].
+    pub(crate) proposed_step_s: f64,
+    /// Number of rejected steps so far.
+    pub(crate) rejected: usize,
+}
+
+/// The step-size update shared by the adaptive pairs: from the error norm `err` of a try of
+/// length `h` (accepted when `err ≤ 1`), the factor `0.9·err^(−exponent)` limited to
+/// [0.2, 5].
+fn step_factor(err: f64, exponent: f64) -> f64 {
+    if err == 0.0 {
+        5.0
+    } else if err.is_finite() {
+        (0.9 * err.powf(-exponent)).clamp(0.2, 5.0)
+    } else {
+        0.2
+    }
 }
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(&[f64; N], f64)]) -> [f64; N] {
@@ -240,13 +291,7 @@ impl<const N: usize> DormandPrince<N> {
                 sum += (e / scale).powi(2);
             }
             let err = (sum / N as f64).sqrt();
-            let factor = if err == 0.0 {
-                5.0
-            } else if err.is_finite() {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-            } else {
-                0.2
-            };
+            let factor = step_factor(err, 0.2);
             if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
                 let next = h * factor;
                 self.proposed_step_s = if truncated && next > h {
@@ -258,6 +303,69 @@ impl<const N: usize> DormandPrince<N> {
                     t: t1,
                     y: y1,
                     dydt: k7,
+                    attempts,
+                };
+            }
+            self.rejected += 1;
+            self.proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
+        }
+    }
+}
+
+impl<const N: usize> BogackiShampine<N> {
+    /// A new integrator with the given tolerances, first step and step limit.
+    pub(crate) fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
+        BogackiShampine {
+            rtol,
+            atol,
+            max_step_s,
+            proposed_step_s: first_step_s.min(max_step_s),
+            rejected: 0,
+        }
+    }
+
+    /// One accepted step from `(t, y, dydt)`, ending at or before `t_limit`.
+    pub(crate) fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        y: &[f64; N],
+        dydt: &[f64; N],
+        t_limit: f64,
+    ) -> Step<N> {
+        use bs::{A21, A32, B, C, E};
+        let mut attempts = 0;
+        loop {
+            attempts += 1;
+            let remaining = t_limit - t;
+            let proposal = self.proposed_step_s.min(self.max_step_s);
+            let truncated = remaining <= proposal;
+            let h = if truncated { remaining } else { proposal };
+            let k1 = *dydt;
+            let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A21)]));
+            let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k2, A32)]));
+            let y1 = axpy(y, h, &[(&k1, B[0]), (&k2, B[1]), (&k3, B[2])]);
+            let t1 = if truncated { t_limit } else { t + h };
+            let k4 = f(t1, &y1);
+            let mut sum = 0.0;
+            for i in 0..N {
+                let e = h * (E[0] * k1[i] + E[1] * k2[i] + E[2] * k3[i] + E[3] * k4[i]);
+                let scale = self.atol[i] + self.rtol * y[i].abs().max(y1[i].abs());
+                sum += (e / scale).powi(2);
+            }
+            let err = (sum / N as f64).sqrt();
+            let factor = step_factor(err, 1.0 / 3.0);
+            if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
+                let next = h * factor;
+                self.proposed_step_s = if truncated && next > h {
+                    proposal.max(next)
+                } else {
+                    next.max(MIN_ADAPTIVE_STEP_S)
+                };
+                return Step {
+                    t: t1,
+                    y: y1,
+                    dydt: k4,
                     attempts,
                 };
             }
@@ -373,6 +481,71 @@ mod tests {
         let y = [1.0, -2.0, 3.5];
         let s = dp.step(&mut f, 0.0, &y, &[0.0; 3], 50.0);
         assert_eq!(s.y, y);
+    }
+
+    /// Global error at t = 10 of Bogacki–Shampine on the oscillator with the fixed step `h`
+    /// (tolerances so loose that every step is accepted at its full length).
+    fn bogacki_shampine_error(h: f64) -> f64 {
+        let mut bs = BogackiShampine::new(1.0, [1e3; 2], h, h);
+        let mut f = oscillator;
+        let (mut t, mut y) = (0.0, [1.0, 0.0]);
+        let mut d = f(t, &y);
+        while t < 10.0 {
+            let s = bs.step(&mut f, t, &y, &d, 10.0);
+            (t, y, d) = (s.t, s.y, s.dydt);
+        }
+        assert_eq!(bs.rejected, 0);
+        (y[0] - 10f64.cos()).hypot(y[1] + 10f64.sin())
+    }
+
+    #[test]
+    fn bogacki_shampine_is_third_order() {
+        // Halving the step divides the global error of the propagated 3rd-order solution by
+        // about 2³ = 8 (a 2nd-order one would give 4).
+        let ratio = bogacki_shampine_error(0.1) / bogacki_shampine_error(0.05);
+        assert!((ratio - 8.0).abs() < 0.5, "ratio {ratio}");
+    }
+
+    #[test]
+    fn bogacki_shampine_meets_its_tolerance_with_three_evaluations_per_try() {
+        for rtol in [1e-5, 1e-8] {
+            let mut bs = BogackiShampine::new(rtol, [rtol; 2], 0.01, 1.0);
+            let mut calls = 0u64;
+            let mut f = |t: f64, y: &[f64; 2]| {
+                calls += 1;
+                oscillator(t, y)
+            };
+            let (mut t, mut y) = (0.0, [1.0, 0.0]);
+            let mut d = oscillator(t, &y);
+            let mut tries = 0;
+            while t < 10.0 {
+                let s = bs.step(&mut f, t, &y, &d, 10.0);
+                (t, y, d) = (s.t, s.y, s.dydt);
+                tries += s.attempts;
+            }
+            assert_eq!(t, 10.0);
+            // First-same-as-last: f at the end of a step is the next step's first stage.
+            assert_eq!(calls, 3 * tries);
+            let err = (y[0] - 10f64.cos()).abs().max((y[1] + 10f64.sin()).abs());
+            // Global error within a modest multiple of the local tolerance, as for DP5(4).
+            assert!(
+                err < 100.0 * rtol,
+                "rtol {rtol}: err {err} in {tries} tries"
+            );
+        }
+    }
+
+    #[test]
+    fn bogacki_shampine_rejects_a_too_long_step_and_lands_on_the_limit() {
+        let mut bs = BogackiShampine::new(1e-10, [1e-10; 2], 2.0, 2.0);
+        let mut f = oscillator;
+        let s = bs.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 10.0);
+        assert_eq!(s.attempts as usize, bs.rejected + 1);
+        assert!(s.attempts >= 3, "{}", s.attempts);
+        let mut loose = BogackiShampine::new(1e-3, [1e-3; 2], 1.0, 1.0);
+        let s = loose.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 0.3);
+        assert_eq!((s.t, s.attempts), (0.3, 1));
+        assert_eq!(s.dydt, oscillator(0.3, &s.y));
     }
 
     #[test]

@@ -174,6 +174,9 @@ pub(crate) struct RawScenario {
     pub(crate) autopilot: RawAutopilot,
     /// Relative tolerance of the adaptive integrator.
     pub(crate) rtol: Option<f64>,
+    /// Embedded pair of the adaptive integrator: `dormand_prince` (default) or
+    /// `bogacki_shampine`.
+    pub(crate) integrator: Option<String>,
     /// Step budget of each run: accepted plus rejected integrator steps.
     pub(crate) max_steps: Option<u64>,
 }

@@ -7,7 +7,7 @@ use crate::config::Check;
 use crate::config::ranges;
 use crate::config::vocabulary::Word;
 use crate::maneuver::autopilot::AutopilotGains;
-use crate::maneuver::simulate::{IntegratorChoice, MAX_STEPS_LIMIT};
+use crate::maneuver::simulate::{AdaptiveMethod, IntegratorChoice, MAX_STEPS_LIMIT};
 use crate::scenario::criteria::SpeedMeasure;
 use crate::scenario::{Propulsion, Scenario, ScenarioKind, default_autopilot};
 use crate::study::raw::RawScenario;
@@ -158,8 +158,14 @@ pub(super) fn resolve_scenario(
     };
     if let Some(rtol) = s.rtol {
         let rtol = ctx.within(&key("rtol"), rtol, 1e-12, 1e-2)?;
-        if let IntegratorChoice::Adaptive { max_step_s, .. } = template.integrator {
-            template.integrator = IntegratorChoice::Adaptive { rtol, max_step_s };
+        if let Some((method, _, max_step_s)) = template.integrator.adaptive_parts() {
+            template.integrator = IntegratorChoice::adaptive(method, rtol, max_step_s);
+        }
+    }
+    if let Some(w) = &s.integrator {
+        let method = ctx.word::<AdaptiveMethod>(&key("integrator"), w)?;
+        if let Some((_, rtol, max_step_s)) = template.integrator.adaptive_parts() {
+            template.integrator = IntegratorChoice::adaptive(method, rtol, max_step_s);
         }
     }
     if let Some(n) = s.max_steps {
