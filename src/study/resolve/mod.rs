@@ -246,6 +246,52 @@ mod tests {
     }
 
     #[test]
+    fn the_scenario_integrator_key_chooses_the_pair_and_keeps_rtol() {
+        use crate::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
+        let default = resolve(&nightly_text()).unwrap();
+        let adaptive = |rtol| IntegratorChoice::Adaptive {
+            rtol,
+            max_step_s: DEFAULT_MAX_STEP_S,
+        };
+        assert_eq!(
+            default.scenarios[0].templates[0].integrator,
+            adaptive(DEFAULT_RTOL)
+        );
+        let with = |lines: &str| {
+            nightly_text().replacen(
+                "kind = \"escape\"\n",
+                &format!("kind = \"escape\"\n{lines}\n"),
+                1,
+            )
+        };
+        let cheap = |rtol| IntegratorChoice::BogackiShampine {
+            rtol,
+            max_step_s: DEFAULT_MAX_STEP_S,
+        };
+        // The pair is chosen and the scenario's rtol kept.
+        let s = resolve(&with("integrator = \"bogacki_shampine\"\nrtol = 1e-7")).unwrap();
+        for t in &s.scenarios[0].templates {
+            assert_eq!(t.integrator, cheap(1e-7));
+        }
+        assert_eq!(
+            s.scenarios[1].templates[0].integrator,
+            adaptive(DEFAULT_RTOL)
+        );
+        let s = resolve(&with("integrator = \"dormand_prince\"")).unwrap();
+        assert_eq!(
+            s.scenarios[0].templates[0].integrator,
+            adaptive(DEFAULT_RTOL)
+        );
+        let m = message(&with("integrator = \"rk45\""));
+        assert!(m.contains("scenarios[0].integrator"), "{m}");
+        assert!(m.contains("rk45"), "{m}");
+        assert!(
+            m.contains("dormand_prince") && m.contains("bogacki_shampine"),
+            "{m}"
+        );
+    }
+
+    #[test]
     fn unbounded_distributions_are_usable_within_a_tail_probability() {
         let t = nightly_text().replace(
             "hs_m = { distribution = \"uniform\", min = 4.0, max = 6.0 }",
