@@ -2,7 +2,12 @@
 //!
 //! - `drift_synthesis_*`: one evaluation of the wave drift loads (all four DOFs) for a
 //!   200-component short-crested JONSWAP sea on KVLCC2's empirical drift table; divide by 200
-//!   for the cost per component per evaluation.
+//!   for the cost per component per evaluation. `drift_synthesis_newman_200_components`
+//!   interpolates the coefficients at every evaluation (`drift_coefficients =
+//!   "per_evaluation"`); with the default `"per_step"` a storm run pays
+//!   `drift_hold_coefficients_200_components` once per integrator step and
+//!   `drift_synthesis_newman_200_components_held` at each of its stages (the number a run
+//!   sees per evaluation).
 //! - `one_hour_low_speed_run`: KVLCC2 at 4 kn with the rudder held at 10°, in the IMO adverse
 //!   sea of `studies/environments/imo-adverse-head.toml` (200 components, Newman drift, NPD
 //!   gusts), 3600 s with the default adaptive integrator; `…_waves_only`: the same sea without
@@ -52,6 +57,20 @@ fn drift_synthesis(c: &mut Criterion) {
     c.bench_function("drift_force_model_200_components", |b| {
         b.iter(|| black_box(&waves).loads(black_box(&input)))
     });
+    // With the coefficients held (the default `drift_coefficients = "per_step"`): the
+    // time-stepping driver forms them once per integrator step, and each of its stages (six
+    // per adaptive step) then costs one held evaluation.
+    c.bench_function("drift_hold_coefficients_200_components", |b| {
+        b.iter(|| waves.hold_drift_coefficients(black_box(0.3), black_box(2.0)))
+    });
+    waves.hold_drift_coefficients(0.3, 2.0);
+    c.bench_function("drift_synthesis_newman_200_components_held", |b| {
+        b.iter(|| {
+            t += 0.37;
+            black_box(waves.loads_at(black_box(t), 12.0, -3.0, 0.3, 2.0))
+        })
+    });
+    waves.release_drift_coefficients();
 }
 
 fn one_hour_run(c: &mut Criterion) {

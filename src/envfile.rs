@@ -7,6 +7,7 @@
 //! from_deg = 0.0                # true direction the waves come from (meteorological)
 //! components = 200              # number of regular wave components
 //! drift = "newman"              # "newman" (default), "mean" or "qtf" (full QTF; long-crested seas only)
+//! drift_coefficients = "per_step"  # Newman coefficients once per integrator step (default) or "per_evaluation"
 //! [waves.spectrum]
 //! model = "jonswap"             # jonswap | pierson_moskowitz | bretschneider | ittc | ochi_hubble | regular (height_m, period_s)
 //!                               # | tabulated (omega_rad_s and s_m2_s_rad arrays, or file = "x.csv" beside this file)
@@ -46,7 +47,7 @@ use crate::environment::seeding::{Purpose, stream};
 use crate::environment::spectrum::{OchiHubbleFamily, Spectrum, Spreading};
 use crate::environment::wind_field::WindField;
 use crate::physics::ship::ShipModel;
-use crate::physics::waves::{WaveDrift, WaveDriftMode};
+use crate::physics::waves::{DriftCoefficientUpdate, WaveDrift, WaveDriftMode};
 use crate::physics::weather::{Weather, WindForcing};
 use crate::units::{GRAVITY_MPS2, MPS_PER_KNOT};
 
@@ -71,6 +72,7 @@ struct RawWaves {
     #[serde(default = "default_components")]
     components: usize,
     drift: Option<String>,
+    drift_coefficients: Option<String>,
     spectrum: RawSpectrum,
     #[serde(default)]
     spreading: Option<RawSpreading>,
@@ -171,6 +173,8 @@ pub struct WaveSpec {
     pub(crate) components: usize,
     /// Which second-order loads to synthesise.
     pub(crate) drift: WaveDriftMode,
+    /// When the Newman coefficients are formed.
+    pub(crate) drift_coefficients: DriftCoefficientUpdate,
 }
 
 /// A validated wind.
@@ -429,6 +433,8 @@ fn resolve_waves(c: &Check, w: &RawWaves) -> Result<WaveSpec, FileError> {
             "the full-QTF sum is for long-crested seas; use no [waves.spreading] or drift = \"newman\"",
         ));
     }
+    let drift_coefficients: DriftCoefficientUpdate =
+        c.word_or_default("waves.drift_coefficients", w.drift_coefficients.as_deref())?;
     let components = c.count("waves.components", w.components, ranges::COMPONENTS)?;
     if matches!(sea, Sea::Regular { .. }) && !matches!(spreading, Spreading::LongCrested) {
         return Err(c.invalid(
@@ -445,6 +451,7 @@ fn resolve_waves(c: &Check, w: &RawWaves) -> Result<WaveSpec, FileError> {
             .to_radians(),
         components,
         drift,
+        drift_coefficients,
     })
 }
 
@@ -604,12 +611,10 @@ impl EnvironmentSpec {
                         .components
                     }
                 };
-                Some(WaveDrift::new(
-                    &drift.table,
-                    drift.qtf.as_ref(),
-                    &components,
-                    w.drift,
-                ))
+                Some(
+                    WaveDrift::new(&drift.table, drift.qtf.as_ref(), &components, w.drift)
+                        .with_coefficient_update(w.drift_coefficients),
+                )
             }
         };
         let wind = match &self.wind {

@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::environment::gust::GustSpectrum;
 use crate::physics::engine::EnvelopeLine;
-use crate::physics::waves::WaveDriftMode;
+use crate::physics::waves::{DriftCoefficientUpdate, WaveDriftMode};
 use crate::physics::wind::BlendermannShipType;
 use crate::rules::ShipType;
 use crate::rules::eedi::Fuel;
@@ -174,6 +174,13 @@ impl Word for WaveDriftMode {
     ];
 }
 
+impl Word for DriftCoefficientUpdate {
+    const ALL: &'static [Self] = &[
+        DriftCoefficientUpdate::PerStep,
+        DriftCoefficientUpdate::PerEvaluation,
+    ];
+}
+
 /// How a study draws its sea states (required: no default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -277,6 +284,7 @@ mod tests {
         round_trips::<SpreadingModel>();
         round_trips::<GustModel>();
         round_trips::<WaveDriftMode>();
+        round_trips::<DriftCoefficientUpdate>();
         round_trips::<SeaModelKind>();
         round_trips::<WindSpeedFrom>();
         round_trips::<EnvelopeLine>();

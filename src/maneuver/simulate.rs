@@ -371,6 +371,19 @@ impl Stepper {
     }
 }
 
+/// The state at which the wave-drift coefficients of the step from `s` towards `limit` are
+/// held (see `DriftCoefficientUpdate`): `s` advanced along its rate dy/dt by half the step's
+/// first attempt (the stepper's own choice of length), so that the held heading and speed are
+/// those of the step's middle to second order in the step, rather than lagging by half a step.
+fn drift_hold_state(stepper: &Stepper, s: &Sample, limit: f64) -> StateVector {
+    let remaining = limit - s.t;
+    let h = match stepper {
+        Stepper::Rk4(rk) => rk.step_s.min(remaining),
+        Stepper::Adaptive(dp) => dp.proposed_step_s.min(dp.max_step_s).min(remaining),
+    };
+    std::array::from_fn(|i| s.y[i] + 0.5 * h * s.dydt[i])
+}
+
 /// Atol scales per state component for a ship at `speed` (see [`IntegratorChoice::Adaptive`]).
 fn tolerance_scales(ship: &ShipModel, speed: f64, rate_rps: f64) -> StateVector {
     let l = ship.lpp_m;
@@ -428,6 +441,9 @@ pub fn simulate(
         rudder_angle_rad: gear.angle_at(t),
         commanded_rate_rps: rate_rps,
     };
+    // The wave-drift coefficients are held once per step at its predicted middle (see
+    // `drift_hold_state`); released when the run ends, however it ends.
+    let _drift_hold = weather.drift_hold_release();
     let mut traj = Trajectory {
         samples: vec![Sample {
             t: 0.0,
@@ -474,6 +490,7 @@ pub fn simulate(
             Stepper::Adaptive(dp) => Some(*dp),
             Stepper::Rk4(_) => None,
         };
+        weather.hold_drift_coefficients(&drift_hold_state(&stepper, &current, limit));
         let step = stepper.step(&mut rhs, &current, limit);
         tried += step.attempts;
         let mut next = Sample {
@@ -502,6 +519,7 @@ pub fn simulate(
                     traj.status = status;
                     break 'run;
                 }
+                weather.hold_drift_coefficients(&drift_hold_state(&stepper, &from, te));
                 let s = stepper.step(&mut rhs, &from, te);
                 tried += s.attempts;
                 if let Some(reason) = check_state(ship, &s.y, &s.dydt) {

@@ -29,7 +29,7 @@
 //! interpolation). The slowly varying drift needs one sine and cosine per
 //! component per evaluation, by [`fast_sin_cos`].
 
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 use std::f64::consts::PI;
 
 use super::wave_drift::{QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftTable, wrap_angle};
@@ -56,6 +56,30 @@ pub enum WaveDriftMode {
     FullQtf,
 }
 
+/// When the Newman sum's per-component coefficients (a²T interpolated in heading and table
+/// speed, and their signed roots a√T±) are formed; in files `per_step` (the default) or
+/// `per_evaluation`.
+///
+/// Within one integrator step (at most 1 s in the autopilot-sampled storm runs) heading and
+/// speed barely move, while the wave phases ϑ_i turn by up to ω_i·h. `PerStep` forms the
+/// coefficients once per step, at the step's middle predicted from its start state and rate
+/// (the time-stepping driver calls [`WaveDrift::hold_drift_coefficients`]), and each stage
+/// evaluates only the phases, their sine and cosine and the sums: the coefficients' error is
+/// of second order in the step (on the 1-h KVLCC2 beam-storm escape the end position moves
+/// by 0.024 % of the distance run, the heading by 0.004°; held at the step's start, 0.27 %).
+/// At the held heading and speed the loads are bit-identical to `PerEvaluation`'s. `PerEvaluation` interpolates at every evaluation (the drift of earlier
+/// versions). Only [`WaveDriftMode::Newman`] is affected: the mean mode has no roots to take,
+/// and the full QTF interpolates only between two heading slices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriftCoefficientUpdate {
+    /// Once per integrator step, at the step's start state.
+    #[default]
+    PerStep,
+    /// At every evaluation of the loads.
+    PerEvaluation,
+}
+
 /// The second-order wave load model of one ship in one sea realisation.
 #[derive(Debug, Clone)]
 pub struct WaveDrift {
@@ -75,6 +99,22 @@ pub struct WaveDrift {
     /// Full QTF: direction of the (long-crested) sea and per QTF heading slice the matrix
     /// a_i a_j T_ij, `[slice][i][j][dof]` as (re, im).
     qtf: Option<QtfSums>,
+    /// When the Newman coefficients are formed.
+    update: DriftCoefficientUpdate,
+    /// The Newman roots held for the current integrator step (inactive outside one).
+    held: RefCell<HeldRoots>,
+}
+
+/// The Newman roots a√T⁺ and a√T⁻ of every component, formed at one (heading, table speed) by
+/// [`WaveDrift::hold_drift_coefficients`] and used by every evaluation until released.
+#[derive(Debug, Clone, Default)]
+struct HeldRoots {
+    active: bool,
+    /// Per dof whether any interpolation corner has a positive and a negative a²T (as the
+    /// per-evaluation kernel decides which sums to form).
+    has: [[bool; 2]; WAVE_DRIFT_DOF],
+    /// `[dof][sign][component]`: a√T⁺ (sign 0) and a√T⁻ (sign 1).
+    roots: Vec<f64>,
 }
 
 /// The per-component coefficients a²T at one (speed, heading) grid point, and per dof whether
@@ -149,7 +189,72 @@ impl WaveDrift {
                 .map(|_| OnceCell::new())
                 .collect(),
             qtf,
+            update: DriftCoefficientUpdate::default(),
+            held: RefCell::new(HeldRoots::default()),
         }
+    }
+
+    /// The same model with the coefficients formed `update` (default
+    /// [`DriftCoefficientUpdate::PerStep`]).
+    pub(crate) fn with_coefficient_update(mut self, update: DriftCoefficientUpdate) -> Self {
+        self.update = update;
+        self
+    }
+
+    /// When the Newman coefficients are formed.
+    pub fn coefficient_update(&self) -> DriftCoefficientUpdate {
+        self.update
+    }
+
+    /// Forms the Newman coefficients of every component at `heading_rad` and the table speed
+    /// `table_speed_mps` ([`table_speed_mps`] of the step's middle) and holds them for
+    /// every evaluation of [`WaveDrift::loads_at`] until the next call or
+    /// [`WaveDrift::release_drift_coefficients`]: called once per integrator step by the
+    /// time-stepping driver, so that the loads stay a function of (t, state, step start) and a
+    /// run stays deterministic. Does nothing unless the mode is Newman and the update
+    /// [`DriftCoefficientUpdate::PerStep`].
+    pub fn hold_drift_coefficients(&self, heading_rad: f64, table_speed_mps: f64) {
+        let n = self.amplitude.len();
+        if self.mode != WaveDriftMode::Newman
+            || self.update != DriftCoefficientUpdate::PerStep
+            || n == 0
+        {
+            return;
+        }
+        let corners = self.corners(heading_rad, table_speed_mps);
+        let mut live: [(&Slot, f64); 4] = [(self.slot(corners[0].0), corners[0].1); 4];
+        let mut count = 0;
+        for &(slot, w) in &corners {
+            if w != 0.0 {
+                live[count] = (self.slot(slot), w);
+                count += 1;
+            }
+        }
+        let live = &live[..count];
+        let mut held = self.held.borrow_mut();
+        held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
+        for d in 0..WAVE_DRIFT_DOF {
+            held.has[d] = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+            let (plus, minus) = held.roots[2 * d * n..2 * (d + 1) * n].split_at_mut(n);
+            let mut m0 = 0;
+            while m0 < n {
+                let width = CHUNK.min(n - m0);
+                let range = m0..m0 + width;
+                signed_roots(
+                    live,
+                    d * n + m0,
+                    &mut plus[range.clone()],
+                    &mut minus[range],
+                );
+                m0 += width;
+            }
+        }
+        held.active = true;
+    }
+
+    /// Ends the hold of [`WaveDrift::hold_drift_coefficients`]: evaluations interpolate again.
+    pub fn release_drift_coefficients(&self) {
+        self.held.borrow_mut().active = false;
     }
 
     /// The mode actually used (FullQtf falls back to Newman without a QTF).
@@ -236,6 +341,19 @@ impl WaveDrift {
         if let (WaveDriftMode::FullQtf, Some(q)) = (self.mode, &self.qtf) {
             return self.full_qtf(q, t_s, north_m, east_m, heading_rad);
         }
+        if self.mode == WaveDriftMode::Newman {
+            let held = self.held.borrow();
+            if held.active {
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        // SAFETY: the CPU supports AVX2, checked just above.
+                        return unsafe { self.newman_held_avx2(&held, t_s, north_m, east_m) };
+                    }
+                }
+                return self.newman_held(&held, t_s, north_m, east_m);
+            }
+        }
         let corners = self.corners(heading_rad, speed_mps);
         let mut live: [(&Slot, f64); 4] = [(self.slot(corners[0].0), corners[0].1); 4];
         let mut count = 0;
@@ -301,7 +419,6 @@ impl WaveDrift {
         let mut acc = [[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF];
         let mut cos = [0.0; CHUNK];
         let mut sin = [0.0; CHUNK];
-        let mut part = [0.0; CHUNK];
         let mut roots = [[0.0; CHUNK]; 2];
         let mut m0 = 0;
         while m0 < n {
@@ -319,67 +436,68 @@ impl WaveDrift {
                 if !has[0] && !has[1] {
                     continue;
                 }
-                // The interpolated a²T of each component, then a√T⁺ and a√T⁻ from it.
-                part[..width].fill(0.0);
-                let base = d * n + m0;
-                for (slot, weight) in live {
-                    for (p, c) in part[..width]
-                        .iter_mut()
-                        .zip(&slot.values[base..base + width])
-                    {
-                        *p += weight * c;
-                    }
-                }
                 let [plus, minus] = &mut roots;
-                for ((v, p), m) in part[..width]
-                    .iter()
-                    .zip(plus.iter_mut())
-                    .zip(minus.iter_mut())
-                {
-                    // A NaN (a diverged state) goes to both parts and so reaches the result.
-                    let root = v.abs().sqrt();
-                    *p = if *v < 0.0 { 0.0 } else { root };
-                    *m = if *v > 0.0 { 0.0 } else { root };
-                }
+                signed_roots(live, d * n + m0, &mut plus[..width], &mut minus[..width]);
                 for sign in 0..2 {
-                    if !has[sign] {
-                        continue;
-                    }
-                    let part = &roots[sign];
-                    // Register accumulators over whole LANES-blocks (vectorised), then the
-                    // remainder into the first lanes.
-                    let mut lane_cos = [0.0; LANES];
-                    let mut lane_sin = [0.0; LANES];
-                    let full = width / LANES * LANES;
-                    for ((p, c), s) in part[..full]
-                        .chunks_exact(LANES)
-                        .zip(cos[..full].chunks_exact(LANES))
-                        .zip(sin[..full].chunks_exact(LANES))
-                    {
-                        for l in 0..LANES {
-                            lane_cos[l] += p[l] * c[l];
-                            lane_sin[l] += p[l] * s[l];
-                        }
-                    }
-                    for l in full..width {
-                        lane_cos[l - full] += part[l] * cos[l];
-                        lane_sin[l - full] += part[l] * sin[l];
-                    }
-                    for l in 0..LANES {
-                        acc_d[sign][l] += lane_cos[l];
-                        acc_d[2 + sign][l] += lane_sin[l];
+                    if has[sign] {
+                        accumulate(&roots[sign][..width], &cos, &sin, acc_d, sign);
                     }
                 }
             }
             m0 += width;
         }
-        let mut out = [0.0; WAVE_DRIFT_DOF];
-        for (slot_out, acc_d) in out.iter_mut().zip(&acc) {
-            // acc_d = [cos+, cos−, sin+, sin−]
-            let [pc, mc, ps, ms] = acc_d.map(|lanes| lanes.iter().sum::<f64>());
-            *slot_out = pc * pc + ps * ps - mc * mc - ms * ms;
+        combine(&acc)
+    }
+
+    /// The Newman kernel on held roots, compiled for AVX2 (without FMA, bit-identical to the
+    /// portable one as [`WaveDrift::newman_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn newman_held_avx2(
+        &self,
+        held: &HeldRoots,
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+    ) -> [f64; WAVE_DRIFT_DOF] {
+        self.newman_held(held, t_s, north_m, east_m)
+    }
+
+    /// [`WaveDrift::newman`] with the roots of [`WaveDrift::hold_drift_coefficients`]: the same
+    /// sums in the same order, so at the held heading and speed the result is bit-identical.
+    #[inline(always)]
+    fn newman_held(
+        &self,
+        held: &HeldRoots,
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+    ) -> [f64; WAVE_DRIFT_DOF] {
+        let n = self.amplitude.len();
+        let mut acc = [[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF];
+        let mut cos = [0.0; CHUNK];
+        let mut sin = [0.0; CHUNK];
+        let mut m0 = 0;
+        while m0 < n {
+            let width = CHUNK.min(n - m0);
+            let range = m0..m0 + width;
+            let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
+            let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
+            for l in 0..width {
+                let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
+                (sin[l], cos[l]) = fast_sin_cos(theta);
+            }
+            for (d, acc_d) in acc.iter_mut().enumerate() {
+                for sign in 0..2 {
+                    if held.has[d][sign] {
+                        let start = (2 * d + sign) * n + m0;
+                        accumulate(&held.roots[start..start + width], &cos, &sin, acc_d, sign);
+                    }
+                }
+            }
+            m0 += width;
         }
-        out
+        combine(&acc)
     }
 
     fn full_qtf(
@@ -418,6 +536,79 @@ impl WaveDrift {
         }
         out
     }
+}
+
+/// The interpolated a²T of components `base..base + plus.len()` of one dof (a slot's values
+/// are `[dof][component]`), then a√T⁺ into `plus` and a√T⁻ into `minus`.
+#[inline(always)]
+fn signed_roots(live: &[(&Slot, f64)], base: usize, plus: &mut [f64], minus: &mut [f64]) {
+    let width = plus.len();
+    let mut part = [0.0; CHUNK];
+    for (slot, weight) in live {
+        for (p, c) in part[..width]
+            .iter_mut()
+            .zip(&slot.values[base..base + width])
+        {
+            *p += weight * c;
+        }
+    }
+    for ((v, p), m) in part[..width]
+        .iter()
+        .zip(plus.iter_mut())
+        .zip(minus.iter_mut())
+    {
+        // A NaN (a diverged state) goes to both parts and so reaches the result.
+        let root = v.abs().sqrt();
+        *p = if *v < 0.0 { 0.0 } else { root };
+        *m = if *v > 0.0 { 0.0 } else { root };
+    }
+}
+
+/// Adds Σ root·cos ϑ and Σ root·sin ϑ of one block to the accumulators of part `sign` (0: T⁺,
+/// 1: T⁻) of one dof: register accumulators over whole LANES-blocks (vectorised), then the
+/// remainder into the first lanes.
+#[inline(always)]
+fn accumulate(
+    part: &[f64],
+    cos: &[f64; CHUNK],
+    sin: &[f64; CHUNK],
+    acc_d: &mut [[f64; LANES]; 4],
+    sign: usize,
+) {
+    let width = part.len();
+    let mut lane_cos = [0.0; LANES];
+    let mut lane_sin = [0.0; LANES];
+    let full = width / LANES * LANES;
+    for ((p, c), s) in part[..full]
+        .chunks_exact(LANES)
+        .zip(cos[..full].chunks_exact(LANES))
+        .zip(sin[..full].chunks_exact(LANES))
+    {
+        for l in 0..LANES {
+            lane_cos[l] += p[l] * c[l];
+            lane_sin[l] += p[l] * s[l];
+        }
+    }
+    for l in full..width {
+        lane_cos[l - full] += part[l] * cos[l];
+        lane_sin[l - full] += part[l] * sin[l];
+    }
+    for l in 0..LANES {
+        acc_d[sign][l] += lane_cos[l];
+        acc_d[2 + sign][l] += lane_sin[l];
+    }
+}
+
+/// The Newman loads |Σ a√T⁺ e^{iϑ}|² − |Σ a√T⁻ e^{iϑ}|² per dof from the lane sums
+/// `[cos+, cos−, sin+, sin−]`.
+#[inline(always)]
+fn combine(acc: &[[[f64; LANES]; 4]; WAVE_DRIFT_DOF]) -> [f64; WAVE_DRIFT_DOF] {
+    let mut out = [0.0; WAVE_DRIFT_DOF];
+    for (slot_out, acc_d) in out.iter_mut().zip(acc) {
+        let [pc, mc, ps, ms] = acc_d.map(|lanes| lanes.iter().sum::<f64>());
+        *slot_out = pc * pc + ps * ps - mc * mc - ms * ms;
+    }
+    out
 }
 
 /// Number of partial sums the component loops keep.
@@ -644,6 +835,94 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn held_coefficients_give_the_per_evaluation_loads_at_the_hold_point() {
+        // Holding forms the same roots as an evaluation does, and the held kernel forms the
+        // same sums in the same order: at the held heading and speed the loads are
+        // bit-identical, with and without a speed axis, on and between grid points.
+        for t in [table(), table_with_speeds()] {
+            let comps = uniform_components(150, 2.1);
+            let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
+            for (psi, speed) in [(0.0, 0.0), (0.3, 2.0), (4.0, 3.3), (1.2, 9.0)] {
+                for (time, north, east) in [(0.0, 0.0, 0.0), (17.3, 120.0, -45.0), (3e3, -8e3, 2e3)]
+                {
+                    let free = w.loads_at(time, north, east, psi, speed);
+                    w.hold_drift_coefficients(psi, speed);
+                    let held = w.loads_at(time, north, east, psi, speed);
+                    w.release_drift_coefficients();
+                    assert_eq!(held, free, "ψ {psi} U {speed} t {time}");
+                    assert!(free.iter().any(|&f| f != 0.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn held_coefficients_are_used_until_released() {
+        // While held, the heading and speed of an evaluation no longer move the coefficients
+        // (the phases do not depend on them); after release they do again.
+        let t = table_with_speeds();
+        let comps = uniform_components(70, 0.4);
+        let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
+        assert_eq!(w.coefficient_update(), DriftCoefficientUpdate::PerStep);
+        let at_hold = w.loads_at(40.0, 5.0, 6.0, 0.5, 1.5);
+        let elsewhere = w.loads_at(40.0, 5.0, 6.0, 0.9, 2.5);
+        assert_ne!(at_hold, elsewhere);
+        w.hold_drift_coefficients(0.5, 1.5);
+        assert_eq!(w.loads_at(40.0, 5.0, 6.0, 0.9, 2.5), at_hold);
+        w.hold_drift_coefficients(0.9, 2.5);
+        assert_eq!(w.loads_at(40.0, 5.0, 6.0, 0.5, 1.5), elsewhere);
+        w.release_drift_coefficients();
+        assert_eq!(w.loads_at(40.0, 5.0, 6.0, 0.5, 1.5), at_hold);
+        // A NaN hold (a diverged state) reaches the loads.
+        w.hold_drift_coefficients(0.5, f64::NAN);
+        assert!(w.loads_at(40.0, 5.0, 6.0, 0.5, 1.5)[0].is_nan());
+        w.release_drift_coefficients();
+        // Per evaluation, and in the other modes, a hold changes nothing.
+        let per_evaluation = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman)
+            .with_coefficient_update(DriftCoefficientUpdate::PerEvaluation);
+        let mean = WaveDrift::new(&t, None, &comps, WaveDriftMode::Mean);
+        for m in [&per_evaluation, &mean] {
+            let before = m.loads_at(40.0, 5.0, 6.0, 0.9, 2.5);
+            m.hold_drift_coefficients(0.5, 1.5);
+            assert_eq!(
+                m.loads_at(40.0, 5.0, 6.0, 0.9, 2.5),
+                before,
+                "{:?}",
+                m.mode()
+            );
+        }
+    }
+
+    #[test]
+    fn avx2_and_portable_newman_kernels_are_bit_identical() {
+        // Determinism across CPUs: the AVX2 build of the kernels (taken by `loads_at` where
+        // the CPU has it) performs the same IEEE operations in the same order as the portable
+        // build called here directly, so results do not depend on the instruction set.
+        let t = table_with_speeds();
+        // 203 components: three full blocks of CHUNK and a remainder that is not a multiple
+        // of LANES.
+        let comps = components(203, 1.0);
+        let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
+        for (psi, speed) in [(0.3, 2.0), (5.9, 0.7)] {
+            let corners = w.corners(psi, speed);
+            let live: Vec<(&Slot, f64)> = corners
+                .iter()
+                .filter(|(_, weight)| *weight != 0.0)
+                .map(|&(slot, weight)| (w.slot(slot), weight))
+                .collect();
+            for (time, north, east) in [(0.0, 0.0, 0.0), (1234.5, -300.0, 77.0)] {
+                let portable = w.newman(&live, time, north, east);
+                assert_eq!(w.loads_at(time, north, east, psi, speed), portable);
+                w.hold_drift_coefficients(psi, speed);
+                let held_portable = w.newman_held(&w.held.borrow(), time, north, east);
+                assert_eq!(held_portable, portable);
+                assert_eq!(w.loads_at(time, north, east, psi, speed), portable);
+                w.release_drift_coefficients();
             }
         }
     }

@@ -51,3 +51,42 @@ impl Weather {
         )
     }
 }
+
+impl Weather {
+    /// Holds the wave-drift coefficients at the state `y` (its heading and
+    /// [`super::waves::table_speed_mps`]; the driver passes the step's predicted middle) for
+    /// the stages of that step: see
+    /// [`WaveDrift::hold_drift_coefficients`]. Nothing to do without waves.
+    pub fn hold_drift_coefficients(&self, y: &super::state::StateVector) {
+        if let Some(w) = &self.waves {
+            let kinematics = super::ship::ShipModel::kinematics(y);
+            w.hold_drift_coefficients(
+                y[super::state::IX_HEADING],
+                super::waves::table_speed_mps(&kinematics),
+            );
+        }
+    }
+
+    /// Ends the hold of [`Weather::hold_drift_coefficients`].
+    pub fn release_drift_coefficients(&self) {
+        if let Some(w) = &self.waves {
+            w.release_drift_coefficients();
+        }
+    }
+
+    /// Releases the held wave-drift coefficients when dropped, so that a run that returns
+    /// early leaves none behind for the next user of this weather.
+    pub(crate) fn drift_hold_release(&self) -> DriftHoldRelease<'_> {
+        self.release_drift_coefficients();
+        DriftHoldRelease(self)
+    }
+}
+
+/// See [`Weather::drift_hold_release`].
+pub(crate) struct DriftHoldRelease<'a>(&'a Weather);
+
+impl Drop for DriftHoldRelease<'_> {
+    fn drop(&mut self) {
+        self.0.release_drift_coefficients();
+    }
+}

@@ -156,6 +156,7 @@ impl EnvironmentModel {
             mean_direction_to_rad: (draw.wave_from_rad + PI).rem_euclid(TAU),
             components: self.components,
             drift: self.drift,
+            drift_coefficients: self.drift_coefficients,
         });
         let wind = (draw.wind_speed_mps > 0.0).then(|| WindSpec {
             mean_speed_mps: draw.wind_speed_mps,

@@ -143,6 +143,9 @@ pub(crate) struct RawEnvironment {
     pub(crate) gust_components: Option<usize>,
     /// Drift loads: `newman` (default), `mean` or `qtf`.
     pub(crate) drift: Option<String>,
+    /// When the Newman drift coefficients are formed: `per_step` (default) or
+    /// `per_evaluation`.
+    pub(crate) drift_coefficients: Option<String>,
 }
 
 /// `[[scenarios]]`.

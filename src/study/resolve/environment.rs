@@ -14,7 +14,7 @@ use crate::config::vocabulary::{
     GustModel, SeaModelKind, SpectrumModel, SpreadingModel, WindSpeedFrom, Word,
 };
 use crate::environment::scatter::{Cell, ScatterDiagram};
-use crate::physics::waves::WaveDriftMode;
+use crate::physics::waves::{DriftCoefficientUpdate, WaveDriftMode};
 use crate::study::distribution::Distribution;
 use crate::study::raw::RawEnvironment;
 use crate::units::MPS_PER_KNOT;
@@ -254,6 +254,10 @@ pub(super) fn resolve_environment(
     )?;
     let drift: WaveDriftMode =
         ctx.word_or_default::<WaveDriftMode>("environment.drift", e.drift.as_deref())?;
+    let drift_coefficients = ctx.word_or_default::<DriftCoefficientUpdate>(
+        "environment.drift_coefficients",
+        e.drift_coefficients.as_deref(),
+    )?;
     if drift == WaveDriftMode::FullQtf && spreading != SpreadingModel::LongCrested {
         return Err(ctx.invalid(
             "environment.drift",
@@ -274,6 +278,7 @@ pub(super) fn resolve_environment(
         components,
         gust_components,
         drift,
+        drift_coefficients,
     })
 }
 

@@ -4,7 +4,7 @@ use crate::config::vocabulary::SpreadingModel;
 use crate::environment::gust::GustSpectrum;
 use crate::environment::scatter::ScatterDiagram;
 use crate::physics::ship::ShipModel;
-use crate::physics::waves::WaveDriftMode;
+use crate::physics::waves::{DriftCoefficientUpdate, WaveDriftMode};
 use crate::scenario::Scenario;
 use crate::study::distribution::Distribution;
 use crate::study::sampling::{Design, Sampler};
@@ -153,6 +153,8 @@ pub(crate) struct EnvironmentModel {
     pub(crate) gust_components: usize,
     /// Second-order loads.
     pub(crate) drift: WaveDriftMode,
+    /// When the Newman coefficients are formed.
+    pub(crate) drift_coefficients: DriftCoefficientUpdate,
 }
 
 /// A scenario of the study with its sampled initial conditions.
