@@ -140,6 +140,9 @@ impl Kinematics {
 
     /// The kinematics seen at a point at depth `depth_m` below O on the centre plane:
     /// v_ref = v − p·z_ref (the y-component of ω × r); the other components are unchanged.
+    /// (The Son & Nomoto hull forms v_ref itself, without the drift angle; this is its
+    /// reference in the tests.)
+    #[cfg(test)]
     pub(crate) fn at_depth(&self, depth_m: f64) -> Kinematics {
         Kinematics::new(self.u, self.v - self.p * depth_m, self.r, self.p, self.phi)
     }
