@@ -1,5 +1,6 @@
 //! One KVLCC2 35° turning circle of 3000 s simulated (full scale, self-propulsion point),
-//! with the adaptive Dormand–Prince 5(4) integrator at its default tolerance and with
+//! with the adaptive Dormand–Prince 5(4) integrator at its default tolerance (the shaft taken
+//! as settled, as the manoeuvre runs by default; and with the dynamic shaft forced) and with
 //! fixed-step RK4 at 0.5 s. Also one derivative evaluation (all force models plus the 4×4
 //! solve), for the 4-DOF S175 as well.
 
@@ -36,6 +37,13 @@ fn turning_circle(c: &mut Criterion) {
     let mut group = c.benchmark_group("kvlcc2_turning_35deg_3000s");
     group.bench_function("adaptive_dp54", |b| {
         b.iter(|| turning::indices(&turning::run(black_box(&ship), black_box(&adaptive))))
+    });
+    // The same turn with the shaft rate kept a state (`--dynamic-shaft`): the run that the
+    // settled shaft mode limits to about 588 steps.
+    let mut dynamic_ship = ship.clone();
+    dynamic_ship.force_dynamic_shaft();
+    group.bench_function("adaptive_dp54_dynamic_shaft", |b| {
+        b.iter(|| turning::indices(&turning::run(black_box(&dynamic_ship), black_box(&adaptive))))
     });
     group.bench_function("rk4_0.5s", |b| {
         b.iter(|| turning::indices(&turning::run(black_box(&ship), black_box(&rk4))))

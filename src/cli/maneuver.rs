@@ -78,6 +78,12 @@ pub struct CommonArgs {
     /// failed (exit code 1).
     #[arg(long, default_value_t = DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
+    /// Simulate the shaft rate as a state in every case. By default an adaptive manoeuvre takes
+    /// the shaft as settled (quasi-static) when the governor's and the shaft's time constants
+    /// are at most a fifth of the ship's Lpp/U and the run starts at the settled rate; the
+    /// summary's `shaft:` line says which was used.
+    #[arg(long)]
+    pub dynamic_shaft: bool,
     /// Output flags.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -186,7 +192,10 @@ impl Prepared {
 }
 
 fn prepare(c: &CommonArgs, duration_s: f64) -> Result<Prepared> {
-    let (ship, ship_label) = load_ship(c.ship.as_deref())?;
+    let (mut ship, ship_label) = load_ship(c.ship.as_deref())?;
+    if c.dynamic_shaft {
+        ship.force_dynamic_shaft();
+    }
     if let Some(out) = &c.output.out {
         let inputs = super::run_inputs(c.ship.as_deref(), c.env.as_deref())?;
         super::refuse_output_over_input("out", out, &inputs)?;
@@ -298,6 +307,17 @@ fn common_json(p: &Prepared, traj: &Trajectory) -> serde_json::Map<String, Value
             IntegratorChoice::Rk4 { step_s } => format!("rk4 (step {step_s} s)"),
             IntegratorChoice::Adaptive { rtol, .. } =>
                 format!("dormand-prince 5(4) (rtol {rtol:e})"),
+        }),
+    );
+    m.insert(
+        "shaft".into(),
+        traj.shaft.map_or(json!("fixed_rate"), |s| {
+            json!({
+                "model": if s.quasi_static { "quasi_static" } else { "dynamic" },
+                "governor_time_constant_s": s.governor_time_constant_s,
+                "shaft_time_constant_s": finite_or_null(s.shaft_time_constant_s),
+                "ship_time_scale_s": finite_or_null(s.ship_time_scale_s),
+            })
         }),
     );
     m.insert("steps".into(), json!(traj.samples.len() - 1));
@@ -416,7 +436,7 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
         src = p.rate_source(),
-    );
+    ) + &shaft_line(&traj);
     if !traj.status.completed() {
         let summary = format!("{header}{}\n", status_line(&traj));
         return finish(&p, &a.common, &traj, "turning", Value::Object(m), summary);
@@ -452,6 +472,20 @@ fn run_turning(a: &TurningArgs) -> Result<ExitCode> {
         status = status_line(&traj),
     );
     finish(&p, &a.common, &traj, "turning", Value::Object(m), summary)
+}
+
+/// A number for JSON, or null where it is infinite (a time constant without settling).
+fn finite_or_null(x: f64) -> Value {
+    if x.is_finite() { json!(x) } else { Value::Null }
+}
+
+/// The summary's line on the shaft: `shaft: quasi-static (tau_shaft … s << L/U … s)`,
+/// `shaft: dynamic (…)` or, without simulated machinery, the fixed rate.
+fn shaft_line(traj: &Trajectory) -> String {
+    match traj.shaft {
+        Some(s) => format!("shaft: {}\n", s.describe()),
+        None => "shaft: propeller rate fixed (no engine simulated)\n".to_string(),
+    }
 }
 
 fn status_line(traj: &Trajectory) -> String {
@@ -516,7 +550,7 @@ fn run_zigzag(a: &ZigzagArgs) -> Result<ExitCode> {
         speed = mps_to_knots(p.speed_mps),
         rpm = rps_to_rpm(p.rate_rps),
         src = p.rate_source(),
-    );
+    ) + &shaft_line(&traj);
     if !traj.status.completed() {
         let summary = format!("{header}{}\n", status_line(&traj));
         return finish(&p, &a.common, &traj, "zigzag", Value::Object(m), summary);

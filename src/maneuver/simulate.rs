@@ -2,6 +2,7 @@
 //! steering gear and a constant propeller rate, lets a [`Pilot`] change the rudder command at
 //! events located inside steps, and records every accepted step for dense output.
 
+use crate::physics::engine::QUASI_STATIC_TIME_SCALE_RATIO;
 use crate::physics::integrator::{DormandPrince, Rk4, Step, hermite};
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::{
@@ -247,6 +248,122 @@ pub struct Trajectory {
     /// Times [s] at which the pilot changed the rudder command: the executes of a manoeuvre, or
     /// every sample of an autopilot.
     pub executes: Vec<f64>,
+    /// How the shaft was simulated (`None` without simulated machinery: the rate was fixed).
+    pub shaft: Option<ShaftTreatment>,
+}
+
+/// How a run simulated the shaft, and the time scales that decided it.
+///
+/// The shaft is taken as settled (quasi-static: the rate is the settled rate of
+/// `Machinery::settled_rate_rps` at every evaluation, no state of its own) when all of
+/// - the ship allows it (not [`ShipModel::force_dynamic_shaft`]);
+/// - the integrator is adaptive and no sampled pilot ends the steps: only then would the
+///   settled shaft mode, not the accuracy, limit an explicit step (measured on the KVLCC2 35°
+///   turn: 588 steps with the dynamic shaft, 160 without machinery). An autopilot's 1-s samples
+///   and fixed RK4 steps keep the dynamic shaft, at no extra cost;
+/// - the run starts at the settled rate (to 1e-9 of it), so that no start-up transient of the
+///   governor or shaft is skipped (an acceleration from a lower rate keeps the dynamic shaft);
+/// - the slower of the governor's and the shaft's own time constants is at most
+///   1/[`QUASI_STATIC_TIME_SCALE_RATIO`] of the ship's time scale Lpp/U at the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShaftTreatment {
+    /// Whether the shaft was taken as settled.
+    pub quasi_static: bool,
+    /// The governor's time constant τ [s].
+    pub governor_time_constant_s: f64,
+    /// The shaft's own time constant on its torque limit, 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) at
+    /// the start [s].
+    pub shaft_time_constant_s: f64,
+    /// The ship's time scale Lpp/U at the start [s].
+    pub ship_time_scale_s: f64,
+}
+
+impl ShaftTreatment {
+    /// The slower of the governor's and the shaft's time constants [s].
+    pub fn slowest_time_constant_s(&self) -> f64 {
+        self.governor_time_constant_s
+            .max(self.shaft_time_constant_s)
+    }
+
+    /// One line for printed summaries, e.g. `quasi-static (tau_shaft 5.0 s << L/U 40.1 s)`.
+    pub fn describe(&self) -> String {
+        let (word, relation) = if self.quasi_static {
+            ("quasi-static", "<<")
+        } else {
+            ("dynamic", "vs")
+        };
+        format!(
+            "{word} (tau_shaft {:.1} s {relation} L/U {:.1} s)",
+            self.slowest_time_constant_s(),
+            self.ship_time_scale_s
+        )
+    }
+}
+
+/// How a run of `ship` from `initial` with the commanded rate `rate_rps` simulates the shaft
+/// (see [`ShaftTreatment`]); `sampled` is whether a sampled pilot ends the steps.
+pub(crate) fn shaft_treatment(
+    ship: &ShipModel,
+    initial: &StateVector,
+    rate_rps: f64,
+    integrator: IntegratorChoice,
+    sampled: bool,
+) -> Option<ShaftTreatment> {
+    let (governor, shaft) = ship.shaft_time_constants_s(initial)?;
+    let speed = initial[IX_SURGE].hypot(initial[IX_SWAY]);
+    let ship_time_scale_s = ship.lpp_m / speed;
+    let controls = Controls {
+        rudder_angle_rad: 0.0,
+        commanded_rate_rps: rate_rps,
+    };
+    let n0 = initial[IX_SHAFT_RATE];
+    let starts_settled = ship
+        .settled_shaft_rate(initial, &controls)
+        .is_some_and(|n| n0 > 0.0 && (n - n0).abs() <= 1e-9 * n0);
+    let treatment = ShaftTreatment {
+        quasi_static: false,
+        governor_time_constant_s: governor,
+        shaft_time_constant_s: shaft,
+        ship_time_scale_s,
+    };
+    let quasi_static = ship.quasi_static_shaft_allowed()
+        && matches!(integrator, IntegratorChoice::Adaptive { .. })
+        && !sampled
+        && starts_settled
+        && treatment.slowest_time_constant_s() * QUASI_STATIC_TIME_SCALE_RATIO
+            <= ship_time_scale_s;
+    Some(ShaftTreatment {
+        quasi_static,
+        ..treatment
+    })
+}
+
+/// Gives the recorded samples of a run with a settled shaft their settled rate, and its rate
+/// of change dn/dt for the dense output: the settled rate's change along the recorded state
+/// derivative, by a central difference over ±0.5 s (the settled rate follows the motion, whose
+/// time scale is many times longer).
+fn record_settled_shaft(ship: &ShipModel, traj: &mut Trajectory) {
+    const HALF_SPAN_S: f64 = 0.5;
+    let controls = Controls {
+        rudder_angle_rad: 0.0,
+        commanded_rate_rps: traj.commanded_rate_rps,
+    };
+    let settled = |y: &StateVector| ship.settled_shaft_rate(y, &controls);
+    for s in &mut traj.samples {
+        let along = |sign: f64| -> StateVector {
+            let mut y = s.y;
+            for (yi, di) in y.iter_mut().zip(&s.dydt) {
+                *yi += sign * HALF_SPAN_S * di;
+            }
+            y
+        };
+        if let (Some(n), Some(ahead), Some(behind)) =
+            (settled(&s.y), settled(&along(1.0)), settled(&along(-1.0)))
+        {
+            s.y[IX_SHAFT_RATE] = n;
+            s.dydt[IX_SHAFT_RATE] = (ahead - behind) / (2.0 * HALF_SPAN_S);
+        }
+    }
 }
 
 impl Trajectory {
@@ -411,6 +528,21 @@ pub fn simulate(
     initial[IX_CHARGE_AIR] = ship.charge_air_equilibrium(&initial);
     let mut gear = ship.steering;
     gear.command(0.0, pilot.initial_command());
+    let shaft = shaft_treatment(
+        ship,
+        &initial,
+        rate_rps,
+        integrator,
+        pilot.next_sample(0.0).is_some(),
+    );
+    let quasi_static = shaft.is_some_and(|s| s.quasi_static);
+    let derivative = |t: f64, y: &StateVector, c: &Controls| {
+        if quasi_static {
+            ship.derivative_settled_in(weather, t, y, c)
+        } else {
+            ship.derivative_in(weather, t, y, c)
+        }
+    };
     let mut stepper = match integrator {
         IntegratorChoice::Rk4 { step_s } => Stepper::Rk4(Rk4 { step_s }),
         IntegratorChoice::Adaptive { rtol, max_step_s } => {
@@ -432,12 +564,13 @@ pub fn simulate(
         samples: vec![Sample {
             t: 0.0,
             y: initial,
-            dydt: ship.derivative_in(weather, 0.0, &initial, &controls(&gear, 0.0)),
+            dydt: derivative(0.0, &initial, &controls(&gear, 0.0)),
         }],
         steering: vec![(0.0, gear)],
         commanded_rate_rps: rate_rps,
         status: RunStatus::Completed,
         executes: vec![0.0],
+        shaft,
     };
     let mut current = traj.samples[0];
     if let Some(reason) = check_state(ship, &current.y, &current.dydt) {
@@ -468,8 +601,7 @@ pub fn simulate(
             .into_iter()
             .flatten()
             .fold(duration_s, f64::min);
-        let mut rhs =
-            |t: f64, y: &StateVector| ship.derivative_in(weather, t, y, &controls(&gear, t));
+        let mut rhs = |t: f64, y: &StateVector| derivative(t, y, &controls(&gear, t));
         let backup = match &stepper {
             Stepper::Adaptive(dp) => Some(*dp),
             Stepper::Rk4(_) => None,
@@ -527,12 +659,14 @@ pub fn simulate(
         if switch_at.is_some() || sampled {
             let command = pilot.switch(current.t, &current.y);
             gear.command(current.t, command);
-            current.dydt =
-                ship.derivative_in(weather, current.t, &current.y, &controls(&gear, current.t));
+            current.dydt = derivative(current.t, &current.y, &controls(&gear, current.t));
             traj.steering.push((current.t, gear));
             traj.executes.push(current.t);
         }
         traj.samples.push(current);
+    }
+    if quasi_static {
+        record_settled_shaft(ship, &mut traj);
     }
     traj
 }

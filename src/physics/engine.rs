@@ -144,7 +144,22 @@ pub struct Machinery {
     pub shaft_efficiency: f64,
     /// The charge-air (scavenge-air) fuel limiter, if the ship file gives one.
     pub(crate) charge_air_limiter: Option<ChargeAirLimiter>,
+    /// Whether a run may take the shaft as settled (quasi-static) when its time constants are
+    /// far below the ship's ([`QUASI_STATIC_TIME_SCALE_RATIO`]); `false` keeps the dynamic
+    /// shaft in every run (`weatherly maneuver --dynamic-shaft`). Resolution sets `true`.
+    pub(crate) quasi_static_allowed: bool,
 }
+
+/// How many times the ship's time scale L/U [s] must exceed the shaft's slowest time constant
+/// (the governor's τ, or the shaft's own 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) on the torque limit)
+/// for a run to take the shaft as settled.
+///
+/// Why 5: the settled rate differs from the dynamic one by the lag of a first-order mode,
+/// δn ≈ τ ṅ, and a manoeuvre changes the settled rate over the ship's time scale by a few per
+/// cent at most (the KVLCC2 35° turn: 4.5 % over about 500 s, so δn ≈ 3e-4 n with τ = 2 s); the
+/// mode has settled to e⁻⁵ = 0.7 % of any disturbance within one L/U. The accuracy is tested
+/// against the dynamic shaft at rtol 1e-9 (`tests/quasi_static_shaft.rs`).
+pub const QUASI_STATIC_TIME_SCALE_RATIO: f64 = 5.0;
 
 /// Default charge-air limit curve: (charge-air state s [-], available torque Q_C/Q_MCR [-]).
 ///
@@ -280,6 +295,90 @@ impl Machinery {
         }
     }
 
+    /// The torque limit [N·m] the governor works against at rate `rate_rps` and charge-air
+    /// state `charge_air`: the envelope's Q_max(n), cut at the charge-air limit Q_C(s) when
+    /// there is a limiter (the same limit as [`Machinery::operating_point`] clamps at).
+    pub(crate) fn torque_limit_nm(&self, engine: &Engine, rate_rps: f64, charge_air: f64) -> f64 {
+        let limit = engine.max_torque_nm(rate_rps);
+        match &self.charge_air_limiter {
+            Some(c) => (c.torque_fraction(charge_air) * engine.rated_torque_nm()).min(limit),
+            None => limit,
+        }
+    }
+
+    /// The settled shaft rate [rev/s]: the rate at which the shaft acceleration of
+    /// [`Machinery::operating_point`] vanishes with the ship's motion and the charge-air state
+    /// held, for the propeller torque Q_P(n) [N·m] that `propeller_torque_nm` gives at a rate n.
+    /// It is the shaft of the limit I → 0 in 2πI ṅ = η_S Q_E − Q_P:
+    /// - the commanded rate n_c itself, exactly, while the governor holds it within its limits
+    ///   (0 ≤ Q_P(n_c)/η_S ≤ Q_lim(n_c, s));
+    /// - on the torque limit, the n < n_c at which η_S Q_lim(n, s) = Q_P(n) (the heavy running
+    ///   of a turn at reduced speed);
+    /// - with the propeller driven by the water at n_c (Q_P(n_c) < 0, the engine cut to zero
+    ///   torque), the n > n_c at which Q_P(n) = 0.
+    ///
+    /// The roots are located by the secant method to 1e-14 of the rate, within brackets that a
+    /// bisection falls back on; for n_c ≤ 0 the result is 0 (the engine is not reversed). Total
+    /// and finite for finite input.
+    pub(crate) fn settled_rate_rps(
+        &self,
+        engine: &Engine,
+        commanded_rps: f64,
+        charge_air: f64,
+        propeller_torque_nm: impl Fn(f64) -> f64,
+    ) -> f64 {
+        if !(commanded_rps > 0.0) || !commanded_rps.is_finite() {
+            return 0.0;
+        }
+        let eta = self.shaft_efficiency;
+        let q_c = propeller_torque_nm(commanded_rps);
+        let limit_c = self.torque_limit_nm(engine, commanded_rps, charge_air);
+        if !q_c.is_finite() {
+            return commanded_rps;
+        }
+        if q_c >= 0.0 && q_c / eta <= limit_c {
+            return commanded_rps;
+        }
+        if q_c > 0.0 {
+            // On the torque limit: g(n) = η Q_lim(n) − Q_P(n) < 0 at n_c, decreasing in n.
+            let g = |n: f64| eta * self.torque_limit_nm(engine, n, charge_air) - propeller_torque_nm(n);
+            // With Q_P ∝ n² and Q_lim held, g vanishes at n_c √(η Q_lim / Q_P).
+            let guess = commanded_rps * (eta * limit_c / q_c).sqrt();
+            let g_c = eta * limit_c - q_c;
+            decreasing_root(g, (commanded_rps, g_c), guess, 0.0, commanded_rps)
+        } else {
+            // Driven by the water: Q_E = 0 and the rate rises until Q_P(n) = 0.
+            let g = |n: f64| -propeller_torque_nm(n);
+            let start = (commanded_rps, -q_c);
+            decreasing_root(g, start, 1.01 * commanded_rps, commanded_rps, f64::INFINITY)
+        }
+    }
+
+    /// The shaft's time constants [s] at rate `rate_rps` against the propeller torque
+    /// Q_P(n) [N·m] of `propeller_torque_nm`: (the governor's τ, the shaft's own
+    /// 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) on the envelope's torque limit). The second is the longer
+    /// of the two limits' (the charge-air limit does not vary with n); it is infinite where the
+    /// limit grows faster with n than the load (no settling). Derivatives by central
+    /// differences over ±1e-6 of the rate.
+    pub(crate) fn time_constants_s(
+        &self,
+        engine: &Engine,
+        rate_rps: f64,
+        propeller_torque_nm: impl Fn(f64) -> f64,
+    ) -> (f64, f64) {
+        let dn = 1e-6 * rate_rps.abs().max(1e-3);
+        let (lo, hi) = (rate_rps - dn, rate_rps + dn);
+        let dq_load = (propeller_torque_nm(hi) - propeller_torque_nm(lo)) / (2.0 * dn);
+        let dq_limit = (engine.max_torque_nm(hi) - engine.max_torque_nm(lo)) / (2.0 * dn);
+        let slope = dq_load - self.shaft_efficiency * dq_limit.max(0.0);
+        let shaft = if slope > 0.0 {
+            2.0 * PI * self.shaft_inertia_kg_m2 / slope
+        } else {
+            f64::INFINITY
+        };
+        (self.governor_time_constant_s, shaft)
+    }
+
     /// The charge-air state [-] in equilibrium with the load that holds the rate `rate_rps`
     /// steady against the propeller torque `propeller_torque_nm`: the brake-power fraction of
     /// the holding torque Q_P/η_S, cut at the envelope. A run starts there, as a ship that has
@@ -294,6 +393,49 @@ impl Machinery {
             .clamp(0.0, engine.max_torque_nm(rate_rps));
         2.0 * PI * rate_rps.max(0.0) * torque / engine.mcr_w
     }
+}
+
+/// The root of a function `g` that decreases through zero, in (lo, hi), starting from the
+/// point `x0` with its value `g0 = g(x0)` and the guess `x1`: secant steps
+/// while they stay inside the bracket found so far and converge, bisection otherwise. Stops at
+/// a relative change of 1e-14, or after 200 evaluations (the bracket's midpoint is returned);
+/// an upper end `hi` = ∞ is searched by doubling from `x0`.
+fn decreasing_root(
+    g: impl Fn(f64) -> f64,
+    (x0, g0): (f64, f64),
+    x1: f64,
+    lo: f64,
+    hi: f64,
+) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    let (mut xa, mut ga) = (x0, g0);
+    let mut x = x1.clamp(lo, hi.min(f64::MAX));
+    for _ in 0..200 {
+        let gx = g(x);
+        if gx == 0.0 || !gx.is_finite() {
+            return x;
+        }
+        // Narrow the bracket: g > 0 below the root, g < 0 above it.
+        if gx > 0.0 {
+            lo = lo.max(x);
+        } else {
+            hi = hi.min(x);
+        }
+        let secant = x - gx * (x - xa) / (gx - ga);
+        let next = if secant.is_finite() && secant > lo && secant < hi {
+            secant
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            2.0 * x
+        };
+        if (next - x).abs() <= 1e-14 * x.abs() {
+            return next;
+        }
+        (xa, ga) = (x, gx);
+        x = next;
+    }
+    if hi.is_finite() { 0.5 * (lo + hi) } else { x }
 }
 
 #[cfg(test)]
@@ -356,6 +498,7 @@ mod tests {
             governor_time_constant_s: 5.0,
             shaft_efficiency: 0.99,
             charge_air_limiter: None,
+            quasi_static_allowed: true,
         }
     }
 

@@ -283,6 +283,79 @@ impl ShipModel {
         self.engine_at(&propeller, y, c)
     }
 
+    /// Keeps the dynamic shaft in every run of this ship, even where its time constants are far
+    /// below the ship's and a run would take it as settled (see
+    /// [`crate::maneuver::simulate::ShaftTreatment`]). No effect without simulated machinery.
+    pub fn force_dynamic_shaft(&mut self) {
+        if let Some(m) = &mut self.machinery {
+            m.quasi_static_allowed = false;
+        }
+    }
+
+    /// Whether runs of this ship may take the shaft as settled (`false` after
+    /// [`ShipModel::force_dynamic_shaft`] and without simulated machinery).
+    pub fn quasi_static_shaft_allowed(&self) -> bool {
+        self.simulated_engine().is_some()
+            && self.machinery.as_ref().is_some_and(|m| m.quasi_static_allowed)
+    }
+
+    /// The propeller torque Q_P(n) [N·m] at rate n for the kinematics of `y` (0 where the
+    /// torque characteristic is unknown, as in the shaft balance).
+    fn propeller_torque_at(&self, y: &StateVector) -> impl Fn(f64) -> f64 + '_ {
+        let k = Self::kinematics(y);
+        move |n| {
+            self.propeller
+                .torque_and_power(&self.propeller.operating_point(&k, n))
+                .map_or(0.0, |(q, _)| q)
+        }
+    }
+
+    /// The settled shaft rate [rev/s] at the motion and charge-air state of `y` with controls
+    /// `c` (see `Machinery::settled_rate_rps`); `None` without simulated machinery.
+    pub fn settled_shaft_rate(&self, y: &StateVector, c: &Controls) -> Option<f64> {
+        let (Some(engine), Some(m)) = (&self.engine, &self.machinery) else {
+            return None;
+        };
+        Some(m.settled_rate_rps(
+            engine,
+            c.commanded_rate_rps,
+            y[IX_CHARGE_AIR],
+            self.propeller_torque_at(y),
+        ))
+    }
+
+    /// The shaft's time constants [s] at the state `y` (its propeller rate and motion): the
+    /// governor's τ and the shaft's own on the envelope's torque limit (see
+    /// `Machinery::time_constants_s`); `None` without simulated machinery.
+    pub fn shaft_time_constants_s(&self, y: &StateVector) -> Option<(f64, f64)> {
+        let (Some(engine), Some(m)) = (&self.engine, &self.machinery) else {
+            return None;
+        };
+        Some(m.time_constants_s(engine, y[IX_SHAFT_RATE], self.propeller_torque_at(y)))
+    }
+
+    /// dy/dt in `weather` at time `t_s` with the shaft settled: the loads and the engine at the
+    /// settled rate ([`ShipModel::settled_shaft_rate`]) instead of the state's, and ṅ = 0 for
+    /// the state's rate entry, which the integrator then carries unchanged (the recorded
+    /// samples get the settled rate afterwards). Without simulated machinery it is
+    /// [`ShipModel::derivative_in`].
+    pub(crate) fn derivative_settled_in(
+        &self,
+        weather: &Weather,
+        t_s: f64,
+        y: &StateVector,
+        c: &Controls,
+    ) -> StateVector {
+        let Some(n) = self.settled_shaft_rate(y, c) else {
+            return self.derivative_in(weather, t_s, y, c);
+        };
+        let mut settled = *y;
+        settled[IX_SHAFT_RATE] = n;
+        let mut d = self.derivative_in(weather, t_s, &settled, c);
+        d[IX_SHAFT_RATE] = 0.0;
+        d
+    }
+
     /// dy/dt in calm water at state `y` with controls `c`.
     pub fn derivative(&self, y: &StateVector, c: &Controls) -> StateVector {
         self.evaluate(y, c).derivative

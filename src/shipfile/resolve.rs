@@ -1114,6 +1114,7 @@ fn resolve_engine(
             Some(l) => resolve_charge_air_limiter(c, l)?,
             None => None,
         },
+        quasi_static_allowed: true,
     };
     Ok((engine, Some(machinery)))
 }
