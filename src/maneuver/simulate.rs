@@ -339,30 +339,32 @@ pub(crate) fn shaft_treatment(
 }
 
 /// Gives the recorded samples of a run with a settled shaft their settled rate, and its rate
-/// of change dn/dt for the dense output: the settled rate's change along the recorded state
-/// derivative, by a central difference over ±0.5 s (the settled rate follows the motion, whose
-/// time scale is many times longer).
+/// of change dn/dt for the dense output: the three-point difference of the settled rates of
+/// the sample and its neighbours (second order in the step; one-sided at the ends).
 fn record_settled_shaft(ship: &ShipModel, traj: &mut Trajectory) {
-    const HALF_SPAN_S: f64 = 0.5;
     let controls = Controls {
         rudder_angle_rad: 0.0,
         commanded_rate_rps: traj.commanded_rate_rps,
     };
-    let settled = |y: &StateVector| ship.settled_shaft_rate(y, &controls);
-    for s in &mut traj.samples {
-        let along = |sign: f64| -> StateVector {
-            let mut y = s.y;
-            for (yi, di) in y.iter_mut().zip(&s.dydt) {
-                *yi += sign * HALF_SPAN_S * di;
-            }
-            y
-        };
-        if let (Some(n), Some(ahead), Some(behind)) =
-            (settled(&s.y), settled(&along(1.0)), settled(&along(-1.0)))
-        {
+    let samples = &mut traj.samples;
+    for s in samples.iter_mut() {
+        if let Some(n) = ship.settled_shaft_rate(&s.y, &controls) {
             s.y[IX_SHAFT_RATE] = n;
-            s.dydt[IX_SHAFT_RATE] = (ahead - behind) / (2.0 * HALF_SPAN_S);
         }
+    }
+    let points: Vec<(f64, f64)> = samples.iter().map(|s| (s.t, s.y[IX_SHAFT_RATE])).collect();
+    for (i, s) in samples.iter_mut().enumerate() {
+        let slope = match (i.checked_sub(1).map(|j| points[j]), points.get(i + 1)) {
+            (Some((t0, n0)), Some(&(t2, n2))) => {
+                let (t1, n1) = points[i];
+                let (h1, h2) = (t1 - t0, t2 - t1);
+                -n0 * h2 / (h1 * (h1 + h2)) + n1 * (h2 - h1) / (h1 * h2) + n2 * h1 / (h2 * (h1 + h2))
+            }
+            (Some((t0, n0)), None) => (points[i].1 - n0) / (points[i].0 - t0),
+            (None, Some(&(t2, n2))) => (n2 - points[i].1) / (t2 - points[i].0),
+            (None, None) => 0.0,
+        };
+        s.dydt[IX_SHAFT_RATE] = if slope.is_finite() { slope } else { 0.0 };
     }
 }
 

@@ -28,6 +28,18 @@ pub(crate) const CONTINUOUS_LIMIT: [(f64, f64); 4] =
 pub(crate) const TRANSIENT_LIMIT: [(f64, f64); 4] =
     [(40.0, 24.0), (60.0, 40.0), (96.0, 102.3), (103.2, 110.0)];
 
+/// The power-law exponents ln(P₁/P₀)/ln(n₁/n₀) of the segments of [`CONTINUOUS_LIMIT`] and
+/// [`TRANSIENT_LIMIT`], formed once by the operations `Engine::max_power_w` forms them with at
+/// every call (so the same values).
+static SEGMENT_EXPONENTS: std::sync::LazyLock<[[f64; 3]; 2]> = std::sync::LazyLock::new(|| {
+    [CONTINUOUS_LIMIT, TRANSIENT_LIMIT].map(|pts| {
+        std::array::from_fn(|i| {
+            let ((n0, p0), (n1, p1)) = (pts[i], pts[i + 1]);
+            (p1 / p0).ln() / (n1 / n0).ln()
+        })
+    })
+});
+
 /// Speed limit in % of the MCR speed (WinGD line 3, 104 %).
 pub(crate) const SPEED_LIMIT_PERCENT: f64 = 104.0;
 
@@ -90,6 +102,45 @@ impl Engine {
             power = power.min(f * self.mcr_w);
         }
         power
+    }
+
+    /// Maximum available torque Q_max(n) [N·m] at `rate_rps` > 0, with its slope
+    /// dQ_max/dn [N·m·s]: the same value as [`Engine::max_torque_nm`] (the same operations),
+    /// and the slope of the power law P ∝ nⁱ of the envelope's segment, (i − 1) Q_max/n
+    /// (i = 1 on the constant-torque start, 0 where the power is capped or constant, and 0
+    /// where nothing is available). At a break point it is the slope of the segment above.
+    pub(crate) fn max_torque_and_slope(&self, rate_rps: f64) -> (f64, f64) {
+        if rate_rps.is_nan() || rate_rps <= 0.0 || self.rated_rps <= 0.0 {
+            return (self.max_torque_nm(rate_rps), 0.0);
+        }
+        let speed_pct = 100.0 * rate_rps / self.rated_rps;
+        if speed_pct > SPEED_LIMIT_PERCENT {
+            return (0.0, 0.0);
+        }
+        // The branches and operations of `max_power_w`, keeping the segment's exponent.
+        let pts = self.points();
+        let (power_pct, mut exponent) = if speed_pct <= pts[0].0 {
+            (pts[0].1 * speed_pct / pts[0].0, 1.0)
+        } else if speed_pct >= pts[pts.len() - 1].0 {
+            (pts[pts.len() - 1].1, 0.0)
+        } else {
+            let i = segment_index(pts, |p| p.0 <= speed_pct);
+            let (n0, p0) = pts[i];
+            let exponent = SEGMENT_EXPONENTS[match self.line {
+                EnvelopeLine::Continuous => 0,
+                EnvelopeLine::Transient => 1,
+            }][i];
+            (p0 * (speed_pct / n0).powf(exponent), exponent)
+        };
+        let mut power = self.mcr_w * power_pct / 100.0;
+        if let Some(f) = self.power_limit_fraction
+            && f * self.mcr_w <= power
+        {
+            power = f * self.mcr_w;
+            exponent = 0.0;
+        }
+        let torque = power / (2.0 * PI * rate_rps);
+        (torque, (exponent - 1.0) * torque / rate_rps)
     }
 
     /// Torque at MCR, Q_MCR = P_MCR/(2π n_MCR) [N·m] (0 for a zero rated speed).
@@ -306,9 +357,27 @@ impl Machinery {
         }
     }
 
+    /// The torque limit of [`Machinery::torque_limit_nm`] with its slope d/dn [N·m·s] (0 on
+    /// the charge-air limit, which does not vary with n).
+    fn torque_limit_and_slope(&self, engine: &Engine, rate_rps: f64, charge_air: f64) -> (f64, f64) {
+        let (limit, slope) = engine.max_torque_and_slope(rate_rps);
+        match &self.charge_air_limiter {
+            Some(c) => {
+                let charge = c.torque_fraction(charge_air) * engine.rated_torque_nm();
+                if charge < limit {
+                    (charge, 0.0)
+                } else {
+                    (limit, slope)
+                }
+            }
+            None => (limit, slope),
+        }
+    }
+
     /// The settled shaft rate [rev/s]: the rate at which the shaft acceleration of
     /// [`Machinery::operating_point`] vanishes with the ship's motion and the charge-air state
-    /// held, for the propeller torque Q_P(n) [N·m] that `propeller_torque_nm` gives at a rate n.
+    /// held, for the propeller torque Q_P(n) [N·m] and its slope dQ_P/dn [N·m·s] that
+    /// `propeller_torque_nm` gives at a rate n.
     /// It is the shaft of the limit I → 0 in 2πI ṅ = η_S Q_E − Q_P:
     /// - the commanded rate n_c itself, exactly, while the governor holds it within its limits
     ///   (0 ≤ Q_P(n_c)/η_S ≤ Q_lim(n_c, s));
@@ -317,22 +386,25 @@ impl Machinery {
     /// - with the propeller driven by the water at n_c (Q_P(n_c) < 0, the engine cut to zero
     ///   torque), the n > n_c at which Q_P(n) = 0.
     ///
-    /// The roots are located by the secant method to 1e-14 of the rate, within brackets that a
-    /// bisection falls back on; for n_c ≤ 0 the result is 0 (the engine is not reversed). Total
-    /// and finite for finite input.
+    /// On the torque limit the root is found by Newton's method on ln(η_S Q_lim) − ln Q_P in
+    /// ln n (exact in one step where both are power laws of n, as the envelope's segments and,
+    /// nearly, the propeller's n² K_Q are), to 1e-14 of the rate; where that fails (a limit of
+    /// zero beyond the speed limit, a root outside (0, n_c)) and for the driven propeller, by
+    /// the secant method within brackets that a bisection falls back on. For n_c ≤ 0 the
+    /// result is 0 (the engine is not reversed). Total and finite for finite input.
     pub(crate) fn settled_rate_rps(
         &self,
         engine: &Engine,
         commanded_rps: f64,
         charge_air: f64,
-        propeller_torque_nm: impl Fn(f64) -> f64,
+        propeller_torque_nm: impl Fn(f64) -> (f64, f64),
     ) -> f64 {
         if !(commanded_rps > 0.0) || !commanded_rps.is_finite() {
             return 0.0;
         }
         let eta = self.shaft_efficiency;
-        let q_c = propeller_torque_nm(commanded_rps);
-        let limit_c = self.torque_limit_nm(engine, commanded_rps, charge_air);
+        let (q_c, dq_c) = propeller_torque_nm(commanded_rps);
+        let (limit_c, dlimit_c) = self.torque_limit_and_slope(engine, commanded_rps, charge_air);
         if !q_c.is_finite() {
             return commanded_rps;
         }
@@ -340,15 +412,43 @@ impl Machinery {
             return commanded_rps;
         }
         if q_c > 0.0 {
+            // First a Newton step in ln n on φ = ln(η Q_lim) − ln Q_P, exact where both are
+            // power laws; then Newton's method on g = η Q_lim − Q_P, which is decreasing and,
+            // with Q_P growing faster than Q_lim, concave: from above the root its steps
+            // approach the root from above and converge quadratically.
+            let dphi = commanded_rps * (dlimit_c / limit_c - dq_c / q_c);
+            let mut n = commanded_rps * (-(eta * limit_c / q_c).ln() / dphi).exp();
+            for _ in 0..12 {
+                if !(n > 0.0 && n <= commanded_rps) {
+                    break;
+                }
+                let (q, dq) = propeller_torque_nm(n);
+                let (limit, dlimit) = self.torque_limit_and_slope(engine, n, charge_air);
+                let slope = eta * dlimit - dq;
+                let step = -(eta * limit - q) / slope;
+                if !(step.is_finite() && slope < 0.0) {
+                    break;
+                }
+                let next = n + step;
+                if step.abs() <= 1e-14 * n {
+                    if next > 0.0 && next <= commanded_rps {
+                        return next;
+                    }
+                    break;
+                }
+                n = next;
+            }
             // On the torque limit: g(n) = η Q_lim(n) − Q_P(n) < 0 at n_c, decreasing in n.
-            let g = |n: f64| eta * self.torque_limit_nm(engine, n, charge_air) - propeller_torque_nm(n);
+            let g = |n: f64| {
+                eta * self.torque_limit_nm(engine, n, charge_air) - propeller_torque_nm(n).0
+            };
             // With Q_P ∝ n² and Q_lim held, g vanishes at n_c √(η Q_lim / Q_P).
             let guess = commanded_rps * (eta * limit_c / q_c).sqrt();
             let g_c = eta * limit_c - q_c;
             decreasing_root(g, (commanded_rps, g_c), guess, 0.0, commanded_rps)
         } else {
             // Driven by the water: Q_E = 0 and the rate rises until Q_P(n) = 0.
-            let g = |n: f64| -propeller_torque_nm(n);
+            let g = |n: f64| -propeller_torque_nm(n).0;
             let start = (commanded_rps, -q_c);
             decreasing_root(g, start, 1.01 * commanded_rps, commanded_rps, f64::INFINITY)
         }

@@ -310,6 +310,33 @@ impl ShipModel {
         }
     }
 
+    /// The propeller torque Q_P(n) [N·m] and its slope dQ_P/dn [N·m·s] at rate n for the
+    /// kinematics of `y`. Ahead (n > 0, inflow u_P ≥ 0, so J ≥ 0) from the K_Q cubic in closed
+    /// form, Q_P = ρD⁵(q₀n² + q₁an + q₂a² + q₃a³/n) with a = u_P/D, so that the wake is
+    /// evaluated once; otherwise [`Propeller::torque_and_power`] with a central difference.
+    fn propeller_torque_and_slope_at(&self, y: &StateVector) -> impl Fn(f64) -> (f64, f64) + '_ {
+        let k = Self::kinematics(y);
+        let torque = self.propeller_torque_at(y);
+        let inflow = self.propeller.operating_point(&k, 1.0).inflow_mps;
+        let d = self.propeller.diameter_m;
+        let scale = self.propeller.density_kg_m3 * d.powi(5);
+        let cubic = self.propeller.open_water.kq_coefficients;
+        move |n| match cubic {
+            Some(q) if n > 0.0 && inflow >= 0.0 => {
+                let a = inflow / d;
+                let a3 = a * a * a;
+                (
+                    scale * (q[0] * n * n + q[1] * a * n + q[2] * a * a + q[3] * a3 / n),
+                    scale * (2.0 * q[0] * n + q[1] * a - q[3] * a3 / (n * n)),
+                )
+            }
+            _ => {
+                let dn = 1e-7 * n.abs().max(1e-3);
+                (torque(n), (torque(n + dn) - torque(n - dn)) / (2.0 * dn))
+            }
+        }
+    }
+
     /// The settled shaft rate [rev/s] at the motion and charge-air state of `y` with controls
     /// `c` (see `Machinery::settled_rate_rps`); `None` without simulated machinery.
     pub fn settled_shaft_rate(&self, y: &StateVector, c: &Controls) -> Option<f64> {
@@ -320,7 +347,7 @@ impl ShipModel {
             engine,
             c.commanded_rate_rps,
             y[IX_CHARGE_AIR],
-            self.propeller_torque_at(y),
+            self.propeller_torque_and_slope_at(y),
         ))
     }
 
