@@ -43,7 +43,12 @@ fn turning_circle(c: &mut Criterion) {
     let mut dynamic_ship = ship.clone();
     dynamic_ship.force_dynamic_shaft();
     group.bench_function("adaptive_dp54_dynamic_shaft", |b| {
-        b.iter(|| turning::indices(&turning::run(black_box(&dynamic_ship), black_box(&adaptive))))
+        b.iter(|| {
+            turning::indices(&turning::run(
+                black_box(&dynamic_ship),
+                black_box(&adaptive),
+            ))
+        })
     });
     group.bench_function("rk4_0.5s", |b| {
         b.iter(|| turning::indices(&turning::run(black_box(&ship), black_box(&rk4))))

@@ -330,8 +330,7 @@ pub(crate) fn shaft_treatment(
         && matches!(integrator, IntegratorChoice::Adaptive { .. })
         && !sampled
         && starts_settled
-        && treatment.slowest_time_constant_s() * QUASI_STATIC_TIME_SCALE_RATIO
-            <= ship_time_scale_s;
+        && treatment.slowest_time_constant_s() * QUASI_STATIC_TIME_SCALE_RATIO <= ship_time_scale_s;
     Some(ShaftTreatment {
         quasi_static,
         ..treatment
@@ -358,7 +357,9 @@ fn record_settled_shaft(ship: &ShipModel, traj: &mut Trajectory) {
             (Some((t0, n0)), Some(&(t2, n2))) => {
                 let (t1, n1) = points[i];
                 let (h1, h2) = (t1 - t0, t2 - t1);
-                -n0 * h2 / (h1 * (h1 + h2)) + n1 * (h2 - h1) / (h1 * h2) + n2 * h1 / (h2 * (h1 + h2))
+                -n0 * h2 / (h1 * (h1 + h2))
+                    + n1 * (h2 - h1) / (h1 * h2)
+                    + n2 * h1 / (h2 * (h1 + h2))
             }
             (Some((t0, n0)), None) => (points[i].1 - n0) / (points[i].0 - t0),
             (None, Some(&(t2, n2))) => (n2 - points[i].1) / (t2 - points[i].0),

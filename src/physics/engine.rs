@@ -359,7 +359,12 @@ impl Machinery {
 
     /// The torque limit of [`Machinery::torque_limit_nm`] with its slope d/dn [N·m·s] (0 on
     /// the charge-air limit, which does not vary with n).
-    fn torque_limit_and_slope(&self, engine: &Engine, rate_rps: f64, charge_air: f64) -> (f64, f64) {
+    fn torque_limit_and_slope(
+        &self,
+        engine: &Engine,
+        rate_rps: f64,
+        charge_air: f64,
+    ) -> (f64, f64) {
         let (limit, slope) = engine.max_torque_and_slope(rate_rps);
         match &self.charge_air_limiter {
             Some(c) => {
@@ -399,7 +404,7 @@ impl Machinery {
         charge_air: f64,
         propeller_torque_nm: impl Fn(f64) -> (f64, f64),
     ) -> f64 {
-        if !(commanded_rps > 0.0) || !commanded_rps.is_finite() {
+        if !commanded_rps.is_finite() || commanded_rps <= 0.0 {
             return 0.0;
         }
         let eta = self.shaft_efficiency;
@@ -500,13 +505,7 @@ impl Machinery {
 /// while they stay inside the bracket found so far and converge, bisection otherwise. Stops at
 /// a relative change of 1e-14, or after 200 evaluations (the bracket's midpoint is returned);
 /// an upper end `hi` = ∞ is searched by doubling from `x0`.
-fn decreasing_root(
-    g: impl Fn(f64) -> f64,
-    (x0, g0): (f64, f64),
-    x1: f64,
-    lo: f64,
-    hi: f64,
-) -> f64 {
+fn decreasing_root(g: impl Fn(f64) -> f64, (x0, g0): (f64, f64), x1: f64, lo: f64, hi: f64) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
     let (mut xa, mut ga) = (x0, g0);
     let mut x = x1.clamp(lo, hi.min(f64::MAX));
@@ -626,6 +625,109 @@ mod tests {
         // Commanded far below: no negative (braking) torque.
         let cut = m.operating_point(&e, n, 0.0, 0.1 * q_mcr, 0.0);
         assert_eq!(cut.torque_nm, 0.0);
+    }
+
+    /// A propeller torque Q_P = c n² (J held) with its slope.
+    fn square_law(c: f64) -> impl Fn(f64) -> (f64, f64) {
+        move |n: f64| (c * n * n, 2.0 * c * n)
+    }
+
+    #[test]
+    fn the_settled_rate_is_the_commanded_rate_while_the_governor_holds_it() {
+        let (m, e) = (limited(), engine());
+        let n_c = 0.8 * e.rated_rps;
+        // 0.3 Q_MCR at n_c: below the charge-air limit at s = 0.5 (0.80 Q_MCR) and the
+        // envelope; exactly n_c, not a root found to round-off.
+        let c = 0.3 * e.rated_torque_nm() / (n_c * n_c);
+        assert_eq!(m.settled_rate_rps(&e, n_c, 0.5, square_law(c)), n_c);
+        // The engine is not reversed: nothing settles below zero.
+        assert_eq!(m.settled_rate_rps(&e, -1.0, 0.5, square_law(c)), 0.0);
+    }
+
+    #[test]
+    fn on_the_torque_limit_the_settled_rate_balances_the_limit_and_the_dynamic_shaft_rests() {
+        let e = engine();
+        let q_mcr = e.rated_torque_nm();
+        let n_c = e.rated_rps;
+        // Heavy running, 1.3 Q_MCR at n_c: on the charge-air limit (s = 0.25: 0.55 Q_MCR,
+        // constant in n, so n = n_c √(0.99·0.55/1.3) = 0.647 n_c, where the envelope allows
+        // 0.65 Q_MCR) and, without a limiter, on the envelope (Q_max ∝ n^1.09 between 60 and
+        // 96 % speed).
+        let c = 1.3 * q_mcr / (n_c * n_c);
+        let on_charge_air = limited().settled_rate_rps(&e, n_c, 0.25, square_law(c));
+        let expected = n_c * (0.99 * 0.55 / 1.3f64).sqrt();
+        assert!(
+            (on_charge_air - expected).abs() < 1e-13 * n_c,
+            "{on_charge_air}"
+        );
+        let on_envelope = machinery().settled_rate_rps(&e, n_c, 0.25, square_law(c));
+        for (m, n) in [(limited(), on_charge_air), (machinery(), on_envelope)] {
+            assert!(n > 0.0 && n < n_c);
+            let op = m.operating_point(&e, n, n_c, c * n * n, 0.25);
+            assert!(op.shaft_acceleration_rps2.abs() < 1e-12, "{op:?}");
+            assert!((0.99 * op.torque_nm - c * n * n).abs() < 1e-12 * q_mcr);
+        }
+        assert!(
+            (0.99 * e.max_torque_nm(on_envelope) - c * on_envelope.powi(2)).abs() < 1e-9 * q_mcr
+        );
+        // A propeller driven by the water at n_c (Q_P < 0): the engine gives no torque and the
+        // rate rises to where the propeller absorbs none, Q_P = c (n² − n₀²) = 0 at n₀.
+        let n0 = 1.2 * n_c;
+        let driven = |n: f64| (c * (n * n - n0 * n0), 2.0 * c * n);
+        let freewheel = machinery().settled_rate_rps(&e, n_c, 0.5, driven);
+        assert!((freewheel - n0).abs() < 1e-12 * n0, "{freewheel}");
+    }
+
+    #[test]
+    fn the_envelope_slope_is_that_of_its_power_law_and_the_torque_is_unchanged() {
+        for line in [EnvelopeLine::Continuous, EnvelopeLine::Transient] {
+            for cap in [None, Some(0.7)] {
+                let e = Engine {
+                    line,
+                    power_limit_fraction: cap,
+                    ..engine()
+                };
+                for k in 1..=1100 {
+                    let n = e.rated_rps * k as f64 / 1000.0;
+                    let (q, slope) = e.max_torque_and_slope(n);
+                    assert_eq!(q.to_bits(), e.max_torque_nm(n).to_bits(), "{n}");
+                    // Away from the break points (±0.01 %) the slope is the derivative.
+                    let pct = 100.0 * n / e.rated_rps;
+                    let near_kink = e.points().iter().any(|p| (p.0 - pct).abs() < 0.2)
+                        || (pct - SPEED_LIMIT_PERCENT).abs() < 0.2
+                        || cap.is_some_and(|f| (2.0 * PI * n * q / e.mcr_w - f).abs() < 0.01);
+                    if !near_kink {
+                        let dn = 1e-6 * n;
+                        let fd = (e.max_torque_nm(n + dn) - e.max_torque_nm(n - dn)) / (2.0 * dn);
+                        assert!(
+                            (slope - fd).abs() <= 1e-5 * q / n,
+                            "{n}: {slope} against {fd}"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            engine().max_torque_and_slope(0.0),
+            (engine().max_torque_nm(0.0), 0.0)
+        );
+    }
+
+    #[test]
+    fn the_shaft_time_constant_on_the_limit_is_the_inertia_over_the_net_torque_slope() {
+        let (m, e) = (machinery(), engine());
+        let n = 0.8 * e.rated_rps;
+        let c = 0.6 * e.rated_torque_nm() / (n * n);
+        let (governor, shaft) = m.time_constants_s(&e, n, |n| c * n * n);
+        assert_eq!(governor, 5.0);
+        // 2πI / (2cn − η·1.09·Q_max/n) at 80 % speed (exponent ln(96/36)/ln(96/60) = 2.087).
+        let exponent = (96.0f64 / 36.0).ln() / (96.0f64 / 60.0).ln();
+        let slope = 2.0 * c * n - 0.99 * (exponent - 1.0) * e.max_torque_nm(n) / n;
+        let expected = 2.0 * PI * 8.0e5 / slope;
+        assert!(
+            (shaft - expected).abs() < 1e-6 * expected,
+            "{shaft} against {expected}"
+        );
     }
 
     #[test]

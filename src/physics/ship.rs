@@ -296,7 +296,10 @@ impl ShipModel {
     /// [`ShipModel::force_dynamic_shaft`] and without simulated machinery).
     pub fn quasi_static_shaft_allowed(&self) -> bool {
         self.simulated_engine().is_some()
-            && self.machinery.as_ref().is_some_and(|m| m.quasi_static_allowed)
+            && self
+                .machinery
+                .as_ref()
+                .is_some_and(|m| m.quasi_static_allowed)
     }
 
     /// The propeller torque Q_P(n) [N·m] at rate n for the kinematics of `y` (0 where the
