@@ -2,6 +2,7 @@
 //! steering gear and a constant propeller rate, lets a [`Pilot`] change the rudder command at
 //! events located inside steps, and records every accepted step for dense output.
 
+use crate::physics::engine::QUASI_STATIC_TIME_SCALE_RATIO;
 use crate::physics::integrator::{BogackiShampine, DormandPrince, Rk4, Step, hermite};
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::{
@@ -301,6 +302,8 @@ pub struct Trajectory {
     pub executes: Vec<f64>,
     /// Cost of the run: right-hand-side evaluations and rejected integrator steps.
     pub cost: RunCost,
+    /// How the shaft was simulated (`None` without simulated machinery: the rate was fixed).
+    pub shaft: Option<ShaftTreatment>,
 }
 
 /// What a run cost the integrator.
@@ -310,6 +313,123 @@ pub struct RunCost {
     pub rhs_evaluations: u64,
     /// Integrator steps tried and rejected by the error control.
     pub rejected_steps: u64,
+}
+
+/// How a run simulated the shaft, and the time scales that decided it.
+///
+/// The shaft is taken as settled (quasi-static: the rate is the settled rate of
+/// `Machinery::settled_rate_rps` at every evaluation, no state of its own) when all of
+/// - the ship allows it (not [`ShipModel::force_dynamic_shaft`]);
+/// - the integrator is adaptive and no sampled pilot ends the steps: only then would the
+///   settled shaft mode, not the accuracy, limit an explicit step (measured on the KVLCC2 35°
+///   turn: 588 steps with the dynamic shaft, 160 without machinery). An autopilot's 1-s samples
+///   and fixed RK4 steps keep the dynamic shaft, at no extra cost;
+/// - the run starts at the settled rate (to 1e-9 of it), so that no start-up transient of the
+///   governor or shaft is skipped (an acceleration from a lower rate keeps the dynamic shaft);
+/// - the slower of the governor's and the shaft's own time constants is at most
+///   1/[`QUASI_STATIC_TIME_SCALE_RATIO`] of the ship's time scale Lpp/U at the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShaftTreatment {
+    /// Whether the shaft was taken as settled.
+    pub quasi_static: bool,
+    /// The governor's time constant τ [s].
+    pub governor_time_constant_s: f64,
+    /// The shaft's own time constant on its torque limit, 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) at
+    /// the start [s].
+    pub shaft_time_constant_s: f64,
+    /// The ship's time scale Lpp/U at the start [s].
+    pub ship_time_scale_s: f64,
+}
+
+impl ShaftTreatment {
+    /// The slower of the governor's and the shaft's time constants [s].
+    pub fn slowest_time_constant_s(&self) -> f64 {
+        self.governor_time_constant_s
+            .max(self.shaft_time_constant_s)
+    }
+
+    /// One line for printed summaries, e.g. `quasi-static (tau_shaft 5.0 s << L/U 40.1 s)`.
+    pub fn describe(&self) -> String {
+        let (word, relation) = if self.quasi_static {
+            ("quasi-static", "<<")
+        } else {
+            ("dynamic", "vs")
+        };
+        format!(
+            "{word} (tau_shaft {:.1} s {relation} L/U {:.1} s)",
+            self.slowest_time_constant_s(),
+            self.ship_time_scale_s
+        )
+    }
+}
+
+/// How a run of `ship` from `initial` with the commanded rate `rate_rps` simulates the shaft
+/// (see [`ShaftTreatment`]); `sampled` is whether a sampled pilot ends the steps.
+pub(crate) fn shaft_treatment(
+    ship: &ShipModel,
+    initial: &StateVector,
+    rate_rps: f64,
+    integrator: IntegratorChoice,
+    sampled: bool,
+) -> Option<ShaftTreatment> {
+    let (governor, shaft) = ship.shaft_time_constants_s(initial)?;
+    let speed = initial[IX_SURGE].hypot(initial[IX_SWAY]);
+    let ship_time_scale_s = ship.lpp_m / speed;
+    let controls = Controls {
+        rudder_angle_rad: 0.0,
+        commanded_rate_rps: rate_rps,
+    };
+    let n0 = initial[IX_SHAFT_RATE];
+    let starts_settled = ship
+        .settled_shaft_rate(initial, &controls)
+        .is_some_and(|n| n0 > 0.0 && (n - n0).abs() <= 1e-9 * n0);
+    let treatment = ShaftTreatment {
+        quasi_static: false,
+        governor_time_constant_s: governor,
+        shaft_time_constant_s: shaft,
+        ship_time_scale_s,
+    };
+    let quasi_static = ship.quasi_static_shaft_allowed()
+        && matches!(integrator, IntegratorChoice::Adaptive { .. })
+        && !sampled
+        && starts_settled
+        && treatment.slowest_time_constant_s() * QUASI_STATIC_TIME_SCALE_RATIO <= ship_time_scale_s;
+    Some(ShaftTreatment {
+        quasi_static,
+        ..treatment
+    })
+}
+
+/// Gives the recorded samples of a run with a settled shaft their settled rate, and its rate
+/// of change dn/dt for the dense output: the three-point difference of the settled rates of
+/// the sample and its neighbours (second order in the step; one-sided at the ends).
+fn record_settled_shaft(ship: &ShipModel, traj: &mut Trajectory) {
+    let controls = Controls {
+        rudder_angle_rad: 0.0,
+        commanded_rate_rps: traj.commanded_rate_rps,
+    };
+    let samples = &mut traj.samples;
+    for s in samples.iter_mut() {
+        if let Some(n) = ship.settled_shaft_rate(&s.y, &controls) {
+            s.y[IX_SHAFT_RATE] = n;
+        }
+    }
+    let points: Vec<(f64, f64)> = samples.iter().map(|s| (s.t, s.y[IX_SHAFT_RATE])).collect();
+    for (i, s) in samples.iter_mut().enumerate() {
+        let slope = match (i.checked_sub(1).map(|j| points[j]), points.get(i + 1)) {
+            (Some((t0, n0)), Some(&(t2, n2))) => {
+                let (t1, n1) = points[i];
+                let (h1, h2) = (t1 - t0, t2 - t1);
+                -n0 * h2 / (h1 * (h1 + h2))
+                    + n1 * (h2 - h1) / (h1 * h2)
+                    + n2 * h1 / (h2 * (h1 + h2))
+            }
+            (Some((t0, n0)), None) => (points[i].1 - n0) / (points[i].0 - t0),
+            (None, Some(&(t2, n2))) => (n2 - points[i].1) / (t2 - points[i].0),
+            (None, None) => 0.0,
+        };
+        s.dydt[IX_SHAFT_RATE] = if slope.is_finite() { slope } else { 0.0 };
+    }
 }
 
 impl Trajectory {
@@ -500,6 +620,21 @@ pub fn simulate(
     initial[IX_CHARGE_AIR] = ship.charge_air_equilibrium(&initial);
     let mut gear = ship.steering;
     gear.command(0.0, pilot.initial_command());
+    let shaft = shaft_treatment(
+        ship,
+        &initial,
+        rate_rps,
+        integrator,
+        pilot.next_sample(0.0).is_some(),
+    );
+    let quasi_static = shaft.is_some_and(|s| s.quasi_static);
+    let derivative = |t: f64, y: &StateVector, c: &Controls| {
+        if quasi_static {
+            ship.derivative_settled_in(weather, t, y, c)
+        } else {
+            ship.derivative_in(weather, t, y, c)
+        }
+    };
     let mut stepper = match integrator.adaptive_parts() {
         None => match integrator {
             IntegratorChoice::Rk4 { step_s } => Stepper::Rk4(Rk4 { step_s }),
@@ -537,13 +672,14 @@ pub fn simulate(
         samples: vec![Sample {
             t: 0.0,
             y: initial,
-            dydt: ship.derivative_in(weather, 0.0, &initial, &controls(&gear, 0.0)),
+            dydt: derivative(0.0, &initial, &controls(&gear, 0.0)),
         }],
         steering: vec![(0.0, gear)],
         commanded_rate_rps: rate_rps,
         status: RunStatus::Completed,
         executes: vec![0.0],
         cost: RunCost::default(),
+        shaft,
     };
     let mut current = traj.samples[0];
     if let Some(reason) = check_state(ship, &current.y, &current.dydt) {
@@ -577,7 +713,7 @@ pub fn simulate(
             .fold(duration_s, f64::min);
         let mut rhs = |t: f64, y: &StateVector| {
             evaluations.set(evaluations.get() + 1);
-            ship.derivative_in(weather, t, y, &controls(&gear, t))
+            derivative(t, y, &controls(&gear, t))
         };
         let backup = stepper;
         weather.hold_drift_coefficients(&drift_hold_state(&stepper, &current, limit));
@@ -639,8 +775,7 @@ pub fn simulate(
             // is f, and the evaluation is saved.
             if gear.angle_at(current.t).to_bits() != before.to_bits() {
                 evaluations.set(evaluations.get() + 1);
-                current.dydt =
-                    ship.derivative_in(weather, current.t, &current.y, &controls(&gear, current.t));
+                current.dydt = derivative(current.t, &current.y, &controls(&gear, current.t));
             }
             traj.steering.push((current.t, gear));
             traj.executes.push(current.t);
@@ -651,6 +786,9 @@ pub fn simulate(
         rhs_evaluations: evaluations.get(),
         rejected_steps: stepper.rejected(),
     };
+    if quasi_static {
+        record_settled_shaft(ship, &mut traj);
+    }
     traj
 }
 

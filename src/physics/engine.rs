@@ -115,6 +115,42 @@ impl Engine {
         power
     }
 
+    /// Maximum available torque Q_max(n) [N·m] at `rate_rps` > 0, with its slope
+    /// dQ_max/dn [N·m·s]: the same value as [`Engine::max_torque_nm`] (the same operations),
+    /// and the slope of the power law P ∝ nⁱ of the envelope's segment, (i − 1) Q_max/n
+    /// (i = 1 on the constant-torque start, 0 where the power is capped or constant, and 0
+    /// where nothing is available). At a break point it is the slope of the segment above.
+    pub(crate) fn max_torque_and_slope(&self, rate_rps: f64) -> (f64, f64) {
+        if rate_rps.is_nan() || rate_rps <= 0.0 || self.rated_rps <= 0.0 {
+            return (self.max_torque_nm(rate_rps), 0.0);
+        }
+        let speed_pct = 100.0 * rate_rps / self.rated_rps;
+        if speed_pct > SPEED_LIMIT_PERCENT {
+            return (0.0, 0.0);
+        }
+        // The branches and operations of `max_power_w`, keeping the segment's exponent.
+        let pts = self.points();
+        let (power_pct, mut exponent) = if speed_pct <= pts[0].0 {
+            (pts[0].1 * speed_pct / pts[0].0, 1.0)
+        } else if speed_pct >= pts[pts.len() - 1].0 {
+            (pts[pts.len() - 1].1, 0.0)
+        } else {
+            let i = segment_index(pts, |p| p.0 <= speed_pct);
+            let (n0, p0) = pts[i];
+            let exponent = self.segment_exponents()[i];
+            (p0 * (speed_pct / n0).powf(exponent), exponent)
+        };
+        let mut power = self.mcr_w * power_pct / 100.0;
+        if let Some(f) = self.power_limit_fraction
+            && f * self.mcr_w <= power
+        {
+            power = f * self.mcr_w;
+            exponent = 0.0;
+        }
+        let torque = power / (2.0 * PI * rate_rps);
+        (torque, (exponent - 1.0) * torque / rate_rps)
+    }
+
     /// Torque at MCR, Q_MCR = P_MCR/(2π n_MCR) [N·m] (0 for a zero rated speed).
     pub(crate) fn rated_torque_nm(&self) -> f64 {
         if self.rated_rps <= 0.0 {
@@ -167,7 +203,22 @@ pub struct Machinery {
     pub shaft_efficiency: f64,
     /// The charge-air (scavenge-air) fuel limiter, if the ship file gives one.
     pub(crate) charge_air_limiter: Option<ChargeAirLimiter>,
+    /// Whether a run may take the shaft as settled (quasi-static) when its time constants are
+    /// far below the ship's ([`QUASI_STATIC_TIME_SCALE_RATIO`]); `false` keeps the dynamic
+    /// shaft in every run (`weatherly maneuver --dynamic-shaft`). Resolution sets `true`.
+    pub(crate) quasi_static_allowed: bool,
 }
+
+/// How many times the ship's time scale L/U [s] must exceed the shaft's slowest time constant
+/// (the governor's τ, or the shaft's own 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) on the torque limit)
+/// for a run to take the shaft as settled.
+///
+/// Why 5: the settled rate differs from the dynamic one by the lag of a first-order mode,
+/// δn ≈ τ ṅ, and a manoeuvre changes the settled rate over the ship's time scale by a few per
+/// cent at most (the KVLCC2 35° turn: 4.5 % over about 500 s, so δn ≈ 3e-4 n with τ = 2 s); the
+/// mode has settled to e⁻⁵ = 0.7 % of any disturbance within one L/U. The accuracy is tested
+/// against the dynamic shaft at rtol 1e-9 (`tests/quasi_static_shaft.rs`).
+pub const QUASI_STATIC_TIME_SCALE_RATIO: f64 = 5.0;
 
 /// Default charge-air limit curve: (charge-air state s [-], available torque Q_C/Q_MCR [-]).
 ///
@@ -303,6 +354,144 @@ impl Machinery {
         }
     }
 
+    /// The torque limit [N·m] the governor works against at rate `rate_rps` and charge-air
+    /// state `charge_air`: the envelope's Q_max(n), cut at the charge-air limit Q_C(s) when
+    /// there is a limiter (the same limit as [`Machinery::operating_point`] clamps at).
+    pub(crate) fn torque_limit_nm(&self, engine: &Engine, rate_rps: f64, charge_air: f64) -> f64 {
+        let limit = engine.max_torque_nm(rate_rps);
+        match &self.charge_air_limiter {
+            Some(c) => (c.torque_fraction(charge_air) * engine.rated_torque_nm()).min(limit),
+            None => limit,
+        }
+    }
+
+    /// The torque limit of [`Machinery::torque_limit_nm`] with its slope d/dn [N·m·s] (0 on
+    /// the charge-air limit, which does not vary with n).
+    fn torque_limit_and_slope(
+        &self,
+        engine: &Engine,
+        rate_rps: f64,
+        charge_air: f64,
+    ) -> (f64, f64) {
+        let (limit, slope) = engine.max_torque_and_slope(rate_rps);
+        match &self.charge_air_limiter {
+            Some(c) => {
+                let charge = c.torque_fraction(charge_air) * engine.rated_torque_nm();
+                if charge < limit {
+                    (charge, 0.0)
+                } else {
+                    (limit, slope)
+                }
+            }
+            None => (limit, slope),
+        }
+    }
+
+    /// The settled shaft rate [rev/s]: the rate at which the shaft acceleration of
+    /// [`Machinery::operating_point`] vanishes with the ship's motion and the charge-air state
+    /// held, for the propeller torque Q_P(n) [N·m] and its slope dQ_P/dn [N·m·s] that
+    /// `propeller_torque_nm` gives at a rate n.
+    /// It is the shaft of the limit I → 0 in 2πI ṅ = η_S Q_E − Q_P:
+    /// - the commanded rate n_c itself, exactly, while the governor holds it within its limits
+    ///   (0 ≤ Q_P(n_c)/η_S ≤ Q_lim(n_c, s));
+    /// - on the torque limit, the n < n_c at which η_S Q_lim(n, s) = Q_P(n) (the heavy running
+    ///   of a turn at reduced speed);
+    /// - with the propeller driven by the water at n_c (Q_P(n_c) < 0, the engine cut to zero
+    ///   torque), the n > n_c at which Q_P(n) = 0.
+    ///
+    /// On the torque limit the root is found by Newton's method on ln(η_S Q_lim) − ln Q_P in
+    /// ln n (exact in one step where both are power laws of n, as the envelope's segments and,
+    /// nearly, the propeller's n² K_Q are), to 1e-14 of the rate; where that fails (a limit of
+    /// zero beyond the speed limit, a root outside (0, n_c)) and for the driven propeller, by
+    /// the secant method within brackets that a bisection falls back on. For n_c ≤ 0 the
+    /// result is 0 (the engine is not reversed). Total and finite for finite input.
+    pub(crate) fn settled_rate_rps(
+        &self,
+        engine: &Engine,
+        commanded_rps: f64,
+        charge_air: f64,
+        propeller_torque_nm: impl Fn(f64) -> (f64, f64),
+    ) -> f64 {
+        if !commanded_rps.is_finite() || commanded_rps <= 0.0 {
+            return 0.0;
+        }
+        let eta = self.shaft_efficiency;
+        let (q_c, dq_c) = propeller_torque_nm(commanded_rps);
+        let (limit_c, dlimit_c) = self.torque_limit_and_slope(engine, commanded_rps, charge_air);
+        if !q_c.is_finite() {
+            return commanded_rps;
+        }
+        if q_c >= 0.0 && q_c / eta <= limit_c {
+            return commanded_rps;
+        }
+        if q_c > 0.0 {
+            // First a Newton step in ln n on φ = ln(η Q_lim) − ln Q_P, exact where both are
+            // power laws; then Newton's method on g = η Q_lim − Q_P, which is decreasing and,
+            // with Q_P growing faster than Q_lim, concave: from above the root its steps
+            // approach the root from above and converge quadratically.
+            let dphi = commanded_rps * (dlimit_c / limit_c - dq_c / q_c);
+            let mut n = commanded_rps * (-(eta * limit_c / q_c).ln() / dphi).exp();
+            for _ in 0..12 {
+                if !(n > 0.0 && n <= commanded_rps) {
+                    break;
+                }
+                let (q, dq) = propeller_torque_nm(n);
+                let (limit, dlimit) = self.torque_limit_and_slope(engine, n, charge_air);
+                let slope = eta * dlimit - dq;
+                let step = -(eta * limit - q) / slope;
+                if !(step.is_finite() && slope < 0.0) {
+                    break;
+                }
+                let next = n + step;
+                if step.abs() <= 1e-14 * n {
+                    if next > 0.0 && next <= commanded_rps {
+                        return next;
+                    }
+                    break;
+                }
+                n = next;
+            }
+            // On the torque limit: g(n) = η Q_lim(n) − Q_P(n) < 0 at n_c, decreasing in n.
+            let g = |n: f64| {
+                eta * self.torque_limit_nm(engine, n, charge_air) - propeller_torque_nm(n).0
+            };
+            // With Q_P ∝ n² and Q_lim held, g vanishes at n_c √(η Q_lim / Q_P).
+            let guess = commanded_rps * (eta * limit_c / q_c).sqrt();
+            let g_c = eta * limit_c - q_c;
+            decreasing_root(g, (commanded_rps, g_c), guess, 0.0, commanded_rps)
+        } else {
+            // Driven by the water: Q_E = 0 and the rate rises until Q_P(n) = 0.
+            let g = |n: f64| -propeller_torque_nm(n).0;
+            let start = (commanded_rps, -q_c);
+            decreasing_root(g, start, 1.01 * commanded_rps, commanded_rps, f64::INFINITY)
+        }
+    }
+
+    /// The shaft's time constants [s] at rate `rate_rps` against the propeller torque
+    /// Q_P(n) [N·m] of `propeller_torque_nm`: (the governor's τ, the shaft's own
+    /// 2πI/(∂Q_P/∂n − η_S ∂Q_max/∂n) on the envelope's torque limit). The second is the longer
+    /// of the two limits' (the charge-air limit does not vary with n); it is infinite where the
+    /// limit grows faster with n than the load (no settling). Derivatives by central
+    /// differences over ±1e-6 of the rate.
+    pub(crate) fn time_constants_s(
+        &self,
+        engine: &Engine,
+        rate_rps: f64,
+        propeller_torque_nm: impl Fn(f64) -> f64,
+    ) -> (f64, f64) {
+        let dn = 1e-6 * rate_rps.abs().max(1e-3);
+        let (lo, hi) = (rate_rps - dn, rate_rps + dn);
+        let dq_load = (propeller_torque_nm(hi) - propeller_torque_nm(lo)) / (2.0 * dn);
+        let dq_limit = (engine.max_torque_nm(hi) - engine.max_torque_nm(lo)) / (2.0 * dn);
+        let slope = dq_load - self.shaft_efficiency * dq_limit.max(0.0);
+        let shaft = if slope > 0.0 {
+            2.0 * PI * self.shaft_inertia_kg_m2 / slope
+        } else {
+            f64::INFINITY
+        };
+        (self.governor_time_constant_s, shaft)
+    }
+
     /// The charge-air state [-] in equilibrium with the load that holds the rate `rate_rps`
     /// steady against the propeller torque `propeller_torque_nm`: the brake-power fraction of
     /// the holding torque Q_P/η_S, cut at the envelope. A run starts there, as a ship that has
@@ -317,6 +506,43 @@ impl Machinery {
             .clamp(0.0, engine.max_torque_nm(rate_rps));
         2.0 * PI * rate_rps.max(0.0) * torque / engine.mcr_w
     }
+}
+
+/// The root of a function `g` that decreases through zero, in (lo, hi), starting from the
+/// point `x0` with its value `g0 = g(x0)` and the guess `x1`: secant steps
+/// while they stay inside the bracket found so far and converge, bisection otherwise. Stops at
+/// a relative change of 1e-14, or after 200 evaluations (the bracket's midpoint is returned);
+/// an upper end `hi` = ∞ is searched by doubling from `x0`.
+fn decreasing_root(g: impl Fn(f64) -> f64, (x0, g0): (f64, f64), x1: f64, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    let (mut xa, mut ga) = (x0, g0);
+    let mut x = x1.clamp(lo, hi.min(f64::MAX));
+    for _ in 0..200 {
+        let gx = g(x);
+        if gx == 0.0 || !gx.is_finite() {
+            return x;
+        }
+        // Narrow the bracket: g > 0 below the root, g < 0 above it.
+        if gx > 0.0 {
+            lo = lo.max(x);
+        } else {
+            hi = hi.min(x);
+        }
+        let secant = x - gx * (x - xa) / (gx - ga);
+        let next = if secant.is_finite() && secant > lo && secant < hi {
+            secant
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            2.0 * x
+        };
+        if (next - x).abs() <= 1e-14 * x.abs() {
+            return next;
+        }
+        (xa, ga) = (x, gx);
+        x = next;
+    }
+    if hi.is_finite() { 0.5 * (lo + hi) } else { x }
 }
 
 #[cfg(test)]
@@ -401,6 +627,7 @@ mod tests {
             governor_time_constant_s: 5.0,
             shaft_efficiency: 0.99,
             charge_air_limiter: None,
+            quasi_static_allowed: true,
         }
     }
 
@@ -428,6 +655,109 @@ mod tests {
         // Commanded far below: no negative (braking) torque.
         let cut = m.operating_point(&e, n, 0.0, 0.1 * q_mcr, 0.0);
         assert_eq!(cut.torque_nm, 0.0);
+    }
+
+    /// A propeller torque Q_P = c n² (J held) with its slope.
+    fn square_law(c: f64) -> impl Fn(f64) -> (f64, f64) {
+        move |n: f64| (c * n * n, 2.0 * c * n)
+    }
+
+    #[test]
+    fn the_settled_rate_is_the_commanded_rate_while_the_governor_holds_it() {
+        let (m, e) = (limited(), engine());
+        let n_c = 0.8 * e.rated_rps;
+        // 0.3 Q_MCR at n_c: below the charge-air limit at s = 0.5 (0.80 Q_MCR) and the
+        // envelope; exactly n_c, not a root found to round-off.
+        let c = 0.3 * e.rated_torque_nm() / (n_c * n_c);
+        assert_eq!(m.settled_rate_rps(&e, n_c, 0.5, square_law(c)), n_c);
+        // The engine is not reversed: nothing settles below zero.
+        assert_eq!(m.settled_rate_rps(&e, -1.0, 0.5, square_law(c)), 0.0);
+    }
+
+    #[test]
+    fn on_the_torque_limit_the_settled_rate_balances_the_limit_and_the_dynamic_shaft_rests() {
+        let e = engine();
+        let q_mcr = e.rated_torque_nm();
+        let n_c = e.rated_rps;
+        // Heavy running, 1.3 Q_MCR at n_c: on the charge-air limit (s = 0.25: 0.55 Q_MCR,
+        // constant in n, so n = n_c √(0.99·0.55/1.3) = 0.647 n_c, where the envelope allows
+        // 0.65 Q_MCR) and, without a limiter, on the envelope (Q_max ∝ n^1.09 between 60 and
+        // 96 % speed).
+        let c = 1.3 * q_mcr / (n_c * n_c);
+        let on_charge_air = limited().settled_rate_rps(&e, n_c, 0.25, square_law(c));
+        let expected = n_c * (0.99 * 0.55 / 1.3f64).sqrt();
+        assert!(
+            (on_charge_air - expected).abs() < 1e-13 * n_c,
+            "{on_charge_air}"
+        );
+        let on_envelope = machinery().settled_rate_rps(&e, n_c, 0.25, square_law(c));
+        for (m, n) in [(limited(), on_charge_air), (machinery(), on_envelope)] {
+            assert!(n > 0.0 && n < n_c);
+            let op = m.operating_point(&e, n, n_c, c * n * n, 0.25);
+            assert!(op.shaft_acceleration_rps2.abs() < 1e-12, "{op:?}");
+            assert!((0.99 * op.torque_nm - c * n * n).abs() < 1e-12 * q_mcr);
+        }
+        assert!(
+            (0.99 * e.max_torque_nm(on_envelope) - c * on_envelope.powi(2)).abs() < 1e-9 * q_mcr
+        );
+        // A propeller driven by the water at n_c (Q_P < 0): the engine gives no torque and the
+        // rate rises to where the propeller absorbs none, Q_P = c (n² − n₀²) = 0 at n₀.
+        let n0 = 1.2 * n_c;
+        let driven = |n: f64| (c * (n * n - n0 * n0), 2.0 * c * n);
+        let freewheel = machinery().settled_rate_rps(&e, n_c, 0.5, driven);
+        assert!((freewheel - n0).abs() < 1e-12 * n0, "{freewheel}");
+    }
+
+    #[test]
+    fn the_envelope_slope_is_that_of_its_power_law_and_the_torque_is_unchanged() {
+        for line in [EnvelopeLine::Continuous, EnvelopeLine::Transient] {
+            for cap in [None, Some(0.7)] {
+                let e = Engine {
+                    line,
+                    power_limit_fraction: cap,
+                    ..engine()
+                };
+                for k in 1..=1100 {
+                    let n = e.rated_rps * k as f64 / 1000.0;
+                    let (q, slope) = e.max_torque_and_slope(n);
+                    assert_eq!(q.to_bits(), e.max_torque_nm(n).to_bits(), "{n}");
+                    // Away from the break points (±0.01 %) the slope is the derivative.
+                    let pct = 100.0 * n / e.rated_rps;
+                    let near_kink = e.points().iter().any(|p| (p.0 - pct).abs() < 0.2)
+                        || (pct - SPEED_LIMIT_PERCENT).abs() < 0.2
+                        || cap.is_some_and(|f| (2.0 * PI * n * q / e.mcr_w - f).abs() < 0.01);
+                    if !near_kink {
+                        let dn = 1e-6 * n;
+                        let fd = (e.max_torque_nm(n + dn) - e.max_torque_nm(n - dn)) / (2.0 * dn);
+                        assert!(
+                            (slope - fd).abs() <= 1e-5 * q / n,
+                            "{n}: {slope} against {fd}"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            engine().max_torque_and_slope(0.0),
+            (engine().max_torque_nm(0.0), 0.0)
+        );
+    }
+
+    #[test]
+    fn the_shaft_time_constant_on_the_limit_is_the_inertia_over_the_net_torque_slope() {
+        let (m, e) = (machinery(), engine());
+        let n = 0.8 * e.rated_rps;
+        let c = 0.6 * e.rated_torque_nm() / (n * n);
+        let (governor, shaft) = m.time_constants_s(&e, n, |n| c * n * n);
+        assert_eq!(governor, 5.0);
+        // 2πI / (2cn − η·1.09·Q_max/n) at 80 % speed (exponent ln(96/36)/ln(96/60) = 2.087).
+        let exponent = (96.0f64 / 36.0).ln() / (96.0f64 / 60.0).ln();
+        let slope = 2.0 * c * n - 0.99 * (exponent - 1.0) * e.max_torque_nm(n) / n;
+        let expected = 2.0 * PI * 8.0e5 / slope;
+        assert!(
+            (shaft - expected).abs() < 1e-6 * expected,
+            "{shaft} against {expected}"
+        );
     }
 
     #[test]

@@ -1122,6 +1122,7 @@ fn resolve_engine(
             Some(l) => resolve_charge_air_limiter(c, l)?,
             None => None,
         },
+        quasi_static_allowed: true,
     };
     Ok((engine, Some(machinery)))
 }
