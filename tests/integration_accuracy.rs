@@ -2,9 +2,11 @@
 //! (`escape_one_hour_full`) times: KVLCC2 from 5 kn with the beam storm of
 //! `studies/environments/beam-sea-storm.toml` (Hs 6 m, 200 components, Newman drift, NPD gusts
 //! and 40 kn wind), engine, governor and shaft simulated, autopilot turning to head seas, one
-//! hour. The default settings must reproduce the same run integrated at rtol 1e-9 with
-//! Dormand–Prince 5(4) after the hour: position within 0.1 % of the distance run, heading
-//! within 0.5°, speed made good within 0.01 kn.
+//! hour. The default settings (Dormand–Prince 5(4) at rtol 1e-6, the Newman drift
+//! coefficients held once per step) must reproduce the same run integrated at rtol 1e-9 with
+//! Dormand–Prince 5(4) and the coefficients formed at every evaluation after the hour:
+//! position within 0.1 % of the distance run, heading within 0.5°, speed made good within
+//! 0.01 kn.
 
 mod common;
 
@@ -15,13 +17,23 @@ use weatherly::physics::state::{IX_EAST, IX_HEADING, IX_NORTH};
 use weatherly::scenario::{self, Scenario, ScenarioRun};
 use weatherly::units::knots_to_mps;
 
-/// The escape with the default settings, or with `integrator`.
+/// The escape with the default settings, or with `integrator` and the drift coefficients
+/// formed at every evaluation (the exact reference).
 fn escape(integrator: Option<IntegratorChoice>) -> ScenarioRun {
     let ship = common::ship("kvlcc2.toml");
-    let env = weatherly::envfile::load(&common::repo_path(
-        "studies/environments/beam-sea-storm.toml",
-    ))
-    .unwrap();
+    let path = common::repo_path("studies/environments/beam-sea-storm.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if integrator.is_some() {
+        assert!(
+            text.contains("drift = \"newman\""),
+            "the storm uses Newman's drift"
+        );
+        text = text.replace(
+            "drift = \"newman\"",
+            "drift = \"newman\"\ndrift_coefficients = \"per_evaluation\"",
+        );
+    }
+    let env = weatherly::envfile::parse(&text, &path).unwrap();
     let weather = env.weather_for(&ship, 0, 3600.0).unwrap();
     let mut sc = Scenario::escape(&ship, 90f64.to_radians(), 0.0);
     if let Some(i) = integrator {
