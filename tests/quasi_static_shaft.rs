@@ -243,6 +243,22 @@ fn fixed_steps_sampled_pilots_and_start_up_runs_keep_the_dynamic_shaft() {
     let start_up = run(0.8 * rate, &mut Hold);
     assert!(run(rate, &mut Hold).shaft.unwrap().quasi_static);
     assert!(!start_up.shaft.unwrap().quasi_static);
+    // From rest the ship's time scale Lpp/U is unbounded, which says nothing about the shaft
+    // being fast: the shaft stays dynamic (at half the rate, where the governor holds it at
+    // rest, so the run starts settled).
+    let at_rest = simulate::simulate(
+        &ship,
+        &Weather::calm(),
+        MotionState::straight_ahead(0.0, 0.0)
+            .with_propeller_rate(0.5 * rate)
+            .to_vector(),
+        0.5 * rate,
+        &mut Hold,
+        IntegratorChoice::default(),
+        30.0,
+        DEFAULT_MAX_STEPS,
+    );
+    assert!(!at_rest.shaft.unwrap().quasi_static);
     // Without an engine the rate is fixed and there is no shaft to treat.
     let mut fixed = ship.clone();
     fixed.machinery = None;

@@ -320,14 +320,15 @@ pub struct RunCost {
 /// The shaft is taken as settled (quasi-static: the rate is the settled rate of
 /// `Machinery::settled_rate_rps` at every evaluation, no state of its own) when all of
 /// - the ship allows it (not [`ShipModel::force_dynamic_shaft`]);
-/// - the integrator is adaptive and no sampled pilot ends the steps: only then would the
+/// - the integrator is the adaptive Dormand–Prince 5(4) and no sampled pilot ends the steps: only then would the
 ///   settled shaft mode, not the accuracy, limit an explicit step (measured on the KVLCC2 35°
 ///   turn: 588 steps with the dynamic shaft, 160 without machinery). An autopilot's 1-s samples
 ///   and fixed RK4 steps keep the dynamic shaft, at no extra cost;
 /// - the run starts at the settled rate (to 1e-9 of it), so that no start-up transient of the
 ///   governor or shaft is skipped (an acceleration from a lower rate keeps the dynamic shaft);
 /// - the slower of the governor's and the shaft's own time constants is at most
-///   1/[`QUASI_STATIC_TIME_SCALE_RATIO`] of the ship's time scale Lpp/U at the start.
+///   1/[`QUASI_STATIC_TIME_SCALE_RATIO`] of the ship's time scale Lpp/U at the start, and the
+///   ship is moving (Lpp/U finite).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShaftTreatment {
     /// Whether the shaft was taken as settled.
@@ -389,7 +390,10 @@ pub(crate) fn shaft_treatment(
         shaft_time_constant_s: shaft,
         ship_time_scale_s,
     };
+    // From rest (or a non-finite speed) Lpp/U is unbounded and says nothing about the shaft
+    // being fast against the ship: keep the dynamic shaft.
     let quasi_static = ship.quasi_static_shaft_allowed()
+        && ship_time_scale_s.is_finite()
         && matches!(integrator, IntegratorChoice::Adaptive { .. })
         && !sampled
         && starts_settled

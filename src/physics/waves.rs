@@ -64,16 +64,19 @@ pub enum WaveDriftMode {
 /// speed barely move, while the wave phases ϑ_i turn by up to ω_i·h. `PerStep` forms the
 /// coefficients once per step, at the step's middle predicted from its start state and rate
 /// (the time-stepping driver calls [`WaveDrift::hold_drift_coefficients`]), and each stage
-/// evaluates only the phases, their sine and cosine and the sums: the coefficients' error is
-/// of second order in the step (on the 1-h KVLCC2 beam-storm escape the end position moves
-/// by 0.024 % of the distance run, the heading by 0.004°; held at the step's start, 0.27 %).
+/// evaluates only the phases, their sine and cosine and the sums. The hold is an
+/// approximation of first order in the step, not second: the step's first stage is the last
+/// derivative of the previous step, formed under that step's hold, and a step that the error
+/// control shortens keeps the hold of its first try. Measured on the 1-h KVLCC2 beam-storm
+/// escape, the end position moves by 0.024 % of the distance run and the heading by 0.004°
+/// (held at the step's start instead, 0.27 %).
 /// At the held heading and speed the loads are bit-identical to `PerEvaluation`'s. `PerEvaluation` interpolates at every evaluation (the drift of earlier
 /// versions). Only [`WaveDriftMode::Newman`] is affected: the mean mode has no roots to take,
 /// and the full QTF interpolates only between two heading slices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DriftCoefficientUpdate {
-    /// Once per integrator step, at the step's start state.
+    /// Once per integrator step, at the step's predicted middle.
     #[default]
     PerStep,
     /// At every evaluation of the loads.
