@@ -149,6 +149,73 @@ fn step_factor(err: f64, exponent: f64) -> f64 {
     }
 }
 
+/// The step control of an embedded pair, borrowed from the integrator for one step.
+struct EmbeddedControl<'a, const N: usize> {
+    rtol: f64,
+    atol: &'a [f64; N],
+    max_step_s: f64,
+    proposed_step_s: &'a mut f64,
+    rejected: &'a mut usize,
+    /// Exponent of the step factor: 1/(q + 1) for the pair's lower order q.
+    exponent: f64,
+}
+
+/// One accepted step of an embedded pair from `(t, y)`, ending at or before `t_limit`:
+/// `try_step(h, t1)` takes a step of length h ending at t1 and returns the higher-order
+/// solution, f there and the error estimate per component. The RMS over components of
+/// e_i / (atol_i + rtol·max(|y0_i|, |y1_i|)) decides: accepted when ≤ 1 (or at the smallest
+/// step), else retried shorter, with [`step_factor`] setting the next proposal either way.
+fn embedded_step<const N: usize>(
+    control: EmbeddedControl<'_, N>,
+    t: f64,
+    y: &[f64; N],
+    t_limit: f64,
+    mut try_step: impl FnMut(f64, f64) -> ([f64; N], [f64; N], [f64; N]),
+) -> Step<N> {
+    let EmbeddedControl {
+        rtol,
+        atol,
+        max_step_s,
+        proposed_step_s,
+        rejected,
+        exponent,
+    } = control;
+    let mut attempts = 0;
+    loop {
+        attempts += 1;
+        let remaining = t_limit - t;
+        let proposal = proposed_step_s.min(max_step_s);
+        let truncated = remaining <= proposal;
+        let h = if truncated { remaining } else { proposal };
+        // Land exactly on the limit, not a rounding error away from it.
+        let t1 = if truncated { t_limit } else { t + h };
+        let (y1, f1, error) = try_step(h, t1);
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = atol[i] + rtol * y[i].abs().max(y1[i].abs());
+            sum += (error[i] / scale).powi(2);
+        }
+        let err = (sum / N as f64).sqrt();
+        let factor = step_factor(err, exponent);
+        if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
+            let next = h * factor;
+            *proposed_step_s = if truncated && next > h {
+                proposal.max(next)
+            } else {
+                next.max(MIN_ADAPTIVE_STEP_S)
+            };
+            return Step {
+                t: t1,
+                y: y1,
+                dydt: f1,
+                attempts,
+            };
+        }
+        *rejected += 1;
+        *proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
+    }
+}
+
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(&[f64; N], f64)]) -> [f64; N] {
     let mut out = *y;
     for (k, a) in terms {
@@ -224,91 +291,76 @@ impl<const N: usize> DormandPrince<N> {
         t_limit: f64,
     ) -> Step<N> {
         use dp::{A, C, E};
-        let mut attempts = 0;
-        loop {
-            attempts += 1;
-            let remaining = t_limit - t;
-            let proposal = self.proposed_step_s.min(self.max_step_s);
-            let truncated = remaining <= proposal;
-            let h = if truncated { remaining } else { proposal };
-            let k1 = *dydt;
-            let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A[1][0])]));
-            let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k1, A[2][0]), (&k2, A[2][1])]));
-            let k4 = f(
-                t + C[3] * h,
-                &axpy(y, h, &[(&k1, A[3][0]), (&k2, A[3][1]), (&k3, A[3][2])]),
-            );
-            let k5 = f(
-                t + C[4] * h,
-                &axpy(
+        embedded_step(
+            EmbeddedControl {
+                rtol: self.rtol,
+                atol: &self.atol,
+                max_step_s: self.max_step_s,
+                proposed_step_s: &mut self.proposed_step_s,
+                rejected: &mut self.rejected,
+                exponent: 0.2,
+            },
+            t,
+            y,
+            t_limit,
+            |h, t1| {
+                let k1 = *dydt;
+                let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A[1][0])]));
+                let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k1, A[2][0]), (&k2, A[2][1])]));
+                let k4 = f(
+                    t + C[3] * h,
+                    &axpy(y, h, &[(&k1, A[3][0]), (&k2, A[3][1]), (&k3, A[3][2])]),
+                );
+                let k5 = f(
+                    t + C[4] * h,
+                    &axpy(
+                        y,
+                        h,
+                        &[
+                            (&k1, A[4][0]),
+                            (&k2, A[4][1]),
+                            (&k3, A[4][2]),
+                            (&k4, A[4][3]),
+                        ],
+                    ),
+                );
+                let k6 = f(
+                    t + h,
+                    &axpy(
+                        y,
+                        h,
+                        &[
+                            (&k1, A[5][0]),
+                            (&k2, A[5][1]),
+                            (&k3, A[5][2]),
+                            (&k4, A[5][3]),
+                            (&k5, A[5][4]),
+                        ],
+                    ),
+                );
+                let y1 = axpy(
                     y,
                     h,
                     &[
-                        (&k1, A[4][0]),
-                        (&k2, A[4][1]),
-                        (&k3, A[4][2]),
-                        (&k4, A[4][3]),
+                        (&k1, A[6][0]),
+                        (&k3, A[6][2]),
+                        (&k4, A[6][3]),
+                        (&k5, A[6][4]),
+                        (&k6, A[6][5]),
                     ],
-                ),
-            );
-            let k6 = f(
-                t + h,
-                &axpy(
-                    y,
-                    h,
-                    &[
-                        (&k1, A[5][0]),
-                        (&k2, A[5][1]),
-                        (&k3, A[5][2]),
-                        (&k4, A[5][3]),
-                        (&k5, A[5][4]),
-                    ],
-                ),
-            );
-            let y1 = axpy(
-                y,
-                h,
-                &[
-                    (&k1, A[6][0]),
-                    (&k3, A[6][2]),
-                    (&k4, A[6][3]),
-                    (&k5, A[6][4]),
-                    (&k6, A[6][5]),
-                ],
-            );
-            let t1 = if truncated { t_limit } else { t + h };
-            let k7 = f(t1, &y1);
-            let mut sum = 0.0;
-            for i in 0..N {
-                let e = h
-                    * (E[0] * k1[i]
+                );
+                let k7 = f(t1, &y1);
+                let error = std::array::from_fn(|i| {
+                    h * (E[0] * k1[i]
                         + E[2] * k3[i]
                         + E[3] * k4[i]
                         + E[4] * k5[i]
                         + E[5] * k6[i]
-                        + E[6] * k7[i]);
-                let scale = self.atol[i] + self.rtol * y[i].abs().max(y1[i].abs());
-                sum += (e / scale).powi(2);
-            }
-            let err = (sum / N as f64).sqrt();
-            let factor = step_factor(err, 0.2);
-            if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
-                let next = h * factor;
-                self.proposed_step_s = if truncated && next > h {
-                    proposal.max(next)
-                } else {
-                    next.max(MIN_ADAPTIVE_STEP_S)
-                };
-                return Step {
-                    t: t1,
-                    y: y1,
-                    dydt: k7,
-                    attempts,
-                };
-            }
-            self.rejected += 1;
-            self.proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
-        }
+                        + E[6] * k7[i])
+                });
+                (y1, k7, error)
+            },
+        )
     }
 }
 
@@ -334,44 +386,30 @@ impl<const N: usize> BogackiShampine<N> {
         t_limit: f64,
     ) -> Step<N> {
         use bs::{A21, A32, B, C, E};
-        let mut attempts = 0;
-        loop {
-            attempts += 1;
-            let remaining = t_limit - t;
-            let proposal = self.proposed_step_s.min(self.max_step_s);
-            let truncated = remaining <= proposal;
-            let h = if truncated { remaining } else { proposal };
-            let k1 = *dydt;
-            let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A21)]));
-            let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k2, A32)]));
-            let y1 = axpy(y, h, &[(&k1, B[0]), (&k2, B[1]), (&k3, B[2])]);
-            let t1 = if truncated { t_limit } else { t + h };
-            let k4 = f(t1, &y1);
-            let mut sum = 0.0;
-            for i in 0..N {
-                let e = h * (E[0] * k1[i] + E[1] * k2[i] + E[2] * k3[i] + E[3] * k4[i]);
-                let scale = self.atol[i] + self.rtol * y[i].abs().max(y1[i].abs());
-                sum += (e / scale).powi(2);
-            }
-            let err = (sum / N as f64).sqrt();
-            let factor = step_factor(err, 1.0 / 3.0);
-            if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
-                let next = h * factor;
-                self.proposed_step_s = if truncated && next > h {
-                    proposal.max(next)
-                } else {
-                    next.max(MIN_ADAPTIVE_STEP_S)
-                };
-                return Step {
-                    t: t1,
-                    y: y1,
-                    dydt: k4,
-                    attempts,
-                };
-            }
-            self.rejected += 1;
-            self.proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
-        }
+        embedded_step(
+            EmbeddedControl {
+                rtol: self.rtol,
+                atol: &self.atol,
+                max_step_s: self.max_step_s,
+                proposed_step_s: &mut self.proposed_step_s,
+                rejected: &mut self.rejected,
+                exponent: 1.0 / 3.0,
+            },
+            t,
+            y,
+            t_limit,
+            |h, t1| {
+                let k1 = *dydt;
+                let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A21)]));
+                let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k2, A32)]));
+                let y1 = axpy(y, h, &[(&k1, B[0]), (&k2, B[1]), (&k3, B[2])]);
+                let k4 = f(t1, &y1);
+                let error = std::array::from_fn(|i| {
+                    h * (E[0] * k1[i] + E[1] * k2[i] + E[2] * k3[i] + E[3] * k4[i])
+                });
+                (y1, k4, error)
+            },
+        )
     }
 }
 
