@@ -224,15 +224,7 @@ impl WaveDrift {
         {
             return;
         }
-        let corners = self.corners(heading_rad, table_speed_mps);
-        let mut live: [(&Slot, f64); 4] = [(self.slot(corners[0].0), corners[0].1); 4];
-        let mut count = 0;
-        for &(slot, w) in &corners {
-            if w != 0.0 {
-                live[count] = (self.slot(slot), w);
-                count += 1;
-            }
-        }
+        let (live, count) = self.live_corners(heading_rad, table_speed_mps);
         let live = &live[..count];
         let mut held = self.held.borrow_mut();
         held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
@@ -287,6 +279,21 @@ impl WaveDrift {
             (slot(s1, k0), ws * (1.0 - wk)),
             (slot(s1, k1), ws * wk),
         ]
+    }
+
+    /// The interpolation corners of (`heading_rad`, `speed_mps`) that carry weight: their slots
+    /// (computed on first use) and weights, the first `count` of the array.
+    fn live_corners(&self, heading_rad: f64, speed_mps: f64) -> ([(&Slot, f64); 4], usize) {
+        let corners = self.corners(heading_rad, speed_mps);
+        let mut live: [(&Slot, f64); 4] = [(self.slot(corners[0].0), corners[0].1); 4];
+        let mut count = 0;
+        for &(slot, w) in &corners {
+            if w != 0.0 {
+                live[count] = (self.slot(slot), w);
+                count += 1;
+            }
+        }
+        (live, count)
     }
 
     /// The coefficients of every component at heading-grid point `slot` (computed once).
@@ -357,15 +364,7 @@ impl WaveDrift {
                 return self.newman_held(&held, t_s, north_m, east_m);
             }
         }
-        let corners = self.corners(heading_rad, speed_mps);
-        let mut live: [(&Slot, f64); 4] = [(self.slot(corners[0].0), corners[0].1); 4];
-        let mut count = 0;
-        for &(slot, w) in &corners {
-            if w != 0.0 {
-                live[count] = (self.slot(slot), w);
-                count += 1;
-            }
-        }
+        let (live, count) = self.live_corners(heading_rad, speed_mps);
         let live = &live[..count];
         let mut out = [0.0; WAVE_DRIFT_DOF];
         if self.mode == WaveDriftMode::Mean {
@@ -403,6 +402,28 @@ impl WaveDrift {
         self.newman(live, t_s, north_m, east_m)
     }
 
+    /// sin ϑ_m and cos ϑ_m of the components `range` (at most CHUNK) into the first
+    /// `range.len()` entries of `sin` and `cos`: [`WaveDrift::phase_at`] on slices, which
+    /// without per-element bounds checks vectorises.
+    #[inline(always)]
+    fn block_sin_cos(
+        &self,
+        range: std::ops::Range<usize>,
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+        sin: &mut [f64; CHUNK],
+        cos: &mut [f64; CHUNK],
+    ) {
+        let width = range.len();
+        let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
+        let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
+        for l in 0..width {
+            let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
+            (sin[l], cos[l]) = fast_sin_cos(theta);
+        }
+    }
+
     /// Newman's approximation in Standing's form: per dof the sums Σ a√T± cos ϑ and
     /// Σ a√T± sin ϑ, where a²T is first interpolated between the grid corners and the signed
     /// root taken after. (Interpolating a√T± instead gives (Σ w √T)² ≤ Σ w T by Jensen's
@@ -426,14 +447,7 @@ impl WaveDrift {
         let mut m0 = 0;
         while m0 < n {
             let width = CHUNK.min(n - m0);
-            let range = m0..m0 + width;
-            // `phase_at` on slices: without per-element bounds checks the loop vectorises.
-            let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
-            let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
-            for l in 0..width {
-                let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
-                (sin[l], cos[l]) = fast_sin_cos(theta);
-            }
+            self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
                 let has = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
                 if !has[0] && !has[1] {
@@ -483,13 +497,7 @@ impl WaveDrift {
         let mut m0 = 0;
         while m0 < n {
             let width = CHUNK.min(n - m0);
-            let range = m0..m0 + width;
-            let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
-            let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
-            for l in 0..width {
-                let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
-                (sin[l], cos[l]) = fast_sin_cos(theta);
-            }
+            self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
                 for sign in 0..2 {
                     if held.has[d][sign] {
