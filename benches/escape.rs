@@ -8,6 +8,8 @@
 //!   the MCR speed) and with the rudder held amidships.
 //! - `escape_one_hour_no_engine`, `escape_one_hour_no_autopilot`: one of the two removed, to
 //!   show which costs what.
+//! - `escape_one_hour_full_interpolated_drift`: the full run with the Newman loads interpolated
+//!   in time between step nodes (`drift_coefficients = "interpolated_in_time"`).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -18,6 +20,7 @@ use weatherly::maneuver::simulate::{
 };
 use weatherly::physics::ship::ShipModel;
 use weatherly::physics::state::{MotionState, StateVector};
+use weatherly::physics::waves::DriftCoefficientUpdate;
 use weatherly::physics::weather::Weather;
 use weatherly::scenario::{self, Scenario};
 
@@ -102,10 +105,26 @@ fn escape(c: &mut Criterion) {
         bare(&ship).samples.len() - 1,
         bare(&bare_ship).samples.len() - 1
     );
+    // The same run with the drift loads interpolated in time between step nodes
+    // (`drift_coefficients = "interpolated_in_time"`, not the default).
+    let mut interpolated = weather.clone();
+    interpolated.waves = interpolated
+        .waves
+        .map(|w| w.with_coefficient_update(DriftCoefficientUpdate::InterpolatedInTime));
+    let t = scenario::run(&ship, &interpolated, from, &sc, full_ahead).trajectory;
+    eprintln!(
+        "full, interpolated_in_time drift: {} steps, {} rejected, {} right-hand-side evaluations",
+        t.samples.len() - 1,
+        t.cost.rejected_steps,
+        t.cost.rhs_evaluations
+    );
     let mut group = c.benchmark_group("escape");
     group.sample_size(20);
     group.bench_function("escape_one_hour_full", |b| {
         b.iter(|| scenario::run(black_box(&ship), &weather, from, &sc, full_ahead))
+    });
+    group.bench_function("escape_one_hour_full_interpolated_drift", |b| {
+        b.iter(|| scenario::run(black_box(&ship), &interpolated, from, &sc, full_ahead))
     });
     group.bench_function("escape_one_hour_no_engine", |b| {
         b.iter(|| scenario::run(black_box(&bare_ship), &weather, from, &sc, full_ahead))

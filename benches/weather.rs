@@ -71,6 +71,31 @@ fn drift_synthesis(c: &mut Criterion) {
         })
     });
     waves.release_drift_coefficients();
+    // The loads interpolated in time (`drift_coefficients = "interpolated_in_time"`): the
+    // driver evaluates one node per node interval (the loads with their first and second time
+    // derivatives, and at the end node the RMS difference frequency that spaces the next
+    // step's nodes); the stages between read a polynomial.
+    let node = |t_s: f64| weatherly::physics::waves::DriftNode {
+        t_s,
+        north_m: 12.0 + 2.0 * t_s,
+        east_m: -3.0,
+        heading_rad: 0.3,
+        table_speed_mps: 2.0,
+        north_rate_mps: 2.0,
+        east_rate_mps: 0.0,
+    };
+    let timed = waves.clone().with_coefficient_update(
+        weatherly::physics::waves::DriftCoefficientUpdate::InterpolatedInTime,
+    );
+    let mut start_s = 0.0;
+    c.bench_function("drift_nodes_200_components_two_nodes", |b| {
+        b.iter(|| {
+            // A new start each time, so that both nodes are evaluated: the cost of two nodes.
+            start_s += 10.0;
+            timed.release_drift_coefficients();
+            timed.hold_drift_nodes(&node(black_box(start_s)), &node(start_s + 0.05));
+        })
+    });
 }
 
 fn one_hour_run(c: &mut Criterion) {

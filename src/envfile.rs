@@ -7,7 +7,7 @@
 //! from_deg = 0.0                # true direction the waves come from (meteorological)
 //! components = 200              # number of regular wave components
 //! drift = "newman"              # "newman" (default), "mean" or "qtf" (full QTF; long-crested seas only)
-//! drift_coefficients = "per_step"  # Newman coefficients once per integrator step (default) or "per_evaluation"
+//! drift_coefficients = "per_step"  # Newman coefficients once per integrator step (default), "per_evaluation" or "interpolated_in_time"
 //! [waves.spectrum]
 //! model = "jonswap"             # jonswap | pierson_moskowitz | bretschneider | ittc | ochi_hubble | regular (height_m, period_s)
 //!                               # | tabulated (omega_rad_s and s_m2_s_rad arrays, or file = "x.csv" beside this file)

@@ -1,8 +1,17 @@
-//! The Newman drift coefficients held once per integrator step (`drift_coefficients =
-//! "per_step"`, the default) against forming them at every evaluation (`"per_evaluation"`):
-//! the one-hour storm escape of `benches/escape.rs` (KVLCC2, the beam storm of
-//! `studies/environments/beam-sea-storm.toml`, 200 components, engine and governor, autopilot
-//! turning to head seas) must end at the same place and heading.
+//! How the Newman drift is updated within an integrator step (`drift_coefficients`): the
+//! coefficients held once per step (`"per_step"`, the default) and the loads interpolated in
+//! time between step nodes (`"interpolated_in_time"`), each against forming everything at every
+//! evaluation (`"per_evaluation"`) with the integrator at rtol 1e-9. The runs are the one-hour
+//! storm escape of `benches/escape.rs` (KVLCC2, 200 components, engine and governor, autopilot
+//! turning to head seas) in the beam storm of `studies/environments/beam-sea-storm.toml`, the
+//! same storm with a short peak period, and the head-sea escape of `imo-adverse-head.toml`
+//! (keeping head seas): each must end at the same place and heading.
+//!
+//! The accuracy budget of the escape is 0.1 % of the distance run and 0.5° of heading against
+//! the rtol 1e-9 reference, shared with the integrator's own error (about 0.1 m and 0.0002° at
+//! the default rtol 1e-6 in the beam storm). The default drift update may spend 40 % of the
+//! position budget and 10 % of the heading budget; the coarser `interpolated_in_time` 70 % and
+//! 10 %.
 
 use std::path::Path;
 
@@ -15,12 +24,44 @@ fn repo(p: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
 }
 
-/// The escape of `benches/escape.rs` with the coefficients formed `update`, at relative
-/// tolerance `rtol`, for `duration_s`.
-fn escape(update: &str, rtol: f64, duration_s: f64) -> (Trajectory, DriftCoefficientUpdate) {
+/// A sea for the escape: the environment file, a text substitution on it, and the initial
+/// weather angle on the bow and the target [deg].
+struct Sea {
+    file: &'static str,
+    replace: Option<(&'static str, &'static str)>,
+    initial_on_bow_deg: f64,
+}
+
+const BEAM_STORM: Sea = Sea {
+    file: "studies/environments/beam-sea-storm.toml",
+    replace: None,
+    initial_on_bow_deg: 90.0,
+};
+
+/// The beam storm with T_p 7 s instead of 11 s: shorter waves, larger wavenumbers and so
+/// faster encounter-frequency differences for the same ship speed.
+const SHORT_BEAM_STORM: Sea = Sea {
+    file: "studies/environments/beam-sea-storm.toml",
+    replace: Some(("tp_s = 11.0", "tp_s = 7.0")),
+    initial_on_bow_deg: 90.0,
+};
+
+const HEAD_SEA: Sea = Sea {
+    file: "studies/environments/imo-adverse-head.toml",
+    replace: None,
+    initial_on_bow_deg: 20.0,
+};
+
+/// The escape in `sea` with the drift updated `update`, at relative tolerance `rtol`.
+fn escape(sea: &Sea, update: &str, rtol: f64) -> (Trajectory, DriftCoefficientUpdate) {
+    let duration_s = 3600.0;
     let ship = weatherly::shipfile::load(&repo("studies/ships/kvlcc2.toml")).unwrap();
-    let path = repo("studies/environments/beam-sea-storm.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
+    let path = repo(sea.file);
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if let Some((from, to)) = sea.replace {
+        assert!(text.contains(from), "{} has {from}", sea.file);
+        text = text.replace(from, to);
+    }
     assert!(
         text.contains("drift = \"newman\""),
         "the storm uses Newman's drift"
@@ -31,61 +72,101 @@ fn escape(update: &str, rtol: f64, duration_s: f64) -> (Trajectory, DriftCoeffic
     );
     let env = weatherly::envfile::parse(&text, &path).unwrap();
     let weather = env.weather_for(&ship, 0, duration_s).unwrap();
-    let held = weather.waves.as_ref().unwrap().coefficient_update();
+    let used = weather.waves.as_ref().unwrap().coefficient_update();
     let from = env.weather_from_rad();
-    let mut sc = Scenario::escape(&ship, 90f64.to_radians(), 0.0);
+    let mut sc = Scenario::escape(&ship, sea.initial_on_bow_deg.to_radians(), 0.0);
     sc.duration_s = duration_s;
     sc.integrator = IntegratorChoice::Adaptive {
         rtol,
         max_step_s: weatherly::maneuver::simulate::DEFAULT_MAX_STEP_S,
     };
     let full_ahead = sc.commanded_rate_rps(&ship).unwrap();
-    (
-        scenario::run(&ship, &weather, from, &sc, full_ahead).trajectory,
-        held,
-    )
+    let traj = scenario::run(&ship, &weather, from, &sc, full_ahead).trajectory;
+    assert!(traj.status.completed(), "{:?}", traj.status);
+    assert_eq!(traj.end_time(), duration_s);
+    (traj, used)
 }
 
-#[test]
-fn holding_the_drift_coefficients_per_step_keeps_the_escape_within_its_tolerance() {
-    // Both at the default integrator tolerance, which the studies run: its own integration
-    // error here is 0.1 m, a twentieth of the held coefficients' effect, so the difference
-    // is the caching's. Debug builds take about 15 s for the pair of one-hour runs.
-    let rtol = weatherly::maneuver::simulate::DEFAULT_RTOL;
-    let duration_s = 3600.0;
-    let (held, held_update) = escape("per_step", rtol, duration_s);
-    let (exact, exact_update) = escape("per_evaluation", rtol, duration_s);
-    assert_eq!(held_update, DriftCoefficientUpdate::PerStep);
-    assert_eq!(exact_update, DriftCoefficientUpdate::PerEvaluation);
-    for t in [&held, &exact] {
-        assert!(t.status.completed(), "{:?}", t.status);
-        assert_eq!(t.end_time(), duration_s);
-    }
-    // Not the same run: the held coefficients change the loads at every stage but the first.
-    assert_ne!(held.samples.last(), exact.samples.last());
-    let (a, b) = (held.state_at(duration_s), exact.state_at(duration_s));
-    let start = exact.samples[0].y;
+/// (distance apart at the end [m], distance run [m], heading apart [deg]) of `update` at the
+/// default tolerance against the per-evaluation reference at rtol 1e-9.
+fn against_reference(sea: &Sea, update: &str, expected: DriftCoefficientUpdate) -> (f64, f64, f64) {
+    let (run, used) = escape(sea, update, weatherly::maneuver::simulate::DEFAULT_RTOL);
+    let (reference, reference_used) = escape(sea, "per_evaluation", 1e-9);
+    assert_eq!(used, expected);
+    assert_eq!(reference_used, DriftCoefficientUpdate::PerEvaluation);
+    let (a, b) = (run.state_at(3600.0), reference.state_at(3600.0));
+    let start = reference.samples[0].y;
     let run_m = (b[IX_NORTH] - start[IX_NORTH]).hypot(b[IX_EAST] - start[IX_EAST]);
     let apart_m = (a[IX_NORTH] - b[IX_NORTH]).hypot(a[IX_EAST] - b[IX_EAST]);
     let heading_deg = (a[IX_HEADING] - b[IX_HEADING]).to_degrees().abs();
     eprintln!(
-        "after {duration_s} s: {apart_m:.3} m apart of {run_m:.0} m run ({:.2e}), heading \
-         {heading_deg:.4} deg; steps {} held, {} per evaluation",
+        "{} {update}: {apart_m:.3} m apart of {run_m:.0} m run ({:.2e}), heading {heading_deg:.4} \
+         deg; {} steps, {} evaluations (reference {} steps)",
+        sea.file,
         apart_m / run_m,
-        held.samples.len() - 1,
-        exact.samples.len() - 1
+        run.samples.len() - 1,
+        run.cost.rhs_evaluations,
+        reference.samples.len() - 1,
     );
-    // The accuracy budget of the escape is 0.1 % of the distance run and 0.5 deg of heading
-    // against an rtol 1e-9 reference, shared with the integrator's own error. Measured on
-    // this run: the held coefficients move the end by 2.7 m of 10975 m (2.4e-4) and the
-    // heading by 0.004 deg, while the integration error of the default rtol 1e-6 is 0.1 m
-    // and 0.0002 deg (against rtol 1e-8). The held coefficients may spend 40 % of the
-    // position budget and 10 % of the heading budget, which leaves the integrator 60 % and
-    // 90 % (it uses about 1 % at the default tolerance).
     assert!(run_m > 1000.0, "the ship made way: {run_m} m");
+    (apart_m, run_m, heading_deg)
+}
+
+fn within_budget((apart_m, run_m, heading_deg): (f64, f64, f64), position_share: f64) {
     assert!(
-        apart_m <= 4e-4 * run_m,
+        apart_m <= position_share * 1e-3 * run_m,
         "{apart_m} m apart after {run_m} m run"
     );
     assert!(heading_deg <= 0.05, "{heading_deg} deg apart");
+}
+
+#[test]
+fn interpolating_the_drift_in_time_keeps_the_beam_storm_escape_within_its_tolerance() {
+    // Measured: 1.0 m of 10975 m (9e-5), 0.008°; 3755 steps and 22603 evaluations against
+    // the default's 4127 and 25153.
+    within_budget(
+        against_reference(
+            &BEAM_STORM,
+            "interpolated_in_time",
+            DriftCoefficientUpdate::InterpolatedInTime,
+        ),
+        0.7,
+    );
+}
+
+#[test]
+fn interpolating_the_drift_in_time_keeps_a_short_sea_escape_within_its_tolerance() {
+    // Measured: 3.9 m of 10132 m (3.9e-4), 0.039°.
+    within_budget(
+        against_reference(
+            &SHORT_BEAM_STORM,
+            "interpolated_in_time",
+            DriftCoefficientUpdate::InterpolatedInTime,
+        ),
+        0.7,
+    );
+}
+
+#[test]
+fn interpolating_the_drift_in_time_keeps_the_head_sea_escape_within_its_tolerance() {
+    // Measured: 8.1 m of 15262 m (5.3e-4), 0.0014°; the default-rtol per-evaluation run alone
+    // is 1.2 m off.
+    within_budget(
+        against_reference(
+            &HEAD_SEA,
+            "interpolated_in_time",
+            DriftCoefficientUpdate::InterpolatedInTime,
+        ),
+        0.7,
+    );
+}
+
+#[test]
+fn holding_the_drift_coefficients_per_step_keeps_the_escape_within_its_tolerance() {
+    // Measured: 2.7 m of 10975 m (2.4e-4), 0.004° (against the default-rtol per-evaluation
+    // run, which is 0.1 m from the rtol 1e-9 one).
+    within_budget(
+        against_reference(&BEAM_STORM, "per_step", DriftCoefficientUpdate::PerStep),
+        0.4,
+    );
 }

@@ -180,6 +180,7 @@ impl Word for DriftCoefficientUpdate {
     const ALL: &'static [Self] = &[
         DriftCoefficientUpdate::PerStep,
         DriftCoefficientUpdate::PerEvaluation,
+        DriftCoefficientUpdate::InterpolatedInTime,
     ];
 }
 

@@ -570,18 +570,20 @@ impl Stepper {
     }
 }
 
-/// The state at which the wave-drift coefficients of the step from `s` towards `limit` are
-/// held (see `DriftCoefficientUpdate`): `s` advanced along its rate dy/dt by half the step's
-/// first attempt (the stepper's own choice of length), so that the held heading and speed are
-/// those of the step's middle to second order in the step, rather than lagging by half a step.
-fn drift_hold_state(stepper: &Stepper, s: &Sample, limit: f64) -> StateVector {
+/// The length of the first attempt of the step from `s` towards `limit` (the stepper's own
+/// choice), over which the wave-drift loads are prepared ([`Weather::hold_drift`]).
+fn drift_hold_span_s(stepper: &Stepper, s: &Sample, limit: f64) -> f64 {
     let remaining = limit - s.t;
-    let h = match stepper {
+    match stepper {
         Stepper::Rk4(rk) => rk.step_s.min(remaining),
         Stepper::Adaptive(dp) => dp.proposed_step_s.min(dp.max_step_s).min(remaining),
         Stepper::Cheap(bs) => bs.proposed_step_s.min(bs.max_step_s).min(remaining),
-    };
-    std::array::from_fn(|i| s.y[i] + 0.5 * h * s.dydt[i])
+    }
+}
+
+/// Prepares the wave-drift loads of the step from `s` towards `limit`.
+fn hold_drift(weather: &Weather, stepper: &Stepper, s: &Sample, limit: f64) {
+    weather.hold_drift(s.t, &s.y, &s.dydt, drift_hold_span_s(stepper, s, limit));
 }
 
 /// Atol scales per state component for a ship at `speed` (see [`IntegratorChoice::Adaptive`]).
@@ -669,8 +671,8 @@ pub fn simulate(
         rudder_angle_rad: gear.angle_at(t),
         commanded_rate_rps: rate_rps,
     };
-    // The wave-drift coefficients are held once per step at its predicted middle (see
-    // `drift_hold_state`); released when the run ends, however it ends.
+    // The wave-drift loads are prepared once per step (see `Weather::hold_drift`); released
+    // when the run ends, however it ends.
     let _drift_hold = weather.drift_hold_release();
     let mut traj = Trajectory {
         samples: vec![Sample {
@@ -720,7 +722,7 @@ pub fn simulate(
             derivative(t, y, &controls(&gear, t))
         };
         let backup = stepper;
-        weather.hold_drift_coefficients(&drift_hold_state(&stepper, &current, limit));
+        hold_drift(weather, &stepper, &current, limit);
         let step = stepper.step(&mut rhs, &current, limit);
         tried += step.attempts;
         let mut next = Sample {
@@ -747,7 +749,7 @@ pub fn simulate(
                     traj.status = status;
                     break 'run;
                 }
-                weather.hold_drift_coefficients(&drift_hold_state(&stepper, &from, te));
+                hold_drift(weather, &stepper, &from, te);
                 let s = stepper.step(&mut rhs, &from, te);
                 tried += s.attempts;
                 if let Some(reason) = check_state(ship, &s.y, &s.dydt) {

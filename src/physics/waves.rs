@@ -57,8 +57,8 @@ pub enum WaveDriftMode {
 }
 
 /// When the Newman sum's per-component coefficients (a²T interpolated in heading and table
-/// speed, and their signed roots a√T±) are formed; in files `per_step` (the default) or
-/// `per_evaluation`.
+/// speed, and their signed roots a√T±) are formed; in files `per_step` (the default),
+/// `per_evaluation` or `interpolated_in_time`.
 ///
 /// Within one integrator step (at most 1 s in the autopilot-sampled storm runs) heading and
 /// speed barely move, while the wave phases ϑ_i turn by up to ω_i·h. `PerStep` forms the
@@ -70,9 +70,23 @@ pub enum WaveDriftMode {
 /// control shortens keeps the hold of its first try. Measured on the 1-h KVLCC2 beam-storm
 /// escape, the end position moves by 0.024 % of the distance run and the heading by 0.004°
 /// (held at the step's start instead, 0.27 %).
-/// At the held heading and speed the loads are bit-identical to `PerEvaluation`'s. `PerEvaluation` interpolates at every evaluation (the drift of earlier
-/// versions). Only [`WaveDriftMode::Newman`] is affected: the mean mode has no roots to take,
-/// and the full QTF interpolates only between two heading slices.
+/// At the held heading and speed the loads are bit-identical to `PerEvaluation`'s.
+/// `PerEvaluation` interpolates at every evaluation (the drift of earlier versions).
+///
+/// `InterpolatedInTime` (in files `interpolated_in_time`) is the faster and coarser choice:
+/// the loads with their first and second time derivatives are evaluated at nodes (the step's
+/// end, and more when the step is long against the loads' frequencies) and interpolated in
+/// time (quintic Hermite) for the stages, so a 1-s step costs about one evaluation of the sums
+/// instead of six. Measured on the 1-h KVLCC2 escapes against per-evaluation loads at
+/// rtol 1e-9: the end position within 0.009 % (beam storm), 0.039 % (beam storm with T_p 7 s)
+/// and 0.053 % (head seas) of the distance run, headings within 0.04°; the RMS error of the
+/// fluctuating loads 1–6 % (see [`WaveDrift::hold_drift_nodes`]). The default study's verdict
+/// is the same. It is not the default: its RMS error in the fluctuating loads at 1-s nodes is
+/// 1–6 %, while `PerStep` errs only through the change of heading and speed within a step; it
+/// is meant for screening studies.
+///
+/// Only [`WaveDriftMode::Newman`] is affected: the mean mode has no roots to take, and the
+/// full QTF interpolates only between two heading slices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DriftCoefficientUpdate {
@@ -81,6 +95,10 @@ pub enum DriftCoefficientUpdate {
     PerStep,
     /// At every evaluation of the loads.
     PerEvaluation,
+    /// The Newman loads themselves, not only their coefficients, evaluated at nodes over each
+    /// integrator step (its ends, and more for a long step) and interpolated in time: see
+    /// [`WaveDrift::hold_drift_nodes`].
+    InterpolatedInTime,
 }
 
 /// The second-order wave load model of one ship in one sea realisation.
@@ -106,6 +124,107 @@ pub struct WaveDrift {
     update: DriftCoefficientUpdate,
     /// The Newman roots held for the current integrator step (inactive outside one).
     held: RefCell<HeldRoots>,
+    /// The Newman loads at the nodes of the current integrator step, for
+    /// [`DriftCoefficientUpdate::InterpolatedInTime`] (inactive outside one).
+    nodes: RefCell<TimeNodes>,
+    /// The components' mean ω [rad/s] and mean wavenumber vector [rad/m]: the centre about
+    /// which a node measures the spread of the encounter frequencies.
+    mean_omega_rad_s: f64,
+    mean_kx_rad_m: f64,
+    mean_ky_rad_m: f64,
+}
+
+/// Where and when the Newman loads are evaluated as a node of
+/// [`DriftCoefficientUpdate::InterpolatedInTime`]: the ship's position, heading and table speed
+/// at `t_s`, and the velocity of its reference point over ground, which turns the wave phases
+/// at the encounter frequencies dϑ_i/dt = ω_i − k_i (ẋ₀ cos θ_i + ẏ₀ sin θ_i).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriftNode {
+    /// Time [s].
+    pub t_s: f64,
+    /// North position [m].
+    pub north_m: f64,
+    /// East position [m].
+    pub east_m: f64,
+    /// Heading [rad].
+    pub heading_rad: f64,
+    /// Speed at which the drift table is read [m/s] ([`table_speed_mps`]).
+    pub table_speed_mps: f64,
+    /// Northward velocity [m/s].
+    pub north_rate_mps: f64,
+    /// Eastward velocity [m/s].
+    pub east_rate_mps: f64,
+}
+
+/// The Newman loads at one node in time: per dof F, dF/dt and d²F/dt².
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct NodeLoads {
+    value: [f64; WAVE_DRIFT_DOF],
+    rate: [f64; WAVE_DRIFT_DOF],
+    curvature: [f64; WAVE_DRIFT_DOF],
+    /// The RMS difference of the encounter frequencies of two components, weighted by their
+    /// shares of the loads [rad/s] (0 unless asked for): see [`WaveDrift::node`].
+    rms_difference_rate_rad_s: f64,
+}
+
+/// The Newman loads at equally spaced nodes over one integrator step and the quintic Hermite
+/// interpolant through them (value, first and second derivative matched at every node, so
+/// C² in time within the step and across steps that start where the previous one ended).
+#[derive(Debug, Clone, Default)]
+struct TimeNodes {
+    active: bool,
+    start_s: f64,
+    /// End of the interval [s]: the step's end time as the driver gave it (not
+    /// start + pieces·spacing, which can differ in the last bit), so that the next step, which
+    /// starts there, finds its start node.
+    end_s: f64,
+    /// Node spacing [s].
+    spacing_s: f64,
+    /// The nodes, `pieces + 1` of them, at `start_s + j·spacing_s`.
+    nodes: Vec<NodeLoads>,
+}
+
+impl TimeNodes {
+    fn pieces(&self) -> usize {
+        self.nodes.len().saturating_sub(1)
+    }
+
+    fn end_s(&self) -> f64 {
+        self.end_s
+    }
+
+    /// Whether `t_s` lies in the interval (allowing the rounding of t₀ + h by the stepper).
+    fn covers(&self, t_s: f64) -> bool {
+        let slack = 1e-9 * self.spacing_s;
+        self.active && t_s >= self.start_s - slack && t_s <= self.end_s() + slack
+    }
+
+    /// The interpolant per dof at `t_s` (within the interval).
+    fn at(&self, t_s: f64) -> [f64; WAVE_DRIFT_DOF] {
+        let h = self.spacing_s;
+        let x = ((t_s - self.start_s) / h).clamp(0.0, self.pieces() as f64);
+        let piece = (x.floor() as usize).min(self.pieces() - 1);
+        let s = x - piece as f64;
+        let (a, b) = (&self.nodes[piece], &self.nodes[piece + 1]);
+        let (s2, s3) = (s * s, s * s * s);
+        let (s4, s5) = (s3 * s, s3 * s2);
+        // Quintic Hermite basis on [0, 1]: value, slope and curvature at 0 and at 1.
+        let h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5;
+        let h1 = s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;
+        let h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5;
+        let h3 = 10.0 * s3 - 15.0 * s4 + 6.0 * s5;
+        let h4 = -4.0 * s3 + 7.0 * s4 - 3.0 * s5;
+        let h5 = 0.5 * s3 - s4 + 0.5 * s5;
+        let hh = h * h;
+        std::array::from_fn(|d| {
+            h0 * a.value[d]
+                + h1 * h * a.rate[d]
+                + h2 * hh * a.curvature[d]
+                + h3 * b.value[d]
+                + h4 * h * b.rate[d]
+                + h5 * hh * b.curvature[d]
+        })
+    }
 }
 
 /// The Newman roots a√T⁺ and a√T⁻ of every component, formed at one (heading, table speed) by
@@ -194,12 +313,24 @@ impl WaveDrift {
             qtf,
             update: DriftCoefficientUpdate::default(),
             held: RefCell::new(HeldRoots::default()),
+            nodes: RefCell::new(TimeNodes::default()),
+            mean_omega_rad_s: mean(components.iter().map(|c| c.omega_rad_s)),
+            mean_kx_rad_m: mean(
+                components
+                    .iter()
+                    .map(|c| c.wavenumber_rad_m * c.direction_to_rad.cos()),
+            ),
+            mean_ky_rad_m: mean(
+                components
+                    .iter()
+                    .map(|c| c.wavenumber_rad_m * c.direction_to_rad.sin()),
+            ),
         }
     }
 
     /// The same model with the coefficients formed `update` (default
     /// [`DriftCoefficientUpdate::PerStep`]).
-    pub(crate) fn with_coefficient_update(mut self, update: DriftCoefficientUpdate) -> Self {
+    pub fn with_coefficient_update(mut self, update: DriftCoefficientUpdate) -> Self {
         self.update = update;
         self
     }
@@ -250,6 +381,222 @@ impl WaveDrift {
     /// Ends the hold of [`WaveDrift::hold_drift_coefficients`]: evaluations interpolate again.
     pub fn release_drift_coefficients(&self) {
         self.held.borrow_mut().active = false;
+        self.nodes.borrow_mut().active = false;
+    }
+
+    /// For [`DriftCoefficientUpdate::InterpolatedInTime`]: evaluates the Newman loads, their
+    /// rates and curvatures in time at nodes spaced evenly from `start` to `end` (the driver
+    /// predicts the step's end from its start; the nodes between lie on the straight line
+    /// between the two), and serves every evaluation of [`WaveDrift::loads_at`] within
+    /// [start.t_s, end.t_s] from the quintic Hermite interpolant through them, until the next
+    /// call or [`WaveDrift::release_drift_coefficients`]. A step that starts where the previous
+    /// one ended takes its start node from it. Does nothing unless the mode is Newman and the
+    /// update `InterpolatedInTime`.
+    ///
+    /// The node spacing: the Newman loads contain only difference frequencies, whose phases
+    /// turn at ϑ̇_i − ϑ̇_j. The start node measures Ω, the RMS of ϑ̇_i − ϑ̇_j over pairs of
+    /// components weighted by their shares of the loads (p_i² p_j², p = a√|T|), and the nodes
+    /// are spaced at most `NODE_PHASE_SPAN_RAD / Ω` apart. The quintic Hermite error of one
+    /// difference frequency Ω' is (Ω'Δ)⁶/46080 of its amplitude (the Hermite interpolation
+    /// error theorem, Burden & Faires, *Numerical Analysis*, §3.4), small at Ω but not in the
+    /// tail of the pairs. Measured along a straight path at the storm speeds, the RMS
+    /// interpolation error relative to the RMS fluctuation of the loads is, for node spacing
+    /// 1 / 0.5 / 0.25 s: 1.1e-2 / 2.8e-4 / 4.6e-6 (beam storm of
+    /// `studies/environments/beam-sea-storm.toml`, waves on the beam, 3 m/s) and
+    /// 5.6e-2 / 1.9e-3 / 3.7e-5 (head seas of `imo-adverse-head.toml`, 4 m/s), where Ω is
+    /// 0.5–1.0 rad/s and the rule gives one node per 1-s step. The error is of the fluctuating
+    /// part only: the time mean (the mean drift) stays exact. Within a step the loads do not
+    /// respond to the stages' departures from the predicted path (first order in the step in
+    /// position, heading and speed, as with the held coefficients); the rates hold the
+    /// coefficients a²T fixed. The trajectories are compared with per-evaluation loads at
+    /// rtol 1e-9 in `tests/drift_coefficient_hold.rs`.
+    pub fn hold_drift_nodes(&self, start: &DriftNode, end: &DriftNode) {
+        if self.mode != WaveDriftMode::Newman
+            || self.update != DriftCoefficientUpdate::InterpolatedInTime
+            || self.amplitude.is_empty()
+        {
+            return;
+        }
+        let mut held = self.nodes.borrow_mut();
+        let span_s = end.t_s - start.t_s;
+        let reuse = if held.active && held.end_s() == start.t_s {
+            held.nodes.last().copied()
+        } else {
+            None
+        };
+        let first = reuse.unwrap_or_else(|| self.node(start, true));
+        let pieces = (span_s * first.rms_difference_rate_rad_s / NODE_PHASE_SPAN_RAD).ceil();
+        // A step too long for MAX_NODE_PIECES (or not finite): per-evaluation loads instead.
+        if !(span_s > 0.0 && pieces <= MAX_NODE_PIECES as f64) {
+            held.active = false;
+            return;
+        }
+        let pieces = (pieces as usize).max(1);
+        held.nodes.clear();
+        held.nodes.push(first);
+        for j in 1..=pieces {
+            let f = j as f64 / pieces as f64;
+            let along = |a: f64, b: f64| if j == pieces { b } else { a + f * (b - a) };
+            held.nodes.push(self.node(
+                &DriftNode {
+                    t_s: along(start.t_s, end.t_s),
+                    north_m: along(start.north_m, end.north_m),
+                    east_m: along(start.east_m, end.east_m),
+                    heading_rad: along(start.heading_rad, end.heading_rad),
+                    table_speed_mps: along(start.table_speed_mps, end.table_speed_mps),
+                    north_rate_mps: start.north_rate_mps,
+                    east_rate_mps: start.east_rate_mps,
+                },
+                j == pieces,
+            ));
+        }
+        held.start_s = start.t_s;
+        held.end_s = end.t_s;
+        held.spacing_s = span_s / pieces as f64;
+        held.active = true;
+    }
+
+    /// The Newman loads at `node`: the per-evaluation sums (bit-identical loads) and the
+    /// loads' first and second time derivatives along the ship's motion, from the sums
+    /// Σ a√T± ϑ̇ⁿ cos ϑ and Σ a√T± ϑ̇ⁿ sin ϑ (n = 1, 2) with ϑ̇ the encounter frequency. The
+    /// derivatives hold the coefficients a²T fixed and the velocity over ground constant
+    /// (ϑ̈ = −k·a, the ship's acceleration, is dropped: about 1 % of ϑ̇² in a storm).
+    fn node(&self, node: &DriftNode, with_spread: bool) -> NodeLoads {
+        let (live, count) = self.live_corners(node.heading_rad, node.table_speed_mps);
+        let live = &live[..count];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { self.newman_node_avx2(live, node, with_spread) };
+            }
+        }
+        self.newman_node(live, node, with_spread)
+    }
+
+    /// [`WaveDrift::newman_node`] compiled for AVX2 (without FMA, bit-identical).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn newman_node_avx2(
+        &self,
+        live: &[(&Slot, f64)],
+        node: &DriftNode,
+        with_spread: bool,
+    ) -> NodeLoads {
+        self.newman_node(live, node, with_spread)
+    }
+
+    /// [`WaveDrift::newman`] and the loads' derivatives, and with `with_spread` the spread of
+    /// their frequencies: see [`WaveDrift::node`].
+    #[inline(always)]
+    fn newman_node(&self, live: &[(&Slot, f64)], node: &DriftNode, with_spread: bool) -> NodeLoads {
+        let n = self.amplitude.len();
+        let (t_s, north_m, east_m) = (node.t_s, node.north_m, node.east_m);
+        let (vn, ve) = (node.north_rate_mps, node.east_rate_mps);
+        // The centre of the encounter frequencies, about which their spread is measured.
+        let centre = self.mean_omega_rad_s - (self.mean_kx_rad_m * vn + self.mean_ky_rad_m * ve);
+        // Per dof the sums of cos, sin ([`accumulate`]'s layout) weighted by ϑ̇⁰, ϑ̇¹, ϑ̇²;
+        // with the spread, per dof the sums of p², p²δ and p²δ² (δ = ϑ̇ − centre).
+        let mut acc = [[[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF]; 3];
+        let mut spread = [[[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF]; 2];
+        let mut trig = [[[0.0; CHUNK]; 2]; 3];
+        let mut offsets = [[0.0; CHUNK]; 2];
+        let ones = [1.0; CHUNK];
+        let mut roots = [[0.0; CHUNK]; 2];
+        let mut squares = [0.0; CHUNK];
+        let mut m0 = 0;
+        while m0 < n {
+            let width = CHUNK.min(n - m0);
+            {
+                let [sin, cos] = &mut trig[0];
+                self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, sin, cos);
+            }
+            let (omega, kx, ky) = (
+                &self.omega[m0..m0 + width],
+                &self.kx[m0..m0 + width],
+                &self.ky[m0..m0 + width],
+            );
+            let [plain, once, twice] = &mut trig;
+            for l in 0..width {
+                let phase_rate = omega[l] - (kx[l] * vn + ky[l] * ve);
+                once[0][l] = phase_rate * plain[0][l];
+                once[1][l] = phase_rate * plain[1][l];
+                twice[0][l] = phase_rate * once[0][l];
+                twice[1][l] = phase_rate * once[1][l];
+                if with_spread {
+                    offsets[0][l] = phase_rate - centre;
+                    offsets[1][l] = offsets[0][l] * offsets[0][l];
+                }
+            }
+            for d in 0..WAVE_DRIFT_DOF {
+                let has = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+                if !has[0] && !has[1] {
+                    continue;
+                }
+                let [plus, minus] = &mut roots;
+                signed_roots(live, d * n + m0, &mut plus[..width], &mut minus[..width]);
+                for sign in 0..2 {
+                    if has[sign] {
+                        let part = &roots[sign][..width];
+                        for (order, [sin, cos]) in trig.iter().enumerate() {
+                            accumulate(part, cos, sin, &mut acc[order][d], sign);
+                        }
+                        if with_spread {
+                            for (square, p) in squares.iter_mut().zip(part) {
+                                *square = p * p;
+                            }
+                            let squares = &squares[..width];
+                            let [offset, offset_squared] = &offsets;
+                            accumulate(squares, &ones, offset, &mut spread[0][d], sign);
+                            accumulate(squares, offset_squared, offset, &mut spread[1][d], sign);
+                        }
+                    }
+                }
+            }
+            m0 += width;
+        }
+        let mut loads = NodeLoads {
+            value: combine(&acc[0]),
+            ..NodeLoads::default()
+        };
+        let mut widest: f64 = 0.0;
+        for d in 0..WAVE_DRIFT_DOF {
+            let sums = |order: usize| acc[order][d].map(|lanes| lanes.iter().sum::<f64>());
+            // Per part (T⁺, T⁻) the phasor P = C + iS, Ṗ = (−S₁, C₁), P̈ = (−C₂, −S₂) with
+            // Cₙ = Σ p ϑ̇ⁿ cos ϑ, Sₙ = Σ p ϑ̇ⁿ sin ϑ; F = |P⁺|² − |P⁻|².
+            let ([pc, mc, ps, ms], [pc1, mc1, ps1, ms1], [pc2, mc2, ps2, ms2]) =
+                (sums(0), sums(1), sums(2));
+            let rate = |c: f64, s: f64, c1: f64, s1: f64| 2.0 * (s * c1 - c * s1);
+            let curvature = |c: f64, s: f64, c1: f64, s1: f64, c2: f64, s2: f64| {
+                2.0 * (c1 * c1 + s1 * s1 - c * c2 - s * s2)
+            };
+            loads.rate[d] = rate(pc, ps, pc1, ps1) - rate(mc, ms, mc1, ms1);
+            loads.curvature[d] =
+                curvature(pc, ps, pc1, ps1, pc2, ps2) - curvature(mc, ms, mc1, ms1, mc2, ms2);
+            if with_spread {
+                // The energy-weighted spread σ² of the encounter frequencies (weights p², the
+                // components' shares of the mean load), both parts together; two independent
+                // components then differ by √2·σ in RMS.
+                let [weight_plus, weight_minus, first_plus, first_minus] =
+                    spread[0][d].map(|lanes| lanes.iter().sum::<f64>());
+                let [second_plus, second_minus, _, _] =
+                    spread[1][d].map(|lanes| lanes.iter().sum::<f64>());
+                let weight = weight_plus + weight_minus;
+                if weight > 0.0 || weight.is_nan() {
+                    let mean = (first_plus + first_minus) / weight;
+                    let variance = ((second_plus + second_minus) / weight - mean * mean).max(0.0);
+                    let rms_difference = (2.0 * variance).sqrt();
+                    // NaN (a diverged state) wins, so that the step falls back to evaluations.
+                    widest = if rms_difference.is_nan() || widest.is_nan() {
+                        f64::NAN
+                    } else {
+                        widest.max(rms_difference)
+                    };
+                }
+            }
+        }
+        loads.rms_difference_rate_rad_s = widest;
+        loads
     }
 
     /// The mode actually used (FullQtf falls back to Newman without a QTF).
@@ -352,6 +699,11 @@ impl WaveDrift {
             return self.full_qtf(q, t_s, north_m, east_m, heading_rad);
         }
         if self.mode == WaveDriftMode::Newman {
+            let nodes = self.nodes.borrow();
+            if nodes.covers(t_s) {
+                return nodes.at(t_s);
+            }
+            drop(nodes);
             let held = self.held.borrow();
             if held.active {
                 #[cfg(target_arch = "x86_64")]
@@ -622,6 +974,22 @@ fn combine(acc: &[[[f64; LANES]; 4]; WAVE_DRIFT_DOF]) -> [f64; WAVE_DRIFT_DOF] {
     out
 }
 
+/// The largest phase, Ω·Δ [rad], that the RMS difference frequency Ω of the loads turns
+/// between two nodes of [`DriftCoefficientUpdate::InterpolatedInTime`]: the quintic Hermite
+/// error (ΩΔ)⁶/46080 of that frequency is then 1e-3 (see [`WaveDrift::hold_drift_nodes`] for
+/// the measured error of the whole load, which the faster pairs dominate).
+const NODE_PHASE_SPAN_RAD: f64 = 1.9;
+
+/// The most node intervals one step is given; a longer step (beyond about 64 s in a storm)
+/// evaluates the loads at every stage.
+const MAX_NODE_PIECES: usize = 64;
+
+/// The mean of `values` (0 for none).
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, count) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    if count == 0 { 0.0 } else { sum / count as f64 }
+}
+
 /// Number of partial sums the component loops keep.
 const LANES: usize = 4;
 
@@ -848,6 +1216,123 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_time_node_is_the_per_evaluation_load_with_its_time_derivatives() {
+        // The node's value forms the per-evaluation sums in the same order (bit-identical);
+        // its rate and curvature are d/dt and d²/dt² of the loads along a path at constant
+        // velocity over ground, heading and speed fixed, checked against central differences
+        // of the per-evaluation loads (step 1e-3 s: truncation ~1e-6, rounding ~1e-10 of the
+        // scale).
+        for t in [table(), table_with_speeds()] {
+            let comps = uniform_components(150, 2.1);
+            let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
+            for (psi, speed, vn, ve) in [
+                (0.0, 0.0, 0.0, 0.0),
+                (0.3, 2.0, 1.9, 0.6),
+                (4.0, 3.3, -2.5, 2.2),
+            ] {
+                let at = |time: f64| {
+                    let node = DriftNode {
+                        t_s: time,
+                        north_m: 120.0 + vn * time,
+                        east_m: -45.0 + ve * time,
+                        heading_rad: psi,
+                        table_speed_mps: speed,
+                        north_rate_mps: vn,
+                        east_rate_mps: ve,
+                    };
+                    let free = w.loads_at(time, node.north_m, node.east_m, psi, speed);
+                    (node, free)
+                };
+                let time = 17.3;
+                let (node, free) = at(time);
+                let loads = w.node(&node, true);
+                assert_eq!(loads.value, free);
+                let dt = 1e-3;
+                let (ahead, behind) = (at(time + dt).1, at(time - dt).1);
+                for d in 0..WAVE_DRIFT_DOF {
+                    let rate = (ahead[d] - behind[d]) / (2.0 * dt);
+                    let curvature = (ahead[d] - 2.0 * free[d] + behind[d]) / (dt * dt);
+                    let scale = [free[d], loads.rate[d], loads.curvature[d]]
+                        .iter()
+                        .fold(1e-300_f64, |m, f| m.max(f.abs()));
+                    assert!(
+                        (loads.rate[d] - rate).abs() <= 1e-5 * scale,
+                        "dof {d}: rate {} against {rate} (ψ {psi})",
+                        loads.rate[d]
+                    );
+                    assert!(
+                        (loads.curvature[d] - curvature).abs() <= 1e-5 * scale,
+                        "dof {d}: curvature {} against {curvature} (ψ {psi})",
+                        loads.curvature[d]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn interpolated_in_time_loads_meet_their_nodes_and_follow_the_loads_between_them() {
+        let t = table_with_speeds();
+        // Components over 0.4–3.4 rad/s with equal amplitudes: a much wider difference band
+        // than a sea's, so the node spacing rule is what keeps the error small.
+        let comps = uniform_components(150, 2.1);
+        let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman)
+            .with_coefficient_update(DriftCoefficientUpdate::InterpolatedInTime);
+        let (vn, ve) = (2.0, 0.5);
+        let node = |t_s: f64| DriftNode {
+            t_s,
+            north_m: vn * t_s,
+            east_m: ve * t_s,
+            heading_rad: 0.3,
+            table_speed_mps: 2.0,
+            north_rate_mps: vn,
+            east_rate_mps: ve,
+        };
+        let free = |t_s: f64| w.loads_at(t_s, vn * t_s, ve * t_s, 0.3, 2.0);
+        let (start_s, end_s) = (100.0, 100.5);
+        let expected: Vec<_> = (0..=40)
+            .map(|k| free(start_s + 0.5 * k as f64 / 40.0))
+            .collect();
+        w.hold_drift_nodes(&node(start_s), &node(end_s));
+        // The RMS difference rate of these components at 2.06 m/s is 1.5–1.9 rad/s: one node
+        // interval for 0.5 s.
+        let rms = w.nodes.borrow().nodes[0].rms_difference_rate_rad_s;
+        assert!((1.5..1.9).contains(&rms), "{rms}");
+        assert_eq!(w.nodes.borrow().pieces(), 1);
+        let scale = expected
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, f| m.max(f.abs()));
+        let mut worst: f64 = 0.0;
+        for (k, f) in expected.iter().enumerate() {
+            let got = w.loads_at(start_s + 0.5 * k as f64 / 40.0, 0.0, 0.0, 0.3, 2.0);
+            for d in 0..WAVE_DRIFT_DOF {
+                worst = worst.max((got[d] - f[d]).abs() / scale);
+            }
+        }
+        assert_eq!(w.loads_at(start_s, 0.0, 0.0, 0.3, 2.0), expected[0]);
+        // The widest difference frequency here is 3 rad/s plus the Doppler spread 2 k_max |v|,
+        // 4.9 rad/s; the quintic Hermite error (ΩΔ)⁶/46080 of a pair at Ω = 3 rad/s and
+        // Δ = 0.5 s is 2.5e-4 of its amplitude, and few pairs are that far apart.
+        assert!(worst <= 2.5e-4, "worst {worst:e} of the scale");
+        // The next step starts from the interpolant's end node, so the loads are continuous.
+        let end = w.loads_at(end_s, 0.0, 0.0, 0.3, 2.0);
+        w.hold_drift_nodes(&node(end_s), &node(end_s + 1.0));
+        assert_eq!(w.loads_at(end_s, 0.0, 0.0, 0.3, 2.0), end);
+        // Outside the nodes' interval, and after the release, the loads are evaluated.
+        assert_eq!(w.loads_at(120.0, 240.0, 60.0, 0.3, 2.0), free(120.0));
+        w.release_drift_coefficients();
+        let t_s = end_s + 0.5;
+        assert_eq!(w.loads_at(t_s, vn * t_s, ve * t_s, 0.3, 2.0), free(t_s));
+        // A longer step gets several nodes, one per 1.9 rad / Ω at most.
+        w.hold_drift_nodes(&node(150.0), &node(154.0));
+        assert_eq!(w.nodes.borrow().pieces(), 4);
+        // A step too long for the node budget evaluates the loads at every stage.
+        w.hold_drift_nodes(&node(200.0), &node(400.0));
+        assert_eq!(w.loads_at(300.0, 600.0, 150.0, 0.3, 2.0), free(300.0));
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //! prepared once per run (the wave model precomputes its per-component coefficients) and then
 //! evaluated like any other force model.
 
-use super::waves::WaveDrift;
+use super::ship::ShipModel;
+use super::state::{IX_EAST, IX_HEADING, IX_NORTH, StateVector};
+use super::waves::{DriftCoefficientUpdate, DriftNode, WaveDrift, table_speed_mps};
 use super::wind::WindLoadModel;
 use super::{ForceInput, ForceModel, Loads};
 use crate::environment::wind_field::WindField;
@@ -53,21 +55,47 @@ impl Weather {
 }
 
 impl Weather {
-    /// Holds the wave-drift coefficients at the state `y` (its heading and
-    /// [`super::waves::table_speed_mps`]; the driver passes the step's predicted middle) for
-    /// the stages of that step: see
-    /// [`WaveDrift::hold_drift_coefficients`]. Nothing to do without waves.
-    pub fn hold_drift_coefficients(&self, y: &super::state::StateVector) {
-        if let Some(w) = &self.waves {
-            let kinematics = super::ship::ShipModel::kinematics(y);
-            w.hold_drift_coefficients(
-                y[super::state::IX_HEADING],
-                super::waves::table_speed_mps(&kinematics),
-            );
+    /// Prepares the wave-drift loads for the stages of one integrator step of length about
+    /// `step_s` from time `t_s`, state `y` and rate `dydt` (called by the time-stepping driver
+    /// once per step), as the wave model's [`DriftCoefficientUpdate`] says:
+    /// - `PerStep`: the coefficients held at the step's predicted middle, `y + h/2·dydt`, so
+    ///   that the held heading and speed do not lag by half a step
+    ///   ([`WaveDrift::hold_drift_coefficients`]);
+    /// - `InterpolatedInTime`: the loads at the start and at the predicted end, `y + h·dydt`,
+    ///   with the start's velocity over ground ([`WaveDrift::hold_drift_nodes`]);
+    /// - `PerEvaluation`: nothing.
+    ///
+    /// Nothing to do without waves.
+    pub fn hold_drift(&self, t_s: f64, y: &StateVector, dydt: &StateVector, step_s: f64) {
+        let Some(w) = &self.waves else {
+            return;
+        };
+        let advanced = |fraction: f64| -> StateVector {
+            std::array::from_fn(|i| y[i] + fraction * step_s * dydt[i])
+        };
+        match w.coefficient_update() {
+            DriftCoefficientUpdate::PerEvaluation => {}
+            DriftCoefficientUpdate::PerStep => {
+                let middle = advanced(0.5);
+                let kinematics = ShipModel::kinematics(&middle);
+                w.hold_drift_coefficients(middle[IX_HEADING], table_speed_mps(&kinematics));
+            }
+            DriftCoefficientUpdate::InterpolatedInTime => {
+                let node = |t_s: f64, s: &StateVector| DriftNode {
+                    t_s,
+                    north_m: s[IX_NORTH],
+                    east_m: s[IX_EAST],
+                    heading_rad: s[IX_HEADING],
+                    table_speed_mps: table_speed_mps(&ShipModel::kinematics(s)),
+                    north_rate_mps: dydt[IX_NORTH],
+                    east_rate_mps: dydt[IX_EAST],
+                };
+                w.hold_drift_nodes(&node(t_s, y), &node(t_s + step_s, &advanced(1.0)));
+            }
         }
     }
 
-    /// Ends the hold of [`Weather::hold_drift_coefficients`].
+    /// Ends the hold of [`Weather::hold_drift`].
     pub fn release_drift_coefficients(&self) {
         if let Some(w) = &self.waves {
             w.release_drift_coefficients();
