@@ -139,7 +139,8 @@ impl Factorised4 {
 /// Taylor polynomials of degree 15 and 16 (the first omitted terms are 3e-17 and 2e-18 at
 /// π/4). Several times faster than libm's, which matters because the drift synthesis needs
 /// one per wave component per evaluation. For |x| beyond about 1e9 the reduction loses
-/// accuracy as any f64 phase does.
+/// accuracy as any f64 phase does. [`fast_sin_cos_avx2`] is the same on four lanes: the two
+/// change together (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`).
 #[inline]
 pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_PI_2;
@@ -185,6 +186,87 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     (
         f64::from_bits(sin_sel ^ sin_sign),
         f64::from_bits(cos_sel ^ cos_sign),
+    )
+}
+
+/// [`fast_sin_cos`] on the four lanes of an AVX2 vector: the same IEEE operations in the same
+/// order (no fused multiply-add), so each lane is bit-identical to the scalar function.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn fast_sin_cos_avx2(
+    x: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    use std::f64::consts::FRAC_PI_2;
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    const PI_2_HI: f64 = FRAC_PI_2;
+    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+    // Written out without closures, which would not carry the function's target feature.
+    let shifted = _mm256_add_pd(
+        _mm256_mul_pd(x, _mm256_set1_pd(1.0 / FRAC_PI_2)),
+        _mm256_set1_pd(MAGIC),
+    );
+    let q = _mm256_sub_pd(shifted, _mm256_set1_pd(MAGIC));
+    let qbits = _mm256_castpd_si256(shifted);
+    let r = _mm256_sub_pd(
+        _mm256_sub_pd(x, _mm256_mul_pd(q, _mm256_set1_pd(PI_2_HI))),
+        _mm256_mul_pd(q, _mm256_set1_pd(PI_2_LO)),
+    );
+    let r2 = _mm256_mul_pd(r, r);
+    // The nesting of the scalar polynomials, innermost first.
+    let mut s = _mm256_add_pd(
+        _mm256_set1_pd(1.0 / 6_227_020_800.0),
+        _mm256_mul_pd(r2, _mm256_set1_pd(-1.0 / 1_307_674_368_000.0)),
+    );
+    for coefficient in [
+        -1.0 / 39_916_800.0,
+        1.0 / 362_880.0,
+        -1.0 / 5040.0,
+        1.0 / 120.0,
+        -1.0 / 6.0,
+        1.0,
+    ] {
+        s = _mm256_add_pd(_mm256_set1_pd(coefficient), _mm256_mul_pd(r2, s));
+    }
+    let s = _mm256_mul_pd(r, s);
+    let mut c = _mm256_add_pd(
+        _mm256_set1_pd(-1.0 / 87_178_291_200.0),
+        _mm256_mul_pd(r2, _mm256_set1_pd(1.0 / 20_922_789_888_000.0)),
+    );
+    for coefficient in [
+        1.0 / 479_001_600.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 40_320.0,
+        -1.0 / 720.0,
+        1.0 / 24.0,
+        -0.5,
+        1.0,
+    ] {
+        c = _mm256_add_pd(_mm256_set1_pd(coefficient), _mm256_mul_pd(r2, c));
+    }
+    let one = _mm256_set1_epi64x(1);
+    let odd = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(qbits, one));
+    let (s_bits, c_bits) = (_mm256_castpd_si256(s), _mm256_castpd_si256(c));
+    let sin_sel = _mm256_or_si256(
+        _mm256_andnot_si256(odd, s_bits),
+        _mm256_and_si256(c_bits, odd),
+    );
+    let cos_sel = _mm256_or_si256(
+        _mm256_andnot_si256(odd, c_bits),
+        _mm256_and_si256(s_bits, odd),
+    );
+    let sin_sign = _mm256_slli_epi64::<63>(_mm256_and_si256(_mm256_srli_epi64::<1>(qbits), one));
+    let cos_sign = _mm256_slli_epi64::<63>(_mm256_and_si256(
+        _mm256_srli_epi64::<1>(_mm256_add_epi64(qbits, one)),
+        one,
+    ));
+    (
+        _mm256_castsi256_pd(_mm256_xor_si256(sin_sel, sin_sign)),
+        _mm256_castsi256_pd(_mm256_xor_si256(cos_sel, cos_sign)),
     )
 }
 
@@ -378,6 +460,45 @@ mod tests {
         assert!(
             (s - 123_456.789f64.sin()).abs() < 1e-11 && (c - 123_456.789f64.cos()).abs() < 1e-11
         );
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_sin_cos_is_the_scalar_one_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: this CPU has no AVX2");
+            return;
+        }
+        use std::arch::x86_64::*;
+        let mut xs: Vec<f64> = (-50_000..50_000)
+            .map(|k| k as f64 * 0.0137 + 0.001 * (k % 7) as f64)
+            .collect();
+        xs.extend([
+            0.0,
+            -0.0,
+            123_456.789,
+            -9.8e5,
+            1e-300,
+            f64::NAN,
+            std::f64::consts::FRAC_PI_4,
+        ]);
+        while !xs.len().is_multiple_of(4) {
+            xs.push(0.5);
+        }
+        for x4 in xs.chunks_exact(4) {
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            // SAFETY: AVX2 checked above; the arrays hold four f64 each.
+            unsafe {
+                let (sv, cv) = fast_sin_cos_avx2(_mm256_loadu_pd(x4.as_ptr()));
+                _mm256_storeu_pd(s.as_mut_ptr(), sv);
+                _mm256_storeu_pd(c.as_mut_ptr(), cv);
+            }
+            for l in 0..4 {
+                let (ss, cc) = fast_sin_cos(x4[l]);
+                assert_eq!(s[l].to_bits(), ss.to_bits(), "sin {}", x4[l]);
+                assert_eq!(c[l].to_bits(), cc.to_bits(), "cos {}", x4[l]);
+            }
+        }
     }
 
     #[test]

@@ -35,6 +35,8 @@ use std::f64::consts::PI;
 use super::wave_drift::{QuadraticTransferFunction, WAVE_DRIFT_DOF, WaveDriftTable, wrap_angle};
 use super::{ForceInput, ForceModel, Loads};
 use crate::environment::sea::WaveComponent as Component;
+#[cfg(target_arch = "x86_64")]
+use crate::math::fast_sin_cos_avx2;
 use crate::math::{bracket, fast_sin_cos};
 
 /// Spacing of the precomputed ship-heading grid [deg].
@@ -361,6 +363,10 @@ impl WaveDrift {
         held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
         for d in 0..WAVE_DRIFT_DOF {
             held.has[d] = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+            // A dof with no load at any corner (roll, without roll drift data) is never read.
+            if held.has[d] == [false, false] {
+                continue;
+            }
             let (plus, minus) = held.roots[2 * d * n..2 * (d + 1) * n].split_at_mut(n);
             let mut m0 = 0;
             while m0 < n {
@@ -471,7 +477,7 @@ impl WaveDrift {
                 return unsafe { self.newman_node_avx2(live, node, with_spread) };
             }
         }
-        self.newman_node(live, node, with_spread)
+        self.newman_node::<false>(live, node, with_spread)
     }
 
     /// [`WaveDrift::newman_node`] compiled for AVX2 (without FMA, bit-identical).
@@ -483,13 +489,18 @@ impl WaveDrift {
         node: &DriftNode,
         with_spread: bool,
     ) -> NodeLoads {
-        self.newman_node(live, node, with_spread)
+        self.newman_node::<true>(live, node, with_spread)
     }
 
     /// [`WaveDrift::newman`] and the loads' derivatives, and with `with_spread` the spread of
     /// their frequencies: see [`WaveDrift::node`].
     #[inline(always)]
-    fn newman_node(&self, live: &[(&Slot, f64)], node: &DriftNode, with_spread: bool) -> NodeLoads {
+    fn newman_node<const SIMD: bool>(
+        &self,
+        live: &[(&Slot, f64)],
+        node: &DriftNode,
+        with_spread: bool,
+    ) -> NodeLoads {
         let n = self.amplitude.len();
         let (t_s, north_m, east_m) = (node.t_s, node.north_m, node.east_m);
         let (vn, ve) = (node.north_rate_mps, node.east_rate_mps);
@@ -509,7 +520,7 @@ impl WaveDrift {
             let width = CHUNK.min(n - m0);
             {
                 let [sin, cos] = &mut trig[0];
-                self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, sin, cos);
+                self.sin_cos_block::<SIMD>(m0..m0 + width, t_s, north_m, east_m, sin, cos);
             }
             let (omega, kx, ky) = (
                 &self.omega[m0..m0 + width],
@@ -539,7 +550,7 @@ impl WaveDrift {
                     if has[sign] {
                         let part = &roots[sign][..width];
                         for (order, [sin, cos]) in trig.iter().enumerate() {
-                            accumulate(part, cos, sin, &mut acc[order][d], sign);
+                            accumulate_block::<SIMD>(part, cos, sin, &mut acc[order][d], sign);
                         }
                         if with_spread {
                             for (square, p) in squares.iter_mut().zip(part) {
@@ -547,8 +558,20 @@ impl WaveDrift {
                             }
                             let squares = &squares[..width];
                             let [offset, offset_squared] = &offsets;
-                            accumulate(squares, &ones, offset, &mut spread[0][d], sign);
-                            accumulate(squares, offset_squared, offset, &mut spread[1][d], sign);
+                            accumulate_block::<SIMD>(
+                                squares,
+                                &ones,
+                                offset,
+                                &mut spread[0][d],
+                                sign,
+                            );
+                            accumulate_block::<SIMD>(
+                                squares,
+                                offset_squared,
+                                offset,
+                                &mut spread[1][d],
+                                sign,
+                            );
                         }
                     }
                 }
@@ -713,7 +736,7 @@ impl WaveDrift {
                         return unsafe { self.newman_held_avx2(&held, t_s, north_m, east_m) };
                     }
                 }
-                return self.newman_held(&held, t_s, north_m, east_m);
+                return self.newman_held::<false>(&held, t_s, north_m, east_m);
             }
         }
         let (live, count) = self.live_corners(heading_rad, speed_mps);
@@ -737,7 +760,7 @@ impl WaveDrift {
                 return unsafe { self.newman_avx2(live, t_s, north_m, east_m) };
             }
         }
-        self.newman(live, t_s, north_m, east_m)
+        self.newman::<false>(live, t_s, north_m, east_m)
     }
 
     /// The Newman kernel compiled for AVX2. Without FMA the vector code performs the same
@@ -751,7 +774,7 @@ impl WaveDrift {
         north_m: f64,
         east_m: f64,
     ) -> [f64; WAVE_DRIFT_DOF] {
-        self.newman(live, t_s, north_m, east_m)
+        self.newman::<true>(live, t_s, north_m, east_m)
     }
 
     /// sin ϑ_m and cos ϑ_m of the components `range` (at most CHUNK) into the first
@@ -776,6 +799,99 @@ impl WaveDrift {
         }
     }
 
+    /// [`WaveDrift::block_sin_cos`], by explicit AVX2 vectors when `SIMD` (which only the
+    /// AVX2 builds of the kernels pass, on a CPU that has it).
+    #[inline(always)]
+    fn sin_cos_block<const SIMD: bool>(
+        &self,
+        range: std::ops::Range<usize>,
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+        sin: &mut [f64; CHUNK],
+        cos: &mut [f64; CHUNK],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if SIMD {
+            // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2.
+            unsafe { self.block_sin_cos_avx2(range, t_s, north_m, east_m, sin, cos) };
+            return;
+        }
+        self.block_sin_cos(range, t_s, north_m, east_m, sin, cos);
+    }
+
+    /// [`WaveDrift::block_sin_cos`] in AVX2 vectors, two in flight per iteration (the sine
+    /// and cosine polynomials are chains of dependent operations whose latency a second
+    /// independent vector hides): per component the same operations, so bit-identical.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn block_sin_cos_avx2(
+        &self,
+        range: std::ops::Range<usize>,
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+        sin: &mut [f64; CHUNK],
+        cos: &mut [f64; CHUNK],
+    ) {
+        use std::arch::x86_64::*;
+        let width = range.len();
+        let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
+        let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
+        let (t, north, east) = (
+            _mm256_set1_pd(t_s),
+            _mm256_set1_pd(north_m),
+            _mm256_set1_pd(east_m),
+        );
+        // The phases of components l..l + 4 (used inside the unsafe block below), written as
+        // a macro rather than a closure, which would not carry the function's target feature.
+        macro_rules! theta {
+            ($l:expr) => {{
+                let l = $l;
+                let own = _mm256_mul_pd(_mm256_loadu_pd(omega.as_ptr().add(l)), t);
+                let travel = _mm256_add_pd(
+                    _mm256_mul_pd(_mm256_loadu_pd(kx.as_ptr().add(l)), north),
+                    _mm256_mul_pd(_mm256_loadu_pd(ky.as_ptr().add(l)), east),
+                );
+                _mm256_add_pd(
+                    _mm256_sub_pd(own, travel),
+                    _mm256_loadu_pd(phase.as_ptr().add(l)),
+                )
+            }};
+        }
+        // Vectors of four components in flight per iteration.
+        const IN_FLIGHT: usize = 2;
+        let mut l = 0;
+        // SAFETY: every index l..l + 4 loaded or stored is below `width`, the length of the
+        // four input slices, and width ≤ CHUNK, the length of `sin` and `cos`.
+        unsafe {
+            while l + 4 * IN_FLIGHT <= width {
+                let mut results = [(_mm256_setzero_pd(), _mm256_setzero_pd()); IN_FLIGHT];
+                for (k, result) in results.iter_mut().enumerate() {
+                    *result = fast_sin_cos_avx2(theta!(l + 4 * k));
+                }
+                for (k, (s, c)) in results.into_iter().enumerate() {
+                    _mm256_storeu_pd(sin.as_mut_ptr().add(l + 4 * k), s);
+                    _mm256_storeu_pd(cos.as_mut_ptr().add(l + 4 * k), c);
+                }
+                l += 4 * IN_FLIGHT;
+            }
+            while l + 4 <= width {
+                let (s0, c0) = fast_sin_cos_avx2(theta!(l));
+                _mm256_storeu_pd(sin.as_mut_ptr().add(l), s0);
+                _mm256_storeu_pd(cos.as_mut_ptr().add(l), c0);
+                l += 4;
+            }
+        }
+        for l in l..width {
+            let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
+            (sin[l], cos[l]) = fast_sin_cos(theta);
+        }
+    }
+
     /// Newman's approximation in Standing's form: per dof the sums Σ a√T± cos ϑ and
     /// Σ a√T± sin ϑ, where a²T is first interpolated between the grid corners and the signed
     /// root taken after. (Interpolating a√T± instead gives (Σ w √T)² ≤ Σ w T by Jensen's
@@ -784,7 +900,7 @@ impl WaveDrift {
     /// blocks of CHUNK with simple array loops (which the compiler vectorises) and summed in
     /// LANES fixed partial sums: a fixed order, so the result is deterministic.
     #[inline(always)]
-    fn newman(
+    fn newman<const SIMD: bool>(
         &self,
         live: &[(&Slot, f64)],
         t_s: f64,
@@ -799,7 +915,7 @@ impl WaveDrift {
         let mut m0 = 0;
         while m0 < n {
             let width = CHUNK.min(n - m0);
-            self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
+            self.sin_cos_block::<SIMD>(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
                 let has = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
                 if !has[0] && !has[1] {
@@ -809,7 +925,7 @@ impl WaveDrift {
                 signed_roots(live, d * n + m0, &mut plus[..width], &mut minus[..width]);
                 for sign in 0..2 {
                     if has[sign] {
-                        accumulate(&roots[sign][..width], &cos, &sin, acc_d, sign);
+                        accumulate_block::<SIMD>(&roots[sign][..width], &cos, &sin, acc_d, sign);
                     }
                 }
             }
@@ -829,13 +945,13 @@ impl WaveDrift {
         north_m: f64,
         east_m: f64,
     ) -> [f64; WAVE_DRIFT_DOF] {
-        self.newman_held(held, t_s, north_m, east_m)
+        self.newman_held::<true>(held, t_s, north_m, east_m)
     }
 
     /// [`WaveDrift::newman`] with the roots of [`WaveDrift::hold_drift_coefficients`]: the same
     /// sums in the same order, so at the held heading and speed the result is bit-identical.
     #[inline(always)]
-    fn newman_held(
+    fn newman_held<const SIMD: bool>(
         &self,
         held: &HeldRoots,
         t_s: f64,
@@ -849,12 +965,18 @@ impl WaveDrift {
         let mut m0 = 0;
         while m0 < n {
             let width = CHUNK.min(n - m0);
-            self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
+            self.sin_cos_block::<SIMD>(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
                 for sign in 0..2 {
                     if held.has[d][sign] {
                         let start = (2 * d + sign) * n + m0;
-                        accumulate(&held.roots[start..start + width], &cos, &sin, acc_d, sign);
+                        accumulate_block::<SIMD>(
+                            &held.roots[start..start + width],
+                            &cos,
+                            &sin,
+                            acc_d,
+                            sign,
+                        );
                     }
                 }
             }
@@ -959,6 +1081,70 @@ fn accumulate(
     for l in 0..LANES {
         acc_d[sign][l] += lane_cos[l];
         acc_d[2 + sign][l] += lane_sin[l];
+    }
+}
+
+/// [`accumulate`], by explicit AVX2 vectors when `SIMD` (see [`WaveDrift::sin_cos_block`]).
+#[inline(always)]
+fn accumulate_block<const SIMD: bool>(
+    part: &[f64],
+    cos: &[f64; CHUNK],
+    sin: &[f64; CHUNK],
+    acc_d: &mut [[f64; LANES]; 4],
+    sign: usize,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if SIMD {
+        // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2.
+        unsafe { accumulate_avx2(part, cos, sin, acc_d, sign) };
+        return;
+    }
+    accumulate(part, cos, sin, acc_d, sign);
+}
+
+/// [`accumulate`] with its LANES partial sums in one AVX2 vector: the same additions in the
+/// same order per lane, so bit-identical.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn accumulate_avx2(
+    part: &[f64],
+    cos: &[f64; CHUNK],
+    sin: &[f64; CHUNK],
+    acc_d: &mut [[f64; LANES]; 4],
+    sign: usize,
+) {
+    use std::arch::x86_64::*;
+    const { assert!(LANES == 4, "one AVX2 vector holds the LANES partial sums") };
+    let width = part.len().min(CHUNK);
+    let full = width / LANES * LANES;
+    let mut lane_cos = _mm256_setzero_pd();
+    let mut lane_sin = _mm256_setzero_pd();
+    let mut l = 0;
+    let (mut sums_cos, mut sums_sin) = ([0.0; LANES], [0.0; LANES]);
+    // SAFETY: l + 4 ≤ full ≤ width ≤ the lengths of `part`, `cos` and `sin`; the arrays hold
+    // LANES = 4 f64.
+    unsafe {
+        while l < full {
+            let p = _mm256_loadu_pd(part.as_ptr().add(l));
+            let c = _mm256_loadu_pd(cos.as_ptr().add(l));
+            let s = _mm256_loadu_pd(sin.as_ptr().add(l));
+            lane_cos = _mm256_add_pd(lane_cos, _mm256_mul_pd(p, c));
+            lane_sin = _mm256_add_pd(lane_sin, _mm256_mul_pd(p, s));
+            l += LANES;
+        }
+        _mm256_storeu_pd(sums_cos.as_mut_ptr(), lane_cos);
+        _mm256_storeu_pd(sums_sin.as_mut_ptr(), lane_sin);
+    }
+    for l in full..width {
+        sums_cos[l - full] += part[l] * cos[l];
+        sums_sin[l - full] += part[l] * sin[l];
+    }
+    for l in 0..LANES {
+        acc_d[sign][l] += sums_cos[l];
+        acc_d[2 + sign][l] += sums_sin[l];
     }
 }
 
@@ -1412,10 +1598,22 @@ mod tests {
                 .map(|&(slot, weight)| (w.slot(slot), weight))
                 .collect();
             for (time, north, east) in [(0.0, 0.0, 0.0), (1234.5, -300.0, 77.0)] {
-                let portable = w.newman(&live, time, north, east);
+                let portable = w.newman::<false>(&live, time, north, east);
                 assert_eq!(w.loads_at(time, north, east, psi, speed), portable);
                 w.hold_drift_coefficients(psi, speed);
-                let held_portable = w.newman_held(&w.held.borrow(), time, north, east);
+                let node = DriftNode {
+                    t_s: time,
+                    north_m: north,
+                    east_m: east,
+                    heading_rad: psi,
+                    table_speed_mps: speed,
+                    north_rate_mps: 1.5,
+                    east_rate_mps: -0.4,
+                };
+                let node_portable = w.newman_node::<false>(&live, &node, true);
+                assert_eq!(w.node(&node, true), node_portable);
+                assert_eq!(node_portable.value, portable);
+                let held_portable = w.newman_held::<false>(&w.held.borrow(), time, north, east);
                 assert_eq!(held_portable, portable);
                 assert_eq!(w.loads_at(time, north, east, psi, speed), portable);
                 w.release_drift_coefficients();
