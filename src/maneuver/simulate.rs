@@ -3,7 +3,7 @@
 //! events located inside steps, and records every accepted step for dense output.
 
 use crate::physics::engine::QUASI_STATIC_TIME_SCALE_RATIO;
-use crate::physics::integrator::{BogackiShampine, DormandPrince, Rk4, Step, hermite};
+use crate::physics::integrator::{BogackiShampine, DormandPrince, Rk4, Step, StepControl, hermite};
 use crate::physics::ship::{Controls, ShipModel};
 use crate::physics::state::{
     IX_CHARGE_AIR, IX_HEADING, IX_HEEL, IX_ROLL_RATE, IX_SHAFT_RATE, IX_SURGE, IX_SWAY,
@@ -560,13 +560,18 @@ impl Stepper {
         }
     }
 
+    /// The step control of an adaptive stepper (`None` for RK4).
+    fn control(&self) -> Option<&StepControl<STATE_DIM>> {
+        match self {
+            Stepper::Rk4(_) => None,
+            Stepper::Adaptive(dp) => Some(&dp.control),
+            Stepper::Cheap(bs) => Some(&bs.control),
+        }
+    }
+
     /// Steps rejected so far.
     fn rejected(&self) -> u64 {
-        match self {
-            Stepper::Rk4(_) => 0,
-            Stepper::Adaptive(dp) => dp.rejected as u64,
-            Stepper::Cheap(bs) => bs.rejected as u64,
-        }
+        self.control().map_or(0, |c| c.rejected as u64)
     }
 }
 
@@ -574,11 +579,12 @@ impl Stepper {
 /// choice), over which the wave-drift loads are prepared ([`Weather::hold_drift`]).
 fn drift_hold_span_s(stepper: &Stepper, s: &Sample, limit: f64) -> f64 {
     let remaining = limit - s.t;
-    match stepper {
-        Stepper::Rk4(rk) => rk.step_s.min(remaining),
-        Stepper::Adaptive(dp) => dp.proposed_step_s.min(dp.max_step_s).min(remaining),
-        Stepper::Cheap(bs) => bs.proposed_step_s.min(bs.max_step_s).min(remaining),
-    }
+    let first_try_s = match stepper {
+        Stepper::Rk4(rk) => rk.step_s,
+        Stepper::Adaptive(dp) => dp.control.next_try_s(),
+        Stepper::Cheap(bs) => bs.control.next_try_s(),
+    };
+    first_try_s.min(remaining)
 }
 
 /// Prepares the wave-drift loads of the step from `s` towards `limit`.

@@ -102,9 +102,11 @@ pub(crate) struct Rk4 {
     pub(crate) step_s: f64,
 }
 
-/// Adaptive Dormand–Prince 5(4).
+/// The step control of an embedded pair: tolerances, step limit, the next step to try and
+/// the count of rejected tries. The same for every pair; the pairs differ only in their
+/// tableau and the exponent of the step factor.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct DormandPrince<const N: usize> {
+pub(crate) struct StepControl<const N: usize> {
     /// Relative tolerance [-].
     pub(crate) rtol: f64,
     /// Absolute tolerance per component (state units).
@@ -117,6 +119,31 @@ pub(crate) struct DormandPrince<const N: usize> {
     pub(crate) rejected: usize,
 }
 
+impl<const N: usize> StepControl<N> {
+    /// A new control with the given tolerances, first step and step limit.
+    fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
+        StepControl {
+            rtol,
+            atol,
+            max_step_s,
+            proposed_step_s: first_step_s.min(max_step_s),
+            rejected: 0,
+        }
+    }
+
+    /// The length of the next try before it is cut at the step's limit [s].
+    pub(crate) fn next_try_s(&self) -> f64 {
+        self.proposed_step_s.min(self.max_step_s)
+    }
+}
+
+/// Adaptive Dormand–Prince 5(4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DormandPrince<const N: usize> {
+    /// The step control.
+    pub(crate) control: StepControl<N>,
+}
+
 /// Adaptive Bogacki–Shampine 3(2): the same error norm, step limits and safety factor as
 /// [`DormandPrince`], with the step factor err^(−1/3) of an embedded pair whose lower order is
 /// 2 (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4, eq. 4.12). Three new right-hand-side
@@ -124,16 +151,8 @@ pub(crate) struct DormandPrince<const N: usize> {
 /// sampled pilot's update interval) keeps the steps short.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BogackiShampine<const N: usize> {
-    /// Relative tolerance [-].
-    pub(crate) rtol: f64,
-    /// Absolute tolerance per component (state units).
-    pub(crate) atol: [f64; N],
-    /// Largest step [s].
-    pub(crate) max_step_s: f64,
-    /// Next step to try [s].
-    pub(crate) proposed_step_s: f64,
-    /// Number of rejected steps so far.
-    pub(crate) rejected: usize,
+    /// The step control.
+    pub(crate) control: StepControl<N>,
 }
 
 /// The step-size update shared by the adaptive pairs: from the error norm `err` of a try of
@@ -149,42 +168,24 @@ fn step_factor(err: f64, exponent: f64) -> f64 {
     }
 }
 
-/// The step control of an embedded pair, borrowed from the integrator for one step.
-struct EmbeddedControl<'a, const N: usize> {
-    rtol: f64,
-    atol: &'a [f64; N],
-    max_step_s: f64,
-    proposed_step_s: &'a mut f64,
-    rejected: &'a mut usize,
-    /// Exponent of the step factor: 1/(q + 1) for the pair's lower order q.
-    exponent: f64,
-}
-
 /// One accepted step of an embedded pair from `(t, y)`, ending at or before `t_limit`:
 /// `try_step(h, t1)` takes a step of length h ending at t1 and returns the higher-order
 /// solution, f there and the error estimate per component. The RMS over components of
 /// e_i / (atol_i + rtol·max(|y0_i|, |y1_i|)) decides: accepted when ≤ 1 (or at the smallest
 /// step), else retried shorter, with [`step_factor`] setting the next proposal either way.
 fn embedded_step<const N: usize>(
-    control: EmbeddedControl<'_, N>,
+    control: &mut StepControl<N>,
+    exponent: f64,
     t: f64,
     y: &[f64; N],
     t_limit: f64,
     mut try_step: impl FnMut(f64, f64) -> ([f64; N], [f64; N], [f64; N]),
 ) -> Step<N> {
-    let EmbeddedControl {
-        rtol,
-        atol,
-        max_step_s,
-        proposed_step_s,
-        rejected,
-        exponent,
-    } = control;
     let mut attempts = 0;
     loop {
         attempts += 1;
         let remaining = t_limit - t;
-        let proposal = proposed_step_s.min(max_step_s);
+        let proposal = control.next_try_s();
         let truncated = remaining <= proposal;
         let h = if truncated { remaining } else { proposal };
         // Land exactly on the limit, not a rounding error away from it.
@@ -192,14 +193,14 @@ fn embedded_step<const N: usize>(
         let (y1, f1, error) = try_step(h, t1);
         let mut sum = 0.0;
         for i in 0..N {
-            let scale = atol[i] + rtol * y[i].abs().max(y1[i].abs());
+            let scale = control.atol[i] + control.rtol * y[i].abs().max(y1[i].abs());
             sum += (error[i] / scale).powi(2);
         }
         let err = (sum / N as f64).sqrt();
         let factor = step_factor(err, exponent);
         if err <= 1.0 || h <= MIN_ADAPTIVE_STEP_S {
             let next = h * factor;
-            *proposed_step_s = if truncated && next > h {
+            control.proposed_step_s = if truncated && next > h {
                 proposal.max(next)
             } else {
                 next.max(MIN_ADAPTIVE_STEP_S)
@@ -211,8 +212,8 @@ fn embedded_step<const N: usize>(
                 attempts,
             };
         }
-        *rejected += 1;
-        *proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
+        control.rejected += 1;
+        control.proposed_step_s = (h * factor.min(1.0)).max(MIN_ADAPTIVE_STEP_S);
     }
 }
 
@@ -273,11 +274,7 @@ impl<const N: usize> DormandPrince<N> {
     /// A new integrator with the given tolerances, first step and step limit.
     pub(crate) fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
         DormandPrince {
-            rtol,
-            atol,
-            max_step_s,
-            proposed_step_s: first_step_s.min(max_step_s),
-            rejected: 0,
+            control: StepControl::new(rtol, atol, first_step_s, max_step_s),
         }
     }
 
@@ -291,76 +288,63 @@ impl<const N: usize> DormandPrince<N> {
         t_limit: f64,
     ) -> Step<N> {
         use dp::{A, C, E};
-        embedded_step(
-            EmbeddedControl {
-                rtol: self.rtol,
-                atol: &self.atol,
-                max_step_s: self.max_step_s,
-                proposed_step_s: &mut self.proposed_step_s,
-                rejected: &mut self.rejected,
-                exponent: 0.2,
-            },
-            t,
-            y,
-            t_limit,
-            |h, t1| {
-                let k1 = *dydt;
-                let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A[1][0])]));
-                let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k1, A[2][0]), (&k2, A[2][1])]));
-                let k4 = f(
-                    t + C[3] * h,
-                    &axpy(y, h, &[(&k1, A[3][0]), (&k2, A[3][1]), (&k3, A[3][2])]),
-                );
-                let k5 = f(
-                    t + C[4] * h,
-                    &axpy(
-                        y,
-                        h,
-                        &[
-                            (&k1, A[4][0]),
-                            (&k2, A[4][1]),
-                            (&k3, A[4][2]),
-                            (&k4, A[4][3]),
-                        ],
-                    ),
-                );
-                let k6 = f(
-                    t + h,
-                    &axpy(
-                        y,
-                        h,
-                        &[
-                            (&k1, A[5][0]),
-                            (&k2, A[5][1]),
-                            (&k3, A[5][2]),
-                            (&k4, A[5][3]),
-                            (&k5, A[5][4]),
-                        ],
-                    ),
-                );
-                let y1 = axpy(
+        embedded_step(&mut self.control, 0.2, t, y, t_limit, |h, t1| {
+            let k1 = *dydt;
+            let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A[1][0])]));
+            let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k1, A[2][0]), (&k2, A[2][1])]));
+            let k4 = f(
+                t + C[3] * h,
+                &axpy(y, h, &[(&k1, A[3][0]), (&k2, A[3][1]), (&k3, A[3][2])]),
+            );
+            let k5 = f(
+                t + C[4] * h,
+                &axpy(
                     y,
                     h,
                     &[
-                        (&k1, A[6][0]),
-                        (&k3, A[6][2]),
-                        (&k4, A[6][3]),
-                        (&k5, A[6][4]),
-                        (&k6, A[6][5]),
+                        (&k1, A[4][0]),
+                        (&k2, A[4][1]),
+                        (&k3, A[4][2]),
+                        (&k4, A[4][3]),
                     ],
-                );
-                let k7 = f(t1, &y1);
-                let error = std::array::from_fn(|i| {
-                    h * (E[0] * k1[i]
-                        + E[2] * k3[i]
-                        + E[3] * k4[i]
-                        + E[4] * k5[i]
-                        + E[5] * k6[i]
-                        + E[6] * k7[i])
-                });
-                (y1, k7, error)
-            },
-        )
+                ),
+            );
+            let k6 = f(
+                t + h,
+                &axpy(
+                    y,
+                    h,
+                    &[
+                        (&k1, A[5][0]),
+                        (&k2, A[5][1]),
+                        (&k3, A[5][2]),
+                        (&k4, A[5][3]),
+                        (&k5, A[5][4]),
+                    ],
+                ),
+            );
+            let y1 = axpy(
+                y,
+                h,
+                &[
+                    (&k1, A[6][0]),
+                    (&k3, A[6][2]),
+                    (&k4, A[6][3]),
+                    (&k5, A[6][4]),
+                    (&k6, A[6][5]),
+                ],
+            );
+            let k7 = f(t1, &y1);
+            let error = std::array::from_fn(|i| {
+                h * (E[0] * k1[i]
+                    + E[2] * k3[i]
+                    + E[3] * k4[i]
+                    + E[4] * k5[i]
+                    + E[5] * k6[i]
+                    + E[6] * k7[i])
+            });
+            (y1, k7, error)
+        })
     }
 }
 
@@ -368,11 +352,7 @@ impl<const N: usize> BogackiShampine<N> {
     /// A new integrator with the given tolerances, first step and step limit.
     pub(crate) fn new(rtol: f64, atol: [f64; N], first_step_s: f64, max_step_s: f64) -> Self {
         BogackiShampine {
-            rtol,
-            atol,
-            max_step_s,
-            proposed_step_s: first_step_s.min(max_step_s),
-            rejected: 0,
+            control: StepControl::new(rtol, atol, first_step_s, max_step_s),
         }
     }
 
@@ -386,30 +366,17 @@ impl<const N: usize> BogackiShampine<N> {
         t_limit: f64,
     ) -> Step<N> {
         use bs::{A21, A32, B, C, E};
-        embedded_step(
-            EmbeddedControl {
-                rtol: self.rtol,
-                atol: &self.atol,
-                max_step_s: self.max_step_s,
-                proposed_step_s: &mut self.proposed_step_s,
-                rejected: &mut self.rejected,
-                exponent: 1.0 / 3.0,
-            },
-            t,
-            y,
-            t_limit,
-            |h, t1| {
-                let k1 = *dydt;
-                let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A21)]));
-                let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k2, A32)]));
-                let y1 = axpy(y, h, &[(&k1, B[0]), (&k2, B[1]), (&k3, B[2])]);
-                let k4 = f(t1, &y1);
-                let error = std::array::from_fn(|i| {
-                    h * (E[0] * k1[i] + E[1] * k2[i] + E[2] * k3[i] + E[3] * k4[i])
-                });
-                (y1, k4, error)
-            },
-        )
+        embedded_step(&mut self.control, 1.0 / 3.0, t, y, t_limit, |h, t1| {
+            let k1 = *dydt;
+            let k2 = f(t + C[1] * h, &axpy(y, h, &[(&k1, A21)]));
+            let k3 = f(t + C[2] * h, &axpy(y, h, &[(&k2, A32)]));
+            let y1 = axpy(y, h, &[(&k1, B[0]), (&k2, B[1]), (&k3, B[2])]);
+            let k4 = f(t1, &y1);
+            let error = std::array::from_fn(|i| {
+                h * (E[0] * k1[i] + E[1] * k2[i] + E[2] * k3[i] + E[3] * k4[i])
+            });
+            (y1, k4, error)
+        })
     }
 }
 
@@ -502,7 +469,7 @@ mod tests {
         let mut dp = DormandPrince::new(1e-10, [1e-10; 2], 2.0, 2.0);
         let mut f = oscillator;
         let s = dp.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 10.0);
-        assert_eq!(s.attempts as usize, dp.rejected + 1);
+        assert_eq!(s.attempts as usize, dp.control.rejected + 1);
         assert!(s.attempts >= 3, "{}", s.attempts);
         assert_eq!(
             Rk4 { step_s: 0.1 }
@@ -532,7 +499,7 @@ mod tests {
             let s = bs.step(&mut f, t, &y, &d, 10.0);
             (t, y, d) = (s.t, s.y, s.dydt);
         }
-        assert_eq!(bs.rejected, 0);
+        assert_eq!(bs.control.rejected, 0);
         (y[0] - 10f64.cos()).hypot(y[1] + 10f64.sin())
     }
 
@@ -578,7 +545,7 @@ mod tests {
         let mut bs = BogackiShampine::new(1e-10, [1e-10; 2], 2.0, 2.0);
         let mut f = oscillator;
         let s = bs.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 10.0);
-        assert_eq!(s.attempts as usize, bs.rejected + 1);
+        assert_eq!(s.attempts as usize, bs.control.rejected + 1);
         assert!(s.attempts >= 3, "{}", s.attempts);
         let mut loose = BogackiShampine::new(1e-3, [1e-3; 2], 1.0, 1.0);
         let s = loose.step(&mut f, 0.0, &[1.0, 0.0], &[0.0, -1.0], 0.3);
