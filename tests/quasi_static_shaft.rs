@@ -177,29 +177,11 @@ fn zigzag_indices_with_the_settled_shaft_agree_with_the_dynamic_shaft_at_rtol_1e
     }
 }
 
-/// Holds the rudder, sampled every second like an autopilot.
-struct SampledHold;
-
-impl Pilot for SampledHold {
-    fn initial_command(&self) -> f64 {
-        0.2
-    }
-    fn switch_time(&self, _: &Sample, _: &Sample) -> Option<f64> {
-        None
-    }
-    fn switch(&mut self, _: f64, _: &StateVector) -> f64 {
-        0.2
-    }
-    fn finished(&self) -> bool {
-        false
-    }
-    fn next_sample(&self, t: f64) -> Option<f64> {
-        Some(t.floor() + 1.0)
-    }
+/// Holds the rudder at 0.2 rad: sampled every second like an autopilot when `sampled`, else
+/// event-driven (as a turning circle's pilot).
+struct Hold {
+    sampled: bool,
 }
-
-/// Holds the rudder, event-driven (as a turning circle's pilot).
-struct Hold;
 
 impl Pilot for Hold {
     fn initial_command(&self) -> f64 {
@@ -213,6 +195,9 @@ impl Pilot for Hold {
     }
     fn finished(&self) -> bool {
         false
+    }
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        self.sampled.then(|| t.floor() + 1.0)
     }
 }
 
@@ -238,10 +223,20 @@ fn fixed_steps_sampled_pilots_and_start_up_runs_keep_the_dynamic_shaft() {
             DEFAULT_MAX_STEPS,
         )
     };
-    assert!(!run(rate, &mut SampledHold).shaft.unwrap().quasi_static);
+    assert!(
+        !run(rate, &mut Hold { sampled: true })
+            .shaft
+            .unwrap()
+            .quasi_static
+    );
     // An acceleration from 80 % of the commanded rate: the governor's transient is the run.
-    let start_up = run(0.8 * rate, &mut Hold);
-    assert!(run(rate, &mut Hold).shaft.unwrap().quasi_static);
+    let start_up = run(0.8 * rate, &mut Hold { sampled: false });
+    assert!(
+        run(rate, &mut Hold { sampled: false })
+            .shaft
+            .unwrap()
+            .quasi_static
+    );
     assert!(!start_up.shaft.unwrap().quasi_static);
     // From rest the ship's time scale Lpp/U is unbounded, which says nothing about the shaft
     // being fast: the shaft stays dynamic (at half the rate, where the governor holds it at
@@ -253,7 +248,7 @@ fn fixed_steps_sampled_pilots_and_start_up_runs_keep_the_dynamic_shaft() {
             .with_propeller_rate(0.5 * rate)
             .to_vector(),
         0.5 * rate,
-        &mut Hold,
+        &mut Hold { sampled: false },
         IntegratorChoice::default(),
         30.0,
         DEFAULT_MAX_STEPS,

@@ -191,14 +191,10 @@ impl TimeNodes {
         self.nodes.len().saturating_sub(1)
     }
 
-    fn end_s(&self) -> f64 {
-        self.end_s
-    }
-
     /// Whether `t_s` lies in the interval (allowing the rounding of t₀ + h by the stepper).
     fn covers(&self, t_s: f64) -> bool {
         let slack = 1e-9 * self.spacing_s;
-        self.active && t_s >= self.start_s - slack && t_s <= self.end_s() + slack
+        self.active && t_s >= self.start_s - slack && t_s <= self.end_s + slack
     }
 
     /// The interpolant per dof at `t_s` (within the interval).
@@ -362,7 +358,7 @@ impl WaveDrift {
         let mut held = self.held.borrow_mut();
         held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
         for d in 0..WAVE_DRIFT_DOF {
-            held.has[d] = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+            held.has[d] = parts_present(live, d);
             // A dof with no load at any corner (roll, without roll drift data) is never read.
             if held.has[d] == [false, false] {
                 continue;
@@ -425,7 +421,7 @@ impl WaveDrift {
         }
         let mut held = self.nodes.borrow_mut();
         let span_s = end.t_s - start.t_s;
-        let reuse = if held.active && held.end_s() == start.t_s {
+        let reuse = if held.active && held.end_s == start.t_s {
             held.nodes.last().copied()
         } else {
             None
@@ -540,7 +536,7 @@ impl WaveDrift {
                 }
             }
             for d in 0..WAVE_DRIFT_DOF {
-                let has = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+                let has = parts_present(live, d);
                 if !has[0] && !has[1] {
                     continue;
                 }
@@ -838,7 +834,7 @@ impl WaveDrift {
         cos: &mut [f64; CHUNK],
     ) {
         use std::arch::x86_64::*;
-        let width = range.len();
+        let (start, width) = (range.start, range.len());
         let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
         let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
         let (t, north, east) = (
@@ -887,8 +883,7 @@ impl WaveDrift {
             }
         }
         for l in l..width {
-            let theta = omega[l] * t_s - (kx[l] * north_m + ky[l] * east_m) + phase[l];
-            (sin[l], cos[l]) = fast_sin_cos(theta);
+            (sin[l], cos[l]) = fast_sin_cos(self.phase_at(start + l, t_s, north_m, east_m));
         }
     }
 
@@ -917,7 +912,7 @@ impl WaveDrift {
             let width = CHUNK.min(n - m0);
             self.sin_cos_block::<SIMD>(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
-                let has = [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]));
+                let has = parts_present(live, d);
                 if !has[0] && !has[1] {
                     continue;
                 }
@@ -1023,6 +1018,13 @@ impl WaveDrift {
     }
 }
 
+/// Per part of dof `d` (T⁺, T⁻) whether any of the `live` corners has a component with it:
+/// the Newman sums of a part that none has are skipped.
+#[inline(always)]
+fn parts_present(live: &[(&Slot, f64)], d: usize) -> [bool; 2] {
+    [0, 1].map(|sign| live.iter().any(|(slot, _)| slot.nonzero[d][sign]))
+}
+
 /// The interpolated a²T of components `base..base + plus.len()` of one dof (a slot's values
 /// are `[dof][component]`), then a√T⁺ into `plus` and a√T⁻ into `minus`.
 #[inline(always)]
@@ -1074,7 +1076,22 @@ fn accumulate(
             lane_sin[l] += p[l] * s[l];
         }
     }
-    for l in full..width {
+    finish_lanes(part, cos, sin, full, (lane_cos, lane_sin), acc_d, sign);
+}
+
+/// The end of [`accumulate`] (portable and AVX2): components `full..` of the block (fewer than
+/// LANES) into the first lanes, then the lane sums into part `sign`'s accumulators.
+#[inline(always)]
+fn finish_lanes(
+    part: &[f64],
+    cos: &[f64; CHUNK],
+    sin: &[f64; CHUNK],
+    full: usize,
+    (mut lane_cos, mut lane_sin): ([f64; LANES], [f64; LANES]),
+    acc_d: &mut [[f64; LANES]; 4],
+    sign: usize,
+) {
+    for l in full..part.len() {
         lane_cos[l - full] += part[l] * cos[l];
         lane_sin[l - full] += part[l] * sin[l];
     }
@@ -1138,14 +1155,15 @@ unsafe fn accumulate_avx2(
         _mm256_storeu_pd(sums_cos.as_mut_ptr(), lane_cos);
         _mm256_storeu_pd(sums_sin.as_mut_ptr(), lane_sin);
     }
-    for l in full..width {
-        sums_cos[l - full] += part[l] * cos[l];
-        sums_sin[l - full] += part[l] * sin[l];
-    }
-    for l in 0..LANES {
-        acc_d[sign][l] += sums_cos[l];
-        acc_d[2 + sign][l] += sums_sin[l];
-    }
+    finish_lanes(
+        &part[..width],
+        cos,
+        sin,
+        full,
+        (sums_cos, sums_sin),
+        acc_d,
+        sign,
+    );
 }
 
 /// The Newman loads |Σ a√T⁺ e^{iϑ}|² − |Σ a√T⁻ e^{iϑ}|² per dof from the lane sums
