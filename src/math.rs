@@ -135,12 +135,44 @@ impl Factorised4 {
     }
 }
 
-/// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant and
-/// Taylor polynomials of degree 15 and 16 (the first omitted terms are 3e-17 and 2e-18 at
-/// π/4). Several times faster than libm's, which matters because the drift synthesis needs
-/// one per wave component per evaluation. For |x| beyond about 1e9 the reduction loses
-/// accuracy as any f64 phase does. [`fast_sin_cos_avx2`] is the same on four lanes: the two
-/// change together (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`).
+/// Whether this CPU runs the explicit vector kernels ([`fast_sin_cos_avx2`] and the drift
+/// sums): AVX2 for the vectors and FMA for the fused multiply-adds, which the portable kernels
+/// perform with `f64::mul_add` (correctly rounded both ways, so the results are bit-identical).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn vector_kernels_available() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+/// The minimax polynomials of fdlibm's `__kernel_sin` and `__kernel_cos` (Sun Microsystems,
+/// fdlibm 5.3, `k_sin.c` and `k_cos.c`) on [−π/4, π/4], each within 2⁻⁵⁸ of sin and cos:
+/// sin r = r + r³·(S1 + z·(S2 + … + z·S6)) and cos r = 1 − z/2 + z²·(C1 + z·(C2 + … + z·C6)),
+/// z = r², innermost coefficient first.
+const SIN_COEFFICIENTS: [f64; 6] = [
+    1.589_690_995_211_55e-10,
+    -2.505_076_025_340_686_3e-8,
+    2.755_731_370_707_006_8e-6,
+    -1.984_126_982_985_795e-4,
+    8.333_333_333_322_49e-3,
+    -1.666_666_666_666_663_2e-1,
+];
+const COS_COEFFICIENTS: [f64; 6] = [
+    -1.135_964_755_778_819_5e-11,
+    2.087_572_321_298_175e-9,
+    -2.755_731_435_139_066_3e-7,
+    2.480_158_728_947_673e-5,
+    -1.388_888_888_887_411e-3,
+    4.166_666_666_666_66e-2,
+];
+
+/// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant
+/// (two-part π/2, Cody & Waite 1980, *Software Manual for the Elementary Functions*) and the
+/// minimax polynomials of degree 13 and 14 of [`SIN_COEFFICIENTS`] and [`COS_COEFFICIENTS`],
+/// evaluated by fused multiply-adds. Several times faster than libm's, which matters because
+/// the drift synthesis needs one per wave component per node or evaluation. For |x| beyond
+/// about 1e9 the reduction loses accuracy as any f64 phase does. [`fast_sin_cos_avx2`] is the
+/// same on four lanes: the two change together (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`).
+/// Without hardware FMA, `mul_add` is a (correctly rounded, slower) library call.
 #[inline]
 pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     use std::f64::consts::FRAC_PI_2;
@@ -148,33 +180,29 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     // `round`, which is a function call on baseline x86-64, and no float-to-int conversion,
     // which has no vector form before AVX-512), and q mod 4 is left in the low mantissa bits.
     const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let shifted = x * (1.0 / FRAC_PI_2) + MAGIC;
+    let shifted = x.mul_add(1.0 / FRAC_PI_2, MAGIC);
     let q = shifted - MAGIC;
     let qbits = shifted.to_bits();
-    // Two-part π/2 (Cody–Waite: FRAC_PI_2 plus the remainder of π/2) so that the reduction
-    // stays accurate for |x| up to ~1e6.
     const PI_2_HI: f64 = FRAC_PI_2;
     const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
-    let r = (x - q * PI_2_HI) - q * PI_2_LO;
-    let r2 = r * r;
-    let s = r
-        * (1.0
-            + r2 * (-1.0 / 6.0
-                + r2 * (1.0 / 120.0
-                    + r2 * (-1.0 / 5040.0
-                        + r2 * (1.0 / 362_880.0
-                            + r2 * (-1.0 / 39_916_800.0
-                                + r2 * (1.0 / 6_227_020_800.0
-                                    + r2 * (-1.0 / 1_307_674_368_000.0))))))));
-    let c = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40_320.0
-                        + r2 * (-1.0 / 3_628_800.0
-                            + r2 * (1.0 / 479_001_600.0
-                                + r2 * (-1.0 / 87_178_291_200.0
-                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
+    let r = (-q).mul_add(PI_2_LO, (-q).mul_add(PI_2_HI, x));
+    let z = r * r;
+    let [s6, s5, s4, s3, s2, s1] = SIN_COEFFICIENTS;
+    let ps = s6
+        .mul_add(z, s5)
+        .mul_add(z, s4)
+        .mul_add(z, s3)
+        .mul_add(z, s2)
+        .mul_add(z, s1);
+    let s = (r * z).mul_add(ps, r);
+    let [c6, c5, c4, c3, c2, c1] = COS_COEFFICIENTS;
+    let pc = c6
+        .mul_add(z, c5)
+        .mul_add(z, c4)
+        .mul_add(z, c3)
+        .mul_add(z, c2)
+        .mul_add(z, c1);
+    let c = (z * z).mul_add(pc, (-0.5_f64).mul_add(z, 1.0));
     // Quadrant q mod 4 selects (s, c), (c, −s), (−s, −c), (−c, s); done with bit masks
     // rather than branches, which the random phases would mispredict.
     let odd = 0u64.wrapping_sub(qbits & 1);
@@ -190,12 +218,13 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// [`fast_sin_cos`] on the four lanes of an AVX2 vector: the same IEEE operations in the same
-/// order (no fused multiply-add), so each lane is bit-identical to the scalar function.
+/// order (fused multiply-adds where the scalar one has `mul_add`), so each lane is
+/// bit-identical to the scalar function.
 ///
 /// # Safety
-/// The CPU must support AVX2.
+/// The CPU must support AVX2 and FMA ([`vector_kernels_available`]).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 #[inline]
 pub(crate) unsafe fn fast_sin_cos_avx2(
     x: std::arch::x86_64::__m256d,
@@ -206,48 +235,30 @@ pub(crate) unsafe fn fast_sin_cos_avx2(
     const PI_2_HI: f64 = FRAC_PI_2;
     const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
     // Written out without closures, which would not carry the function's target feature.
-    let shifted = _mm256_add_pd(
-        _mm256_mul_pd(x, _mm256_set1_pd(1.0 / FRAC_PI_2)),
-        _mm256_set1_pd(MAGIC),
-    );
+    let shifted = _mm256_fmadd_pd(x, _mm256_set1_pd(1.0 / FRAC_PI_2), _mm256_set1_pd(MAGIC));
     let q = _mm256_sub_pd(shifted, _mm256_set1_pd(MAGIC));
     let qbits = _mm256_castpd_si256(shifted);
-    let r = _mm256_sub_pd(
-        _mm256_sub_pd(x, _mm256_mul_pd(q, _mm256_set1_pd(PI_2_HI))),
-        _mm256_mul_pd(q, _mm256_set1_pd(PI_2_LO)),
+    let minus_q = _mm256_sub_pd(_mm256_setzero_pd(), q);
+    let r = _mm256_fmadd_pd(
+        minus_q,
+        _mm256_set1_pd(PI_2_LO),
+        _mm256_fmadd_pd(minus_q, _mm256_set1_pd(PI_2_HI), x),
     );
-    let r2 = _mm256_mul_pd(r, r);
-    // The nesting of the scalar polynomials, innermost first.
-    let mut s = _mm256_add_pd(
-        _mm256_set1_pd(1.0 / 6_227_020_800.0),
-        _mm256_mul_pd(r2, _mm256_set1_pd(-1.0 / 1_307_674_368_000.0)),
-    );
-    for coefficient in [
-        -1.0 / 39_916_800.0,
-        1.0 / 362_880.0,
-        -1.0 / 5040.0,
-        1.0 / 120.0,
-        -1.0 / 6.0,
-        1.0,
-    ] {
-        s = _mm256_add_pd(_mm256_set1_pd(coefficient), _mm256_mul_pd(r2, s));
+    let z = _mm256_mul_pd(r, r);
+    let mut ps = _mm256_set1_pd(SIN_COEFFICIENTS[0]);
+    for coefficient in &SIN_COEFFICIENTS[1..] {
+        ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(*coefficient));
     }
-    let s = _mm256_mul_pd(r, s);
-    let mut c = _mm256_add_pd(
-        _mm256_set1_pd(-1.0 / 87_178_291_200.0),
-        _mm256_mul_pd(r2, _mm256_set1_pd(1.0 / 20_922_789_888_000.0)),
-    );
-    for coefficient in [
-        1.0 / 479_001_600.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 40_320.0,
-        -1.0 / 720.0,
-        1.0 / 24.0,
-        -0.5,
-        1.0,
-    ] {
-        c = _mm256_add_pd(_mm256_set1_pd(coefficient), _mm256_mul_pd(r2, c));
+    let s = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
+    let mut pc = _mm256_set1_pd(COS_COEFFICIENTS[0]);
+    for coefficient in &COS_COEFFICIENTS[1..] {
+        pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(*coefficient));
     }
+    let c = _mm256_fmadd_pd(
+        _mm256_mul_pd(z, z),
+        pc,
+        _mm256_fmadd_pd(_mm256_set1_pd(-0.5), z, _mm256_set1_pd(1.0)),
+    );
     let one = _mm256_set1_epi64x(1);
     let odd = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(qbits, one));
     let (s_bits, c_bits) = (_mm256_castpd_si256(s), _mm256_castpd_si256(c));
@@ -465,8 +476,8 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn the_avx2_sin_cos_is_the_scalar_one_bit_for_bit() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("skipped: this CPU has no AVX2");
+        if !vector_kernels_available() {
+            eprintln!("skipped: this CPU has no AVX2 and FMA");
             return;
         }
         use std::arch::x86_64::*;
@@ -487,7 +498,7 @@ mod tests {
         }
         for x4 in xs.chunks_exact(4) {
             let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-            // SAFETY: AVX2 checked above; the arrays hold four f64 each.
+            // SAFETY: AVX2 and FMA checked above; the arrays hold four f64 each.
             unsafe {
                 let (sv, cv) = fast_sin_cos_avx2(_mm256_loadu_pd(x4.as_ptr()));
                 _mm256_storeu_pd(s.as_mut_ptr(), sv);

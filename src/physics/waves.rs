@@ -468,17 +468,18 @@ impl WaveDrift {
         let live = &live[..count];
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
+            if crate::math::vector_kernels_available() {
+                // SAFETY: the CPU supports AVX2 and FMA, checked just above.
                 return unsafe { self.newman_node_avx2(live, node, with_spread) };
             }
         }
         self.newman_node::<false>(live, node, with_spread)
     }
 
-    /// [`WaveDrift::newman_node`] compiled for AVX2 (without FMA, bit-identical).
+    /// [`WaveDrift::newman_node`] compiled for AVX2 and FMA (bit-identical to the portable
+    /// build, whose `mul_add` is the same fused operation).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn newman_node_avx2(
         &self,
         live: &[(&Slot, f64)],
@@ -727,8 +728,8 @@ impl WaveDrift {
             if held.active {
                 #[cfg(target_arch = "x86_64")]
                 {
-                    if std::arch::is_x86_feature_detected!("avx2") {
-                        // SAFETY: the CPU supports AVX2, checked just above.
+                    if crate::math::vector_kernels_available() {
+                        // SAFETY: the CPU supports AVX2 and FMA, checked just above.
                         return unsafe { self.newman_held_avx2(&held, t_s, north_m, east_m) };
                     }
                 }
@@ -751,18 +752,19 @@ impl WaveDrift {
         }
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
+            if crate::math::vector_kernels_available() {
+                // SAFETY: the CPU supports AVX2 and FMA, checked just above.
                 return unsafe { self.newman_avx2(live, t_s, north_m, east_m) };
             }
         }
         self.newman::<false>(live, t_s, north_m, east_m)
     }
 
-    /// The Newman kernel compiled for AVX2. Without FMA the vector code performs the same
-    /// IEEE operations in the same order as the portable one, so results are bit-identical.
+    /// The Newman kernel compiled for AVX2 and FMA. The vector code performs the same IEEE
+    /// operations in the same order as the portable one (whose `mul_add` is the same fused
+    /// multiply-add), so results are bit-identical.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn newman_avx2(
         &self,
         live: &[(&Slot, f64)],
@@ -809,7 +811,7 @@ impl WaveDrift {
     ) {
         #[cfg(target_arch = "x86_64")]
         if SIMD {
-            // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2.
+            // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2 and FMA.
             unsafe { self.block_sin_cos_avx2(range, t_s, north_m, east_m, sin, cos) };
             return;
         }
@@ -821,9 +823,9 @@ impl WaveDrift {
     /// independent vector hides): per component the same operations, so bit-identical.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2 and FMA ([`crate::math::vector_kernels_available`]).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn block_sin_cos_avx2(
         &self,
         range: std::ops::Range<usize>,
@@ -929,10 +931,10 @@ impl WaveDrift {
         combine(&acc)
     }
 
-    /// The Newman kernel on held roots, compiled for AVX2 (without FMA, bit-identical to the
+    /// The Newman kernel on held roots, compiled for AVX2 and FMA (bit-identical to the
     /// portable one as [`WaveDrift::newman_avx2`]).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn newman_held_avx2(
         &self,
         held: &HeldRoots,
@@ -1072,8 +1074,8 @@ fn accumulate(
         .zip(sin[..full].chunks_exact(LANES))
     {
         for l in 0..LANES {
-            lane_cos[l] += p[l] * c[l];
-            lane_sin[l] += p[l] * s[l];
+            lane_cos[l] = p[l].mul_add(c[l], lane_cos[l]);
+            lane_sin[l] = p[l].mul_add(s[l], lane_sin[l]);
         }
     }
     finish_lanes(part, cos, sin, full, (lane_cos, lane_sin), acc_d, sign);
@@ -1092,8 +1094,8 @@ fn finish_lanes(
     sign: usize,
 ) {
     for l in full..part.len() {
-        lane_cos[l - full] += part[l] * cos[l];
-        lane_sin[l - full] += part[l] * sin[l];
+        lane_cos[l - full] = part[l].mul_add(cos[l], lane_cos[l - full]);
+        lane_sin[l - full] = part[l].mul_add(sin[l], lane_sin[l - full]);
     }
     for l in 0..LANES {
         acc_d[sign][l] += lane_cos[l];
@@ -1112,20 +1114,20 @@ fn accumulate_block<const SIMD: bool>(
 ) {
     #[cfg(target_arch = "x86_64")]
     if SIMD {
-        // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2.
+        // SAFETY: `SIMD` is true only in the AVX2 builds, called where the CPU has AVX2 and FMA.
         unsafe { accumulate_avx2(part, cos, sin, acc_d, sign) };
         return;
     }
     accumulate(part, cos, sin, acc_d, sign);
 }
 
-/// [`accumulate`] with its LANES partial sums in one AVX2 vector: the same additions in the
-/// same order per lane, so bit-identical.
+/// [`accumulate`] with its LANES partial sums in one AVX2 vector: the same fused
+/// multiply-adds in the same order per lane, so bit-identical.
 ///
 /// # Safety
-/// The CPU must support AVX2.
+/// The CPU must support AVX2 and FMA ([`crate::math::vector_kernels_available`]).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn accumulate_avx2(
     part: &[f64],
     cos: &[f64; CHUNK],
@@ -1148,8 +1150,8 @@ unsafe fn accumulate_avx2(
             let p = _mm256_loadu_pd(part.as_ptr().add(l));
             let c = _mm256_loadu_pd(cos.as_ptr().add(l));
             let s = _mm256_loadu_pd(sin.as_ptr().add(l));
-            lane_cos = _mm256_add_pd(lane_cos, _mm256_mul_pd(p, c));
-            lane_sin = _mm256_add_pd(lane_sin, _mm256_mul_pd(p, s));
+            lane_cos = _mm256_fmadd_pd(p, c, lane_cos);
+            lane_sin = _mm256_fmadd_pd(p, s, lane_sin);
             l += LANES;
         }
         _mm256_storeu_pd(sums_cos.as_mut_ptr(), lane_cos);
