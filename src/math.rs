@@ -259,25 +259,21 @@ pub(crate) unsafe fn fast_sin_cos_avx2(
         pc,
         _mm256_fmadd_pd(_mm256_set1_pd(-0.5), z, _mm256_set1_pd(1.0)),
     );
-    let one = _mm256_set1_epi64x(1);
-    let odd = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(qbits, one));
-    let (s_bits, c_bits) = (_mm256_castpd_si256(s), _mm256_castpd_si256(c));
-    let sin_sel = _mm256_or_si256(
-        _mm256_andnot_si256(odd, s_bits),
-        _mm256_and_si256(c_bits, odd),
+    // The scalar selection in fewer operations: bit 0 of q, shifted to the sign bit that
+    // `blendv` reads, picks (c, s) over (s, c); bits 1 of q and of q + 1, shifted to the sign
+    // bit, are the signs of the sine and the cosine. The same bits as the scalar masks.
+    let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(qbits));
+    let sin_sel = _mm256_blendv_pd(s, c, odd);
+    let cos_sel = _mm256_blendv_pd(c, s, odd);
+    let sign_bit = _mm256_set1_epi64x(i64::MIN);
+    let sin_sign = _mm256_and_si256(_mm256_slli_epi64::<62>(qbits), sign_bit);
+    let cos_sign = _mm256_and_si256(
+        _mm256_slli_epi64::<62>(_mm256_add_epi64(qbits, _mm256_set1_epi64x(1))),
+        sign_bit,
     );
-    let cos_sel = _mm256_or_si256(
-        _mm256_andnot_si256(odd, c_bits),
-        _mm256_and_si256(s_bits, odd),
-    );
-    let sin_sign = _mm256_slli_epi64::<63>(_mm256_and_si256(_mm256_srli_epi64::<1>(qbits), one));
-    let cos_sign = _mm256_slli_epi64::<63>(_mm256_and_si256(
-        _mm256_srli_epi64::<1>(_mm256_add_epi64(qbits, one)),
-        one,
-    ));
     (
-        _mm256_castsi256_pd(_mm256_xor_si256(sin_sel, sin_sign)),
-        _mm256_castsi256_pd(_mm256_xor_si256(cos_sel, cos_sign)),
+        _mm256_xor_pd(sin_sel, _mm256_castsi256_pd(sin_sign)),
+        _mm256_xor_pd(cos_sel, _mm256_castsi256_pd(cos_sign)),
     )
 }
 
@@ -506,6 +502,12 @@ mod tests {
             }
             for l in 0..4 {
                 let (ss, cc) = fast_sin_cos(x4[l]);
+                if x4[l].is_nan() {
+                    // A NaN stays NaN; its sign and payload are not specified by IEEE 754 and
+                    // differ between the fused and the library multiply-add.
+                    assert!(s[l].is_nan() && ss.is_nan() && c[l].is_nan() && cc.is_nan());
+                    continue;
+                }
                 assert_eq!(s[l].to_bits(), ss.to_bits(), "sin {}", x4[l]);
                 assert_eq!(c[l].to_bits(), cc.to_bits(), "cos {}", x4[l]);
             }
