@@ -165,6 +165,15 @@ const COS_COEFFICIENTS: [f64; 6] = [
     4.166_666_666_666_66e-2,
 ];
 
+/// Horner's scheme by fused multiply-adds, innermost coefficient first: the order
+/// [`fast_sin_cos_avx2`] follows lane by lane.
+#[inline(always)]
+fn horner(coefficients: &[f64; 6], z: f64) -> f64 {
+    coefficients[1..]
+        .iter()
+        .fold(coefficients[0], |p, &c| p.mul_add(z, c))
+}
+
 /// sin and cos of `x` to about 1e-15 absolute: reduction to [−π/4, π/4] by quadrant
 /// (two-part π/2, Cody & Waite 1980, *Software Manual for the Elementary Functions*) and the
 /// minimax polynomials of degree 13 and 14 of [`SIN_COEFFICIENTS`] and [`COS_COEFFICIENTS`],
@@ -187,22 +196,8 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
     let r = (-q).mul_add(PI_2_LO, (-q).mul_add(PI_2_HI, x));
     let z = r * r;
-    let [s6, s5, s4, s3, s2, s1] = SIN_COEFFICIENTS;
-    let ps = s6
-        .mul_add(z, s5)
-        .mul_add(z, s4)
-        .mul_add(z, s3)
-        .mul_add(z, s2)
-        .mul_add(z, s1);
-    let s = (r * z).mul_add(ps, r);
-    let [c6, c5, c4, c3, c2, c1] = COS_COEFFICIENTS;
-    let pc = c6
-        .mul_add(z, c5)
-        .mul_add(z, c4)
-        .mul_add(z, c3)
-        .mul_add(z, c2)
-        .mul_add(z, c1);
-    let c = (z * z).mul_add(pc, (-0.5_f64).mul_add(z, 1.0));
+    let s = (r * z).mul_add(horner(&SIN_COEFFICIENTS, z), r);
+    let c = (z * z).mul_add(horner(&COS_COEFFICIENTS, z), (-0.5_f64).mul_add(z, 1.0));
     // Quadrant q mod 4 selects (s, c), (c, −s), (−s, −c), (−c, s); done with bit masks
     // rather than branches, which the random phases would mispredict.
     let odd = 0u64.wrapping_sub(qbits & 1);
