@@ -356,28 +356,15 @@ impl WaveDrift {
         let (live, count) = self.live_corners(heading_rad, table_speed_mps);
         let live = &live[..count];
         let mut held = self.held.borrow_mut();
-        held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
-        for d in 0..WAVE_DRIFT_DOF {
-            held.has[d] = parts_present(live, d);
-            // A dof with no load at any corner (roll, without roll drift data) is never read.
-            if held.has[d] == [false, false] {
-                continue;
-            }
-            let (plus, minus) = held.roots[2 * d * n..2 * (d + 1) * n].split_at_mut(n);
-            let mut m0 = 0;
-            while m0 < n {
-                let width = CHUNK.min(n - m0);
-                let range = m0..m0 + width;
-                signed_roots(
-                    live,
-                    d * n + m0,
-                    &mut plus[range.clone()],
-                    &mut minus[range],
-                );
-                m0 += width;
+        #[cfg(target_arch = "x86_64")]
+        {
+            if crate::math::vector_kernels_available() {
+                // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+                unsafe { hold_roots_avx2(live, n, &mut held) };
+                return;
             }
         }
-        held.active = true;
+        hold_roots(live, n, &mut held);
     }
 
     /// Ends the hold of [`WaveDrift::hold_drift_coefficients`]: evaluations interpolate again.
@@ -1018,6 +1005,46 @@ impl WaveDrift {
         }
         out
     }
+}
+
+/// The held roots of [`WaveDrift::hold_drift_coefficients`] for the `n` components at the
+/// `live` corners.
+#[inline(always)]
+fn hold_roots(live: &[(&Slot, f64)], n: usize, held: &mut HeldRoots) {
+    held.roots.resize(WAVE_DRIFT_DOF * 2 * n, 0.0);
+    for d in 0..WAVE_DRIFT_DOF {
+        held.has[d] = parts_present(live, d);
+        // A dof with no load at any corner (roll, without roll drift data) is never read.
+        if held.has[d] == [false, false] {
+            continue;
+        }
+        let (plus, minus) = held.roots[2 * d * n..2 * (d + 1) * n].split_at_mut(n);
+        let mut m0 = 0;
+        while m0 < n {
+            let width = CHUNK.min(n - m0);
+            let range = m0..m0 + width;
+            signed_roots(
+                live,
+                d * n + m0,
+                &mut plus[range.clone()],
+                &mut minus[range],
+            );
+            m0 += width;
+        }
+    }
+    held.active = true;
+}
+
+/// [`hold_roots`] compiled for AVX2: four square roots per instruction instead of two. Rust
+/// does not contract `a * b + c` into a fused multiply-add, so the roots are bit-identical to
+/// the portable build's.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA ([`crate::math::vector_kernels_available`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn hold_roots_avx2(live: &[(&Slot, f64)], n: usize, held: &mut HeldRoots) {
+    hold_roots(live, n, held);
 }
 
 /// Per part of dof `d` (T⁺, T⁻) whether any of the `live` corners has a component with it:
