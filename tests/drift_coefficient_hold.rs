@@ -8,12 +8,15 @@
 //! (keeping head seas): each must end at the same place and heading.
 //!
 //! The accuracy budget of the escape is 0.1 % of the distance run and 0.5° of heading against
-//! the rtol 1e-9 reference, shared with the integrator's own error (about 0.1 m and 0.0002° at
-//! the default rtol 1e-6 in the beam storm). The default drift update may spend 40 % of the
-//! position budget and 10 % of the heading budget; the coarser `interpolated_in_time` 70 % and
-//! 10 %.
+//! the rtol 1e-9 reference, shared with the integrator's own error. The runs use the scenario's
+//! integrator (`weatherly::scenario::default_integrator`: rtol 1e-5, steps of at most 1 s), as
+//! a study does, except where a test says otherwise. The default drift update may spend 40 % of
+//! the position budget and 10 % of the heading budget; the coarser `interpolated_in_time`
+//! (at rtol 1e-6, which it needs) 70 % and 10 %.
 
+use std::collections::HashMap;
 use std::path::Path;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use weatherly::maneuver::simulate::{IntegratorChoice, Trajectory};
 use weatherly::physics::state::{IX_EAST, IX_HEADING, IX_NORTH};
@@ -52,8 +55,34 @@ const HEAD_SEA: Sea = Sea {
     initial_on_bow_deg: 20.0,
 };
 
-/// The escape in `sea` with the drift updated `update`, at relative tolerance `rtol`.
-fn escape(sea: &Sea, update: &str, rtol: f64) -> (Trajectory, DriftCoefficientUpdate) {
+/// How a run is integrated and steered: the integrator and the autopilot's sample interval [s].
+#[derive(Clone, Copy)]
+struct Run {
+    integrator: IntegratorChoice,
+    autopilot_sample_s: f64,
+}
+
+/// What a study runs: the scenario's integrator and the autopilot's default 1-s samples.
+fn as_studied() -> Run {
+    Run {
+        integrator: scenario::default_integrator(),
+        autopilot_sample_s: 1.0,
+    }
+}
+
+/// The same run with the integrator at `rtol` and its largest step the manoeuvres' 60 s.
+fn at_rtol(run: Run, rtol: f64) -> Run {
+    Run {
+        integrator: IntegratorChoice::Adaptive {
+            rtol,
+            max_step_s: weatherly::maneuver::simulate::DEFAULT_MAX_STEP_S,
+        },
+        ..run
+    }
+}
+
+/// The escape in `sea` with the drift updated `update`, integrated and steered as `run` says.
+fn escape(sea: &Sea, update: &str, run: Run) -> (Trajectory, DriftCoefficientUpdate) {
     let duration_s = 3600.0;
     let ship = weatherly::shipfile::load(&repo("studies/ships/kvlcc2.toml")).unwrap();
     let path = repo(sea.file);
@@ -76,10 +105,9 @@ fn escape(sea: &Sea, update: &str, rtol: f64) -> (Trajectory, DriftCoefficientUp
     let from = env.weather_from_rad();
     let mut sc = Scenario::escape(&ship, sea.initial_on_bow_deg.to_radians(), 0.0);
     sc.duration_s = duration_s;
-    sc.integrator = IntegratorChoice::Adaptive {
-        rtol,
-        max_step_s: weatherly::maneuver::simulate::DEFAULT_MAX_STEP_S,
-    };
+    assert_eq!(sc.integrator, scenario::default_integrator());
+    sc.integrator = run.integrator;
+    sc.autopilot.sample_s = run.autopilot_sample_s;
     let full_ahead = sc.commanded_rate_rps(&ship).unwrap();
     let traj = scenario::run(&ship, &weather, from, &sc, full_ahead).trajectory;
     assert!(traj.status.completed(), "{:?}", traj.status);
@@ -87,13 +115,33 @@ fn escape(sea: &Sea, update: &str, rtol: f64) -> (Trajectory, DriftCoefficientUp
     (traj, used)
 }
 
-/// (distance apart at the end [m], distance run [m], heading apart [deg]) of `update` at the
-/// default tolerance against the per-evaluation reference at rtol 1e-9.
-fn against_reference(sea: &Sea, update: &str, expected: DriftCoefficientUpdate) -> (f64, f64, f64) {
-    let (run, used) = escape(sea, update, weatherly::maneuver::simulate::DEFAULT_RTOL);
-    let (reference, reference_used) = escape(sea, "per_evaluation", 1e-9);
+/// The per-evaluation escape at rtol 1e-9 in `sea` with the autopilot of `run`, computed once
+/// per test process (several tests compare against the same one).
+fn reference(sea: &Sea, run: Run) -> Arc<Trajectory> {
+    static DONE: OnceLock<Mutex<HashMap<String, Arc<Trajectory>>>> = OnceLock::new();
+    let key = format!("{} {:?} {}", sea.file, sea.replace, run.autopilot_sample_s);
+    // Held while computing, so that two tests wanting the same reference compute it once.
+    let mut done = DONE.get_or_init(Default::default).lock().unwrap();
+    done.entry(key)
+        .or_insert_with(|| {
+            let (reference, used) = escape(sea, "per_evaluation", at_rtol(run, 1e-9));
+            assert_eq!(used, DriftCoefficientUpdate::PerEvaluation);
+            Arc::new(reference)
+        })
+        .clone()
+}
+
+/// (distance apart at the end [m], distance run [m], heading apart [deg]) of `update`,
+/// integrated as `run`, against the per-evaluation reference at rtol 1e-9.
+fn against_reference(
+    sea: &Sea,
+    update: &str,
+    expected: DriftCoefficientUpdate,
+    run_as: Run,
+) -> (f64, f64, f64) {
+    let (run, used) = escape(sea, update, run_as);
+    let reference = reference(sea, run_as);
     assert_eq!(used, expected);
-    assert_eq!(reference_used, DriftCoefficientUpdate::PerEvaluation);
     let (a, b) = (run.state_at(3600.0), reference.state_at(3600.0));
     let start = reference.samples[0].y;
     let run_m = (b[IX_NORTH] - start[IX_NORTH]).hypot(b[IX_EAST] - start[IX_EAST]);
@@ -120,15 +168,22 @@ fn within_budget((apart_m, run_m, heading_deg): (f64, f64, f64), position_share:
     assert!(heading_deg <= 0.05, "{heading_deg} deg apart");
 }
 
+/// `interpolated_in_time` at rtol 1e-6: at the scenario's 1e-5 its nodes, one per 1-s step,
+/// are too far apart in the short sea (0.21 % of the distance run off).
+fn for_interpolation() -> Run {
+    at_rtol(as_studied(), 1e-6)
+}
+
 #[test]
 fn interpolating_the_drift_in_time_keeps_the_beam_storm_escape_within_its_tolerance() {
     // Measured: 1.0 m of 10975 m (9e-5), 0.008°; 3755 steps and 22603 evaluations against
-    // the default's 4127 and 25153.
+    // per_step's 3601 and 21607 at the scenario's rtol.
     within_budget(
         against_reference(
             &BEAM_STORM,
             "interpolated_in_time",
             DriftCoefficientUpdate::InterpolatedInTime,
+            for_interpolation(),
         ),
         0.7,
     );
@@ -142,6 +197,7 @@ fn interpolating_the_drift_in_time_keeps_a_short_sea_escape_within_its_tolerance
             &SHORT_BEAM_STORM,
             "interpolated_in_time",
             DriftCoefficientUpdate::InterpolatedInTime,
+            for_interpolation(),
         ),
         0.7,
     );
@@ -149,13 +205,14 @@ fn interpolating_the_drift_in_time_keeps_a_short_sea_escape_within_its_tolerance
 
 #[test]
 fn interpolating_the_drift_in_time_keeps_the_head_sea_escape_within_its_tolerance() {
-    // Measured: 8.1 m of 15262 m (5.3e-4), 0.0014°; the default-rtol per-evaluation run alone
+    // Measured: 8.1 m of 15262 m (5.3e-4), 0.0014°; the rtol 1e-6 per-evaluation run alone
     // is 1.2 m off.
     within_budget(
         against_reference(
             &HEAD_SEA,
             "interpolated_in_time",
             DriftCoefficientUpdate::InterpolatedInTime,
+            for_interpolation(),
         ),
         0.7,
     );
@@ -163,10 +220,65 @@ fn interpolating_the_drift_in_time_keeps_the_head_sea_escape_within_its_toleranc
 
 #[test]
 fn holding_the_drift_coefficients_per_step_keeps_the_escape_within_its_tolerance() {
-    // Measured: 2.7 m of 10975 m (2.4e-4), 0.004° (against the default-rtol per-evaluation
-    // run, which is 0.1 m from the rtol 1e-9 one).
+    // Measured: 2.7 m of 10975 m (2.4e-4), 0.004°; 3601 steps (4127 at rtol 1e-6, which ends
+    // at the same 2.4e-4).
     within_budget(
-        against_reference(&BEAM_STORM, "per_step", DriftCoefficientUpdate::PerStep),
+        against_reference(
+            &BEAM_STORM,
+            "per_step",
+            DriftCoefficientUpdate::PerStep,
+            as_studied(),
+        ),
         0.4,
+    );
+}
+
+#[test]
+fn holding_the_drift_coefficients_per_step_keeps_a_short_sea_escape_within_its_tolerance() {
+    // Measured: 3.5 m of 10132 m (3.4e-4), 0.017°; 3605 steps (6054 at rtol 1e-6: 3.3e-4).
+    within_budget(
+        against_reference(
+            &SHORT_BEAM_STORM,
+            "per_step",
+            DriftCoefficientUpdate::PerStep,
+            as_studied(),
+        ),
+        0.4,
+    );
+}
+
+#[test]
+fn holding_the_drift_coefficients_per_step_keeps_the_head_sea_escape_within_its_tolerance() {
+    // Measured: 0.5 m of 15262 m (3.5e-5), 0.0002°; 3601 steps (4826 at rtol 1e-6: 7.5e-5).
+    within_budget(
+        against_reference(
+            &HEAD_SEA,
+            "per_step",
+            DriftCoefficientUpdate::PerStep,
+            as_studied(),
+        ),
+        0.4,
+    );
+}
+
+#[test]
+fn with_slower_autopilot_samples_the_one_second_step_bound_keeps_the_escape_within_its_tolerance() {
+    // With 3-s samples the steps could be 3 s long. Measured at the scenario's integrator
+    // (rtol 1e-5, steps ≤ 1 s): 7.8 m of 10153 m (7.7e-4), 0.013°; without the 1-s bound
+    // 2.1e-3 (and at rtol 1e-6 without it, 9.8e-4). The whole budget, not a share: the 3-s
+    // autopilot makes the run more sensitive (the per-evaluation run at rtol 1e-6 is 1.8e-5
+    // off, the per-step one at 1-s steps 1.3e-4).
+    let run = Run {
+        autopilot_sample_s: 3.0,
+        ..as_studied()
+    };
+    within_budget(
+        against_reference(
+            &SHORT_BEAM_STORM,
+            "per_step",
+            DriftCoefficientUpdate::PerStep,
+            run,
+        ),
+        1.0,
     );
 }

@@ -13,10 +13,9 @@ use super::{OutputArgs, check_flag, check_quantity, fmt_time, load_ship, write_t
 use weatherly::config::display::printable;
 use weatherly::config::ranges;
 use weatherly::envfile;
-use weatherly::maneuver::simulate::{
-    DEFAULT_MAX_STEP_S, DEFAULT_MAX_STEPS, DEFAULT_RTOL, IntegratorChoice,
-};
+use weatherly::maneuver::simulate::{DEFAULT_MAX_STEPS, IntegratorChoice};
 use weatherly::physics::weather::Weather;
+use weatherly::scenario::{SCENARIO_MAX_STEP_S, SCENARIO_RTOL};
 use weatherly::units::*;
 
 /// `weatherly scenario ...`.
@@ -94,8 +93,8 @@ pub struct ScenarioCommon {
     /// Autopilot sample interval [s].
     #[arg(long, default_value_t = default_gains().sample_s)]
     pub autopilot_sample_s: f64,
-    /// Relative tolerance of the adaptive integrator [-].
-    #[arg(long, default_value_t = DEFAULT_RTOL)]
+    /// Relative tolerance of the adaptive integrator [-] (its steps are at most 1 s).
+    #[arg(long, default_value_t = SCENARIO_RTOL)]
     pub rtol: f64,
     /// Step budget: accepted plus rejected integrator steps; a run that needs more ends as
     /// failed (exit code 1).
@@ -237,7 +236,7 @@ pub(super) fn run(cmd: &ScenarioCommand) -> Result<ExitCode> {
     )?);
     s.integrator = IntegratorChoice::Adaptive {
         rtol: check_quantity("rtol", c.rtol, ranges::RTOL)?,
-        max_step_s: DEFAULT_MAX_STEP_S,
+        max_step_s: SCENARIO_MAX_STEP_S,
     };
     s.max_steps = super::maneuver::check_max_steps(c.max_steps)?;
     check_quantity(

@@ -16,7 +16,9 @@ pub(crate) mod criteria;
 use serde::{Deserialize, Serialize};
 
 use crate::maneuver::autopilot::{AutopilotGains, DEFAULT_SAMPLE_S, HeadingAutopilot};
-use crate::maneuver::simulate::{DEFAULT_MAX_STEPS, IntegratorChoice, Trajectory, simulate};
+use crate::maneuver::simulate::{
+    AdaptiveMethod, DEFAULT_MAX_STEPS, IntegratorChoice, Trajectory, simulate,
+};
 use crate::maneuver::trim::self_propulsion_rate;
 use crate::physics::ship::ShipModel;
 use crate::physics::state::MotionState;
@@ -24,6 +26,34 @@ use crate::physics::weather::Weather;
 use crate::units::knots_to_mps;
 pub use criteria::Outcome;
 use criteria::{Criteria, SpeedMeasure};
+
+/// Relative tolerance of a scenario's adaptive integrator [-]: 1e-5, looser than the 1e-6 of
+/// the calm-water manoeuvres ([`crate::maneuver::simulate::DEFAULT_RTOL`]), because a
+/// scenario's steps are at most [`SCENARIO_MAX_STEP_S`] long, and at 1-s steps
+/// Dormand–Prince 5(4) errs far less than the drift hold does. Measured on the 1-h KVLCC2
+/// storm escapes against per-evaluation drift at rtol 1e-9 (`tests/drift_coefficient_hold.rs`):
+/// the end position within 0.024 % (beam storm), 0.034 % (beam storm with T_p 7 s) and
+/// 0.004 % (head seas) of the distance run, headings within 0.02°, against 0.024 %,
+/// 0.033 % and 0.008 % at rtol 1e-6; the runs take 3601–3605 steps instead of 4127–6054 and
+/// 14–48 % fewer evaluations of the loads. A study or `scenario --rtol` sets another value.
+pub const SCENARIO_RTOL: f64 = 1e-5;
+
+/// Largest adaptive step of a scenario [s]: 1 s, the autopilot's default sample interval,
+/// whose samples end the steps anyway. It also bounds the steps when
+/// the autopilot samples more slowly: there, without it, rtol 1e-5 took steps of up to the
+/// sample interval and ended the escapes up to 0.7 % of the distance run off (beam storm with
+/// T_p 7 s, 3-s samples), beyond the 0.1 % budget.
+pub const SCENARIO_MAX_STEP_S: f64 = 1.0;
+
+/// The integrator a scenario runs with unless told otherwise: Dormand–Prince 5(4) at
+/// [`SCENARIO_RTOL`] and steps of at most [`SCENARIO_MAX_STEP_S`].
+pub fn default_integrator() -> IntegratorChoice {
+    IntegratorChoice::adaptive(
+        AdaptiveMethod::DormandPrince,
+        SCENARIO_RTOL,
+        SCENARIO_MAX_STEP_S,
+    )
+}
 
 /// The three scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -114,7 +144,7 @@ impl Scenario {
                 max_turn_time_s: None,
                 turn_tolerance_rad: 10f64.to_radians(),
             },
-            integrator: IntegratorChoice::default(),
+            integrator: default_integrator(),
             max_steps: DEFAULT_MAX_STEPS,
         }
     }

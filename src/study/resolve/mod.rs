@@ -279,15 +279,16 @@ mod tests {
 
     #[test]
     fn the_scenario_integrator_key_chooses_the_pair_and_keeps_rtol() {
-        use crate::maneuver::simulate::{DEFAULT_MAX_STEP_S, DEFAULT_RTOL, IntegratorChoice};
+        use crate::maneuver::simulate::IntegratorChoice;
+        use crate::scenario::{SCENARIO_MAX_STEP_S, SCENARIO_RTOL};
         let default = resolve(&nightly_text()).unwrap();
         let adaptive = |rtol| IntegratorChoice::Adaptive {
             rtol,
-            max_step_s: DEFAULT_MAX_STEP_S,
+            max_step_s: SCENARIO_MAX_STEP_S,
         };
         assert_eq!(
             default.scenarios[0].templates[0].integrator,
-            adaptive(DEFAULT_RTOL)
+            adaptive(SCENARIO_RTOL)
         );
         let with = |lines: &str| {
             nightly_text().replacen(
@@ -298,7 +299,7 @@ mod tests {
         };
         let cheap = |rtol| IntegratorChoice::BogackiShampine {
             rtol,
-            max_step_s: DEFAULT_MAX_STEP_S,
+            max_step_s: SCENARIO_MAX_STEP_S,
         };
         // The pair is chosen and the scenario's rtol kept.
         let s = resolve(&with("integrator = \"bogacki_shampine\"\nrtol = 1e-7")).unwrap();
@@ -307,12 +308,12 @@ mod tests {
         }
         assert_eq!(
             s.scenarios[1].templates[0].integrator,
-            adaptive(DEFAULT_RTOL)
+            adaptive(SCENARIO_RTOL)
         );
         let s = resolve(&with("integrator = \"dormand_prince\"")).unwrap();
         assert_eq!(
             s.scenarios[0].templates[0].integrator,
-            adaptive(DEFAULT_RTOL)
+            adaptive(SCENARIO_RTOL)
         );
         let m = message(&with("integrator = \"rk45\""));
         assert!(m.contains("scenarios[0].integrator"), "{m}");
