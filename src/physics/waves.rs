@@ -79,7 +79,8 @@ pub enum WaveDriftMode {
 /// the loads with their first and second time derivatives are evaluated at nodes (the step's
 /// end, and more when the step is long against the loads' frequencies) and interpolated in
 /// time (quintic Hermite) for the stages, so a 1-s step costs about one evaluation of the sums
-/// instead of six. Measured on the 1-h KVLCC2 escapes against per-evaluation loads at
+/// instead of six. Measured on the 1-h KVLCC2 escapes at rtol 1e-6 (which it needs: at the
+/// scenarios' 1e-5 the T_p 7 s escape ends 0.21 % off) against per-evaluation loads at
 /// rtol 1e-9: the end position within 0.009 % (beam storm), 0.039 % (beam storm with T_p 7 s)
 /// and 0.053 % (head seas) of the distance run, headings within 0.04°; the RMS error of the
 /// fluctuating loads 1–6 % (see [`WaveDrift::hold_drift_nodes`]). The default study's verdict
