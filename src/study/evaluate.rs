@@ -585,11 +585,12 @@ mod tests {
     #[test]
     fn a_capsizing_and_an_over_budget_run_are_rows_with_their_reasons_and_no_measures() {
         // The study of the corpus case: an S175 with GM 0.05 m in a beam storm; its first
-        // scenario capsizes, its second has a budget of 30 steps.
+        // scenario capsizes, its second has a budget of 10 steps (steps are at most 1 s, and
+        // the capsize comes at about 28 s).
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/corpus/study-with-diverging-run/study.toml");
         let study = crate::study::resolve::load(&path).unwrap();
-        assert_eq!(study.scenarios[1].templates[0].max_steps, 30);
+        assert_eq!(study.scenarios[1].templates[0].max_steps, 10);
         let rows = evaluate(&study, 0, 0);
         assert_eq!(rows.len(), 2);
         let (capsized, budget) = (&rows[0], &rows[1]);
@@ -606,7 +607,7 @@ mod tests {
             panic!("{:?}", budget.status)
         };
         assert!(
-            why.starts_with("step budget of 30 steps exhausted at t = "),
+            why.starts_with("step budget of 10 steps exhausted at t = "),
             "{why}"
         );
         assert_eq!(budget.status.name(), "failed");
