@@ -93,7 +93,7 @@ pub struct ScenarioCommon {
     /// Autopilot sample interval [s].
     #[arg(long, default_value_t = default_gains().sample_s)]
     pub autopilot_sample_s: f64,
-    /// Relative tolerance of the adaptive integrator [-] (its steps are at most 1 s).
+    /// Relative tolerance of the adaptive integrator [-].
     #[arg(long, default_value_t = SCENARIO_RTOL)]
     pub rtol: f64,
     /// Step budget: accepted plus rejected integrator steps; a run that needs more ends as
