@@ -919,8 +919,17 @@ impl WaveDrift {
         combine(&acc)
     }
 
-    /// The Newman kernel on held roots, compiled for AVX2 and FMA (bit-identical to the
-    /// portable one as [`WaveDrift::newman_avx2`]).
+    /// The Newman kernel on held roots in AVX2 and FMA, with one pass over a block's sines and
+    /// cosines for the sums of every dof that has a load and both of its parts: up to twelve
+    /// independent chains of fused multiply-adds in flight together, where the portable
+    /// kernel's one pass per dof and part waits on the latency of two. (Forming the sines and
+    /// cosines in the same pass, without storing them, was slower: the sums' registers and the
+    /// polynomial's do not fit together.)
+    ///
+    /// Bit-identical to [`WaveDrift::newman_held`]: per lane the same fused multiply-adds in
+    /// the same order, and per block the same remainder and lane sums ([`finish_lanes`]). A
+    /// part that no corner has (which the portable kernel skips) has roots exactly 0, whose
+    /// sums stay +0, and +0 changes neither the lane sums nor [`combine`].
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn newman_held_avx2(
@@ -930,7 +939,103 @@ impl WaveDrift {
         north_m: f64,
         east_m: f64,
     ) -> [f64; WAVE_DRIFT_DOF] {
-        self.newman_held::<true>(held, t_s, north_m, east_m)
+        let mut dofs = [0; WAVE_DRIFT_DOF];
+        let mut count = 0;
+        for d in 0..WAVE_DRIFT_DOF {
+            if held.has[d] != [false, false] {
+                dofs[count] = d;
+                count += 1;
+            }
+        }
+        // SAFETY (all arms): the CPU supports AVX2 and FMA, as this function requires.
+        unsafe {
+            match count {
+                0 => [0.0; WAVE_DRIFT_DOF],
+                1 => self.newman_held_fused::<1>(held, &dofs, t_s, north_m, east_m),
+                2 => self.newman_held_fused::<2>(held, &dofs, t_s, north_m, east_m),
+                3 => self.newman_held_fused::<3>(held, &dofs, t_s, north_m, east_m),
+                _ => self.newman_held_fused::<4>(held, &dofs, t_s, north_m, east_m),
+            }
+        }
+    }
+
+    /// [`WaveDrift::newman_held_avx2`] for the first `D` of `dofs`, the dofs with a load.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA ([`crate::math::vector_kernels_available`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    unsafe fn newman_held_fused<const D: usize>(
+        &self,
+        held: &HeldRoots,
+        dofs: &[usize; WAVE_DRIFT_DOF],
+        t_s: f64,
+        north_m: f64,
+        east_m: f64,
+    ) -> [f64; WAVE_DRIFT_DOF] {
+        use std::arch::x86_64::*;
+        let n = self.amplitude.len();
+        let roots = &held.roots[..];
+        assert!(roots.len() >= WAVE_DRIFT_DOF * 2 * n);
+        let mut acc = [[[0.0_f64; LANES]; 4]; WAVE_DRIFT_DOF];
+        let mut cos = [0.0; CHUNK];
+        let mut sin = [0.0; CHUNK];
+        let mut m0 = 0;
+        while m0 < n {
+            let width = CHUNK.min(n - m0);
+            let full = width / LANES * LANES;
+            // `[dof][sign]` lane sums of root·cos ϑ and root·sin ϑ over the block's vectors.
+            let mut sums_cos = [[_mm256_setzero_pd(); 2]; D];
+            let mut sums_sin = [[_mm256_setzero_pd(); 2]; D];
+            // SAFETY: the CPU supports AVX2 and FMA, as this function requires.
+            unsafe {
+                self.block_sin_cos_avx2(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos)
+            };
+            let mut l = 0;
+            // SAFETY: every vector loaded covers components m0 + l .. m0 + l + 4 ≤ m0 + full ≤ n,
+            // within the component slices (length n) and, at offset (2d + sign)·n with
+            // d < WAVE_DRIFT_DOF, within `roots` (length ≥ WAVE_DRIFT_DOF·2·n, asserted above).
+            unsafe {
+                while l < full {
+                    let m = m0 + l;
+                    let c = _mm256_loadu_pd(cos.as_ptr().add(l));
+                    let s = _mm256_loadu_pd(sin.as_ptr().add(l));
+                    for k in 0..D {
+                        for sign in 0..2 {
+                            let p =
+                                _mm256_loadu_pd(roots.as_ptr().add((2 * dofs[k] + sign) * n + m));
+                            sums_cos[k][sign] = _mm256_fmadd_pd(p, c, sums_cos[k][sign]);
+                            sums_sin[k][sign] = _mm256_fmadd_pd(p, s, sums_sin[k][sign]);
+                        }
+                    }
+                    l += LANES;
+                }
+            }
+            for k in 0..D {
+                let d = dofs[k];
+                for sign in 0..2 {
+                    let (mut lane_cos, mut lane_sin) = ([0.0; LANES], [0.0; LANES]);
+                    // SAFETY: the arrays hold LANES = 4 f64.
+                    unsafe {
+                        _mm256_storeu_pd(lane_cos.as_mut_ptr(), sums_cos[k][sign]);
+                        _mm256_storeu_pd(lane_sin.as_mut_ptr(), sums_sin[k][sign]);
+                    }
+                    let start = (2 * d + sign) * n + m0;
+                    finish_lanes(
+                        &roots[start..start + width],
+                        &cos,
+                        &sin,
+                        full,
+                        (lane_cos, lane_sin),
+                        &mut acc[d],
+                        sign,
+                    );
+                }
+            }
+            m0 += width;
+        }
+        combine(&acc)
     }
 
     /// [`WaveDrift::newman`] with the roots of [`WaveDrift::hold_drift_coefficients`]: the same
