@@ -19,11 +19,12 @@ pub const DEFAULT_RK4_STEP_S: f64 = 0.5;
 pub const DEFAULT_RTOL: f64 = 1e-6;
 /// Default largest adaptive step [s] of the calm-water manoeuvres (scenarios, which the
 /// autopilot's samples step, use [`crate::scenario::SCENARIO_MAX_STEP_S`]). Only a run that no
-/// sampled pilot steps (a calm-water turning circle in its steady phase) reaches it. In the full-scale KVLCC2 35° turn the error control alone
-/// would take 40–100 s steps there; 60 s keeps a step under a tenth of a steady turn
-/// (about 1110 s at 4.1 kn) and the turning indices read on the steps' cubic Hermite interpolant within
-/// 0.015 m of the rtol 1e-9 reference (`tests/quasi_static_shaft.rs`); the 3000-s turn takes 77
-/// steps, against 161 at the former 20 s.
+/// sampled pilot steps (a calm-water turning circle in its steady phase) reaches it. In the
+/// full-scale KVLCC2 35° turn the error control alone would take 40–100 s steps there; 60 s
+/// keeps a step under a tenth of a steady turn (about 1110 s at 4.1 kn) and the turning
+/// indices read on the steps' cubic Hermite interpolant within 0.015 m of the rtol 1e-9
+/// reference (`tests/quasi_static_shaft.rs`); the 3000-s turn takes 77 steps, against 161 at
+/// the former 20 s.
 pub const DEFAULT_MAX_STEP_S: f64 = 60.0;
 /// First adaptive step [s].
 pub(crate) const FIRST_ADAPTIVE_STEP_S: f64 = 0.5;

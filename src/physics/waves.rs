@@ -928,8 +928,9 @@ impl WaveDrift {
     ///
     /// Bit-identical to [`WaveDrift::newman_held`]: per lane the same fused multiply-adds in
     /// the same order, and per block the same remainder and lane sums ([`finish_lanes`]). A
-    /// part that no corner has (which the portable kernel skips) has roots exactly 0, whose
-    /// sums stay +0, and +0 changes neither the lane sums nor [`combine`].
+    /// part that no corner has (which the portable kernel skips) has roots exactly 0 (the
+    /// corner weights lie in [0, 1], so no interpolated a²T takes that sign), whose sums stay
+    /// +0, and +0 changes neither the lane sums nor [`combine`].
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn newman_held_avx2(
