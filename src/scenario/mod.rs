@@ -41,8 +41,9 @@ pub const SCENARIO_RTOL: f64 = 1e-5;
 /// Largest adaptive step of a scenario [s]: 1 s, the autopilot's default sample interval,
 /// whose samples end the steps anyway. It also bounds the steps when the autopilot samples
 /// more slowly: there, without it, rtol 1e-5 took steps of up to the sample interval and ended
-/// the escapes up to 0.7 % of the distance run off (beam storm with T_p 7 s, 3-s samples),
-/// beyond the 0.1 % budget; with it 0.077 %. (The per-step drift hold is less accurate under a
+/// the escape in the beam storm with T_p 7 s and 3-s samples 0.21 % (per-step drift) and
+/// 0.73 % (per-evaluation drift) of the distance run off, beyond the 0.1 % budget; with it
+/// 0.077 % (per-step). (The per-step drift hold is less accurate under a
 /// slow autopilot whatever the step: 0.5 % at 10-s samples.)
 pub const SCENARIO_MAX_STEP_S: f64 = 1.0;
 
