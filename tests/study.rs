@@ -738,12 +738,33 @@ fn shipped_studies_check() {
     ] {
         let path = repo_path(&format!("studies/{name}"));
         let out = weatherly(&["study", "check", path.to_str().unwrap()]);
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{name}: {stderr}");
+        // The shipped studies run where their drift update's accuracy was measured.
+        assert!(!stderr.contains("drift_coefficients"), "{name}: {stderr}");
     }
+}
+
+#[test]
+fn a_slow_autopilot_with_the_held_drift_is_warned_of_before_the_study_runs() {
+    let dir = temp_dir("slow-autopilot");
+    let text = std::fs::read_to_string(tiny_study(&dir, 4)).unwrap();
+    let text = text.replacen(
+        "[scenarios.criteria]",
+        "[scenarios.autopilot]\nsample_s = 4.0\n[scenarios.criteria]",
+        1,
+    );
+    let study = dir.join("slow.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = run_ok(&["study", "check", study.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("warning: `scenarios[0].autopilot.sample_s` = 4 s")
+            && stderr.contains("drift_coefficients = \"per_evaluation\""),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("scenarios[1]"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -274,10 +274,14 @@ fn grids(study: &Study) -> String {
     }
 }
 
-/// The warning of a study whose run count cannot bound the quantile it asks for (stderr;
-/// the study still runs, and its verdict then says so).
-fn warn_if_too_few_runs(study: &Study) -> Result<()> {
+/// The warnings of a study whose run count cannot bound the quantile it asks for (the
+/// verdict then says so) or whose integration settings leave its drift update's measured
+/// accuracy ([`feasibility::accuracy_warnings`]), on stderr; the study still runs.
+fn warn_before_running(study: &Study) -> Result<()> {
     if let Some(w) = feasibility::quantile_feasibility(study).and_then(|f| f.warning()) {
+        writeln!(std::io::stderr(), "{w}")?;
+    }
+    for w in feasibility::accuracy_warnings(study) {
         writeln!(std::io::stderr(), "{w}")?;
     }
     Ok(())
@@ -305,7 +309,7 @@ fn check(a: &CheckArgs) -> Result<ExitCode> {
         )?,
     }
     drop(out);
-    warn_if_too_few_runs(&study)?;
+    warn_before_running(&study)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -378,7 +382,7 @@ fn run_study(a: &RunArgs) -> Result<ExitCode> {
     };
     let shard = shard_from(a.shard.as_deref())?;
     let (study, study_file) = load(a.file.as_deref(), &a.overrides.get())?;
-    warn_if_too_few_runs(&study)?;
+    warn_before_running(&study)?;
     let out = default_out(&study, a.out.as_deref())?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -79,6 +79,61 @@ impl QuantileFeasibility {
     }
 }
 
+/// Warnings of a study whose integration settings leave the conditions under which its drift
+/// update keeps the 0.1 %-of-distance accuracy measured for it (1-h KVLCC2 storm escapes against
+/// per-evaluation drift at rtol 1e-9, `tests/drift_coefficient_hold.rs`), naming the keys:
+/// - `per_step` (the default) under an autopilot that samples more slowly than the scenarios'
+///   1-s steps: the run grows sensitive, and the hold's small bias grows with it (10-s samples:
+///   0.5 % in the beam storm; `per_evaluation` 0.035 %);
+/// - `interpolated_in_time` at an rtol above 1e-6, whose nodes then lie a whole 1-s step apart
+///   (rtol 1e-5: 0.21 % in the beam storm at T_p 7 s).
+///
+/// The study still runs as written.
+pub fn accuracy_warnings(study: &Study) -> Vec<String> {
+    use crate::physics::waves::{DriftCoefficientUpdate, WaveDriftMode};
+    let environment = &study.environment;
+    if environment.drift != WaveDriftMode::Newman {
+        return Vec::new();
+    }
+    let mut warnings = Vec::new();
+    for (i, scenario) in study.scenarios.iter().enumerate() {
+        match environment.drift_coefficients {
+            DriftCoefficientUpdate::PerStep => {
+                let sample_s = scenario
+                    .templates
+                    .iter()
+                    .map(|t| t.autopilot.sample_s)
+                    .fold(0.0, f64::max);
+                if sample_s > crate::scenario::SCENARIO_MAX_STEP_S {
+                    warnings.push(format!(
+                        "warning: `scenarios[{i}].autopilot.sample_s` = {} s with `environment.drift_coefficients` = \"per_step\" (the default): under an autopilot slower than 1 s the held drift errs more (measured on a 1-h storm escape at 10-s samples: 0.5 % of the distance run, against 0.035 % with \"per_evaluation\"); set `environment.drift_coefficients = \"per_evaluation\"` or `sample_s` ≤ 1",
+                        crate::config::format::number(sample_s)
+                    ));
+                }
+            }
+            DriftCoefficientUpdate::InterpolatedInTime => {
+                let rtol = scenario
+                    .templates
+                    .iter()
+                    .filter_map(|t| t.integrator.adaptive_parts().map(|(_, rtol, _)| rtol))
+                    .fold(0.0, f64::max);
+                if rtol > INTERPOLATED_DRIFT_MAX_RTOL {
+                    warnings.push(format!(
+                        "warning: `scenarios[{i}].rtol` = {} with `environment.drift_coefficients` = \"interpolated_in_time\": its accuracy is measured at rtol ≤ 1e-6 (at 1e-5 a 1-h storm escape ended 0.21 % of its distance run off, against the 0.1 % budget); set `rtol = 1e-6`",
+                        crate::config::format::number(rtol)
+                    ));
+                }
+            }
+            DriftCoefficientUpdate::PerEvaluation => {}
+        }
+    }
+    warnings
+}
+
+/// The largest rtol at which `drift_coefficients = "interpolated_in_time"` was measured to keep
+/// the escapes within their budget (see [`accuracy_warnings`]).
+const INTERPOLATED_DRIFT_MAX_RTOL: f64 = 1e-6;
+
 /// A confidence as a percentage: 0.95 → "95 %", 0.999 → "99.9 %".
 pub fn percent(confidence: f64) -> String {
     format!(
@@ -277,5 +332,58 @@ mod tests {
         );
         assert_eq!(percent(0.999), "99.9 %");
         assert_eq!(percent(0.95), "95 %");
+    }
+
+    #[test]
+    fn a_study_outside_its_drift_updates_measured_accuracy_is_told_so() {
+        let studies = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies");
+        let text = std::fs::read_to_string(studies.join("escape-storm-kvlcc2.toml")).unwrap();
+        let warnings = |edits: &[(&str, &str)]| {
+            let mut t = text.clone();
+            for (from, to) in edits {
+                assert!(t.contains(from), "{from}");
+                t = t.replacen(from, to, 1);
+            }
+            let source = crate::study::resolve::FileSource::Disk(studies.clone());
+            let study =
+                crate::study::resolve::resolve_text(&t, std::path::Path::new("s.toml"), &source)
+                    .unwrap();
+            accuracy_warnings(&study)
+        };
+        let slow = (
+            "[scenarios.criteria]",
+            "[scenarios.autopilot]\nsample_s = 3.0\n[scenarios.criteria]",
+        );
+        let interpolated = (
+            "gust = \"npd\"",
+            "gust = \"npd\"\ndrift_coefficients = \"interpolated_in_time\"",
+        );
+        let per_evaluation = (
+            "gust = \"npd\"",
+            "gust = \"npd\"\ndrift_coefficients = \"per_evaluation\"",
+        );
+        let fine_rtol = ("duration_s = 2400.0", "duration_s = 2400.0\nrtol = 1e-6");
+        // The shipped study: the default update, 1-s samples, the scenarios' rtol.
+        assert_eq!(warnings(&[]), Vec::<String>::new());
+        let w = warnings(&[slow]);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("`scenarios[0].autopilot.sample_s` = 3 s")
+                && w[0].contains("\"per_step\"")
+                && w[0].contains("set `environment.drift_coefficients = \"per_evaluation\"`"),
+            "{}",
+            w[0]
+        );
+        assert_eq!(warnings(&[slow, per_evaluation]), Vec::<String>::new());
+        let w = warnings(&[interpolated]);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("`scenarios[0].rtol` = 1e-5")
+                && w[0].contains("\"interpolated_in_time\"")
+                && w[0].contains("set `rtol = 1e-6`"),
+            "{}",
+            w[0]
+        );
+        assert_eq!(warnings(&[interpolated, fine_rtol]), Vec::<String>::new());
     }
 }
