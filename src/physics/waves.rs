@@ -721,7 +721,7 @@ impl WaveDrift {
                         return unsafe { self.newman_held_avx2(&held, t_s, north_m, east_m) };
                     }
                 }
-                return self.newman_held::<false>(&held, t_s, north_m, east_m);
+                return self.newman_held(&held, t_s, north_m, east_m);
             }
         }
         let (live, count) = self.live_corners(heading_rad, speed_mps);
@@ -1041,8 +1041,8 @@ impl WaveDrift {
 
     /// [`WaveDrift::newman`] with the roots of [`WaveDrift::hold_drift_coefficients`]: the same
     /// sums in the same order, so at the held heading and speed the result is bit-identical.
-    #[inline(always)]
-    fn newman_held<const SIMD: bool>(
+    /// Portable: on a CPU with AVX2 and FMA, [`WaveDrift::newman_held_avx2`] forms the same sums.
+    fn newman_held(
         &self,
         held: &HeldRoots,
         t_s: f64,
@@ -1056,18 +1056,12 @@ impl WaveDrift {
         let mut m0 = 0;
         while m0 < n {
             let width = CHUNK.min(n - m0);
-            self.sin_cos_block::<SIMD>(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
+            self.block_sin_cos(m0..m0 + width, t_s, north_m, east_m, &mut sin, &mut cos);
             for (d, acc_d) in acc.iter_mut().enumerate() {
                 for sign in 0..2 {
                     if held.has[d][sign] {
                         let start = (2 * d + sign) * n + m0;
-                        accumulate_block::<SIMD>(
-                            &held.roots[start..start + width],
-                            &cos,
-                            &sin,
-                            acc_d,
-                            sign,
-                        );
+                        accumulate(&held.roots[start..start + width], &cos, &sin, acc_d, sign);
                     }
                 }
             }
@@ -1767,7 +1761,7 @@ mod tests {
                 let node_portable = w.newman_node::<false>(&live, &node, true);
                 assert_eq!(w.node(&node, true), node_portable);
                 assert_eq!(node_portable.value, portable);
-                let held_portable = w.newman_held::<false>(&w.held.borrow(), time, north, east);
+                let held_portable = w.newman_held(&w.held.borrow(), time, north, east);
                 assert_eq!(held_portable, portable);
                 assert_eq!(w.loads_at(time, north, east, psi, speed), portable);
                 w.release_drift_coefficients();
