@@ -365,24 +365,27 @@ mod tests {
         let fine_rtol = ("duration_s = 2400.0", "duration_s = 2400.0\nrtol = 1e-6");
         // The shipped study: the default update, 1-s samples, the scenarios' rtol.
         assert_eq!(warnings(&[]), Vec::<String>::new());
-        let w = warnings(&[slow]);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(
-            w[0].contains("`scenarios[0].autopilot.sample_s` = 3 s")
-                && w[0].contains("\"per_step\"")
-                && w[0].contains("set `environment.drift_coefficients = \"per_evaluation\"`"),
-            "{}",
-            w[0]
+        // One warning, which names every one of `parts`.
+        let one_naming = |w: Vec<String>, parts: &[&str]| {
+            assert_eq!(w.len(), 1, "{w:?}");
+            assert!(parts.iter().all(|p| w[0].contains(p)), "{}", w[0]);
+        };
+        one_naming(
+            warnings(&[slow]),
+            &[
+                "`scenarios[0].autopilot.sample_s` = 3 s",
+                "\"per_step\"",
+                "set `environment.drift_coefficients = \"per_evaluation\"`",
+            ],
         );
         assert_eq!(warnings(&[slow, per_evaluation]), Vec::<String>::new());
-        let w = warnings(&[interpolated]);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(
-            w[0].contains("`scenarios[0].rtol` = 1e-5")
-                && w[0].contains("\"interpolated_in_time\"")
-                && w[0].contains("set `rtol = 1e-6`"),
-            "{}",
-            w[0]
+        one_naming(
+            warnings(&[interpolated]),
+            &[
+                "`scenarios[0].rtol` = 1e-5",
+                "\"interpolated_in_time\"",
+                "set `rtol = 1e-6`",
+            ],
         );
         assert_eq!(warnings(&[interpolated, fine_rtol]), Vec::<String>::new());
     }
