@@ -647,11 +647,7 @@ impl EnvironmentSpec {
                 );
                 Some(WindForcing {
                     model,
-                    field: WindField {
-                        mean_speed_mps: w.mean_speed_mps,
-                        direction_to_rad: w.direction_to_rad,
-                        gusts: Some(gusts),
-                    },
+                    field: WindField::new(w.mean_speed_mps, w.direction_to_rad, Some(gusts)),
                 })
             }
         };

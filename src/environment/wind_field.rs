@@ -9,13 +9,28 @@ use super::gust::GustRealisation;
 pub(crate) struct WindField {
     /// Mean wind speed at the reference height [m/s].
     pub(crate) mean_speed_mps: f64,
-    /// Direction the air moves to [rad], clockwise from north (coming-from + π).
-    pub(crate) direction_to_rad: f64,
+    /// (sin, cos) of the direction the air moves to (clockwise from north, coming-from + π),
+    /// formed once: the direction is steady.
+    direction_to_sin_cos: (f64, f64),
     /// Gust speed fluctuations along the mean direction, if any.
     pub(crate) gusts: Option<GustRealisation>,
 }
 
 impl WindField {
+    /// The field of mean speed `mean_speed_mps` [m/s] blowing to `direction_to_rad` [rad,
+    /// clockwise from north], with `gusts` along it.
+    pub(crate) fn new(
+        mean_speed_mps: f64,
+        direction_to_rad: f64,
+        gusts: Option<GustRealisation>,
+    ) -> Self {
+        WindField {
+            mean_speed_mps,
+            direction_to_sin_cos: direction_to_rad.sin_cos(),
+            gusts,
+        }
+    }
+
     /// Wind speed at time `t_s` [m/s] (never negative).
     pub(crate) fn speed_mps(&self, t_s: f64) -> f64 {
         let gust = self
@@ -28,7 +43,7 @@ impl WindField {
     /// Air velocity (north, east) at time `t_s` [m/s].
     pub(crate) fn air_velocity_mps(&self, t_s: f64) -> [f64; 2] {
         let u = self.speed_mps(t_s);
-        let (s, c) = self.direction_to_rad.sin_cos();
+        let (s, c) = self.direction_to_sin_cos;
         [u * c, u * s]
     }
 }

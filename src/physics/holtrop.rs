@@ -445,6 +445,22 @@ fn m4(c: &HoltropCoefficients, fn_: f64) -> f64 {
     c.c15 * 0.4 * (-0.034 * fn_.powf(-3.29)).exp()
 }
 
+/// Below this Froude number [-] the exponential of [`m4`] underflows to exactly 0:
+/// 0.034·0.0479^−3.29 = 746.7, beyond the −745.13 under which exp of an f64 rounds to +0.
+/// (Storm escapes run at 2–6 kn, Fn 0.02–0.05 for a 320-m hull, mostly below it.)
+const M4_UNDERFLOW_FROUDE: f64 = 0.0479;
+
+/// m₄ cos(λ Fn⁻²), the oscillating term of the 1984 exponent; ±0 below
+/// [`M4_UNDERFLOW_FROUDE`] without evaluating the pow, exp and cos whose product is ±0 there
+/// (with λ finite the cosine is finite). Adding ±0 to the rest of the exponent leaves it
+/// unchanged, so R_W keeps its bits.
+fn m4_cos_term(c: &HoltropCoefficients, fn_: f64) -> f64 {
+    if fn_ < M4_UNDERFLOW_FROUDE && c.lambda.is_finite() {
+        return 0.0;
+    }
+    m4(c, fn_) * (c.lambda * fn_.powi(-2)).cos()
+}
+
 /// R_W / (ρ g ∇) for Fn ≥ [`WAVE_RESISTANCE_MIN_FROUDE`] (HM82, H84).
 fn wave_resistance_per_weight(
     c: &HoltropCoefficients,
@@ -461,14 +477,10 @@ fn wave_resistance_per_weight(
             c.c1 * c.c2 * c.c5 * capped_exp(c.m1 * fn_.powf(D) + m2 * cos_term)
         }
         WaveResistanceVariant::Holtrop1984 => {
-            let rw_a = |f: f64| {
-                let cos_f = (c.lambda * f.powi(-2)).cos();
-                c.c1 * c.c2 * c.c5 * capped_exp(c.m1 * f.powf(D) + m4(c, f) * cos_f)
-            };
-            let rw_b = |f: f64| {
-                let cos_f = (c.lambda * f.powi(-2)).cos();
-                c.c17 * c.c2 * c.c5 * capped_exp(c.m3 * f.powf(D) + m4(c, f) * cos_f)
-            };
+            let rw_a =
+                |f: f64| c.c1 * c.c2 * c.c5 * capped_exp(c.m1 * f.powf(D) + m4_cos_term(c, f));
+            let rw_b =
+                |f: f64| c.c17 * c.c2 * c.c5 * capped_exp(c.m3 * f.powf(D) + m4_cos_term(c, f));
             if fn_ <= 0.40 {
                 rw_a(fn_)
             } else if fn_ >= 0.55 {
@@ -921,6 +933,27 @@ mod tests {
                         assert!(x.is_finite() && x >= 0.0, "{name} = {x} at {v} m/s");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn below_the_m4_underflow_the_wave_resistance_keeps_its_bits() {
+        // The 1984 exponent as Holtrop (1984) writes it, every term evaluated.
+        let in_place = |c: &HoltropCoefficients, f: f64| {
+            let cos_f = (c.lambda * f.powi(-2)).cos();
+            c.c1 * c.c2 * c.c5 * capped_exp(c.m1 * f.powf(-0.9) + m4(c, f) * cos_f)
+        };
+        for hull in [example_1982(), example_1984()] {
+            let c = hull_coefficients(&hull);
+            let mut fn_ = WAVE_RESISTANCE_MIN_FROUDE;
+            while fn_ < 0.06 {
+                if fn_ < M4_UNDERFLOW_FROUDE {
+                    assert_eq!(m4(&c, fn_), 0.0, "m4 at Fn {fn_}");
+                }
+                let got = wave_resistance_per_weight(&c, fn_, WaveResistanceVariant::Holtrop1984);
+                assert_eq!(got.to_bits(), in_place(&c, fn_).to_bits(), "Fn {fn_}");
+                fn_ += 1.0e-6;
             }
         }
     }

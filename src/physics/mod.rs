@@ -167,7 +167,7 @@ pub struct PropellerOperatingPoint {
 }
 
 /// Position and heading of the body origin O in the earth frame.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
     /// North position x₀ [m].
     pub(crate) north_m: f64,
@@ -175,6 +175,28 @@ pub struct Pose {
     pub(crate) east_m: f64,
     /// Heading ψ [rad], clockwise from north.
     pub(crate) heading_rad: f64,
+    /// (sin ψ, cos ψ), formed once per evaluation for every rotation between the earth and the
+    /// body axes.
+    pub(crate) heading_sin_cos: (f64, f64),
+}
+
+impl Pose {
+    /// The pose at (`north_m`, `east_m`) [m] with heading `heading_rad` [rad].
+    pub(crate) fn new(north_m: f64, east_m: f64, heading_rad: f64) -> Self {
+        Pose {
+            north_m,
+            east_m,
+            heading_rad,
+            heading_sin_cos: heading_rad.sin_cos(),
+        }
+    }
+}
+
+impl Default for Pose {
+    /// At the origin, heading north.
+    fn default() -> Self {
+        Pose::new(0.0, 0.0, 0.0)
+    }
 }
 
 /// Everything a force model may look at.

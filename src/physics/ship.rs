@@ -154,6 +154,7 @@ impl ShipModel {
     }
 
     /// Loads of every model in `weather` at time `t_s` and state `y` with controls `c`.
+    #[cfg(test)]
     pub(crate) fn loads(
         &self,
         weather: &Weather,
@@ -161,15 +162,24 @@ impl ShipModel {
         y: &StateVector,
         c: &Controls,
     ) -> (LoadBreakdown, PropellerOperatingPoint) {
+        let pose = Pose::new(y[IX_NORTH], y[IX_EAST], y[IX_HEADING]);
+        self.loads_at(weather, t_s, pose, y, c)
+    }
+
+    /// [`ShipModel::loads`] with the pose of `y` formed by the caller.
+    fn loads_at(
+        &self,
+        weather: &Weather,
+        t_s: f64,
+        pose: Pose,
+        y: &StateVector,
+        c: &Controls,
+    ) -> (LoadBreakdown, PropellerOperatingPoint) {
         let k = Self::kinematics(y);
         let propeller = self.propeller.operating_point(&k, y[IX_SHAFT_RATE]);
         let input = ForceInput {
             time_s: t_s,
-            pose: Pose {
-                north_m: y[IX_NORTH],
-                east_m: y[IX_EAST],
-                heading_rad: y[IX_HEADING],
-            },
+            pose,
             kinematics: k,
             rudder_angle_rad: c.rudder_angle_rad,
             propeller,
@@ -212,7 +222,8 @@ impl ShipModel {
             y[IX_ROLL_RATE],
             y[IX_HEEL],
         );
-        let (loads, propeller) = self.loads(weather, t_s, y, c);
+        let pose = Pose::new(y[IX_NORTH], y[IX_EAST], y[IX_HEADING]);
+        let (loads, propeller) = self.loads_at(weather, t_s, pose, y, c);
         let with_roll = self.has_roll();
         let acc = equations::accelerations_with(
             &self.mass,
@@ -223,7 +234,7 @@ impl ShipModel {
             with_roll,
         );
         let (u, v, r, p) = (k.0, k.1, k.2, k.3);
-        let (s, co) = y[IX_HEADING].sin_cos();
+        let (s, co) = pose.heading_sin_cos;
         let mut d = [0.0; STATE_DIM];
         d[IX_NORTH] = u * co - v * s;
         d[IX_EAST] = u * s + v * co;

@@ -21,7 +21,7 @@ pub struct WindForcing {
 impl ForceModel for WindForcing {
     fn loads(&self, input: &ForceInput) -> Loads {
         let [north, east] = self.field.air_velocity_mps(input.time_s);
-        let (s, c) = input.pose.heading_rad.sin_cos();
+        let (s, c) = input.pose.heading_sin_cos;
         // Earth (north, east) to horizontal body axes (forward, starboard).
         let air_body = [north * c + east * s, -north * s + east * c];
         let k = &input.kinematics;
