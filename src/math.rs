@@ -179,8 +179,9 @@ fn horner(coefficients: &[f64; 6], z: f64) -> f64 {
 /// minimax polynomials of degree 13 and 14 of [`SIN_COEFFICIENTS`] and [`COS_COEFFICIENTS`],
 /// evaluated by fused multiply-adds. Several times faster than libm's, which matters because
 /// the drift synthesis needs one per wave component per node or evaluation. For |x| beyond
-/// about 1e9 the reduction loses accuracy as any f64 phase does. [`fast_sin_cos_avx2`] is the
-/// same on four lanes: the two change together (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`).
+/// about 1e9 the reduction loses accuracy as any f64 phase does. [`fast_sin_cos_avx2`] and
+/// [`fast_sin_cos_avx512`] are the same on four and eight lanes: the three change together
+/// (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`, `the_avx512_sin_cos_is_the_scalar_one_bit_for_bit`).
 /// Without hardware FMA, `mul_add` is a (correctly rounded, slower) library call.
 #[inline]
 pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
@@ -269,6 +270,72 @@ pub(crate) unsafe fn fast_sin_cos_avx2(
     (
         _mm256_xor_pd(sin_sel, _mm256_castsi256_pd(sin_sign)),
         _mm256_xor_pd(cos_sel, _mm256_castsi256_pd(cos_sign)),
+    )
+}
+
+/// Whether this CPU runs the AVX-512 build of the sine and cosine ([`fast_sin_cos_avx512`]):
+/// AVX-512F on top of [`vector_kernels_available`].
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn wide_vector_kernels_available() -> bool {
+    vector_kernels_available() && std::arch::is_x86_feature_detected!("avx512f")
+}
+
+/// [`fast_sin_cos`] on the eight lanes of an AVX-512 vector: the same IEEE operations in the
+/// same order as [`fast_sin_cos_avx2`], with the quadrant's selection by mask registers (which
+/// pick the same bits), so each lane is bit-identical to the scalar function.
+///
+/// # Safety
+/// The CPU must support AVX-512F, AVX2 and FMA ([`wide_vector_kernels_available`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+#[inline]
+pub(crate) unsafe fn fast_sin_cos_avx512(
+    x: std::arch::x86_64::__m512d,
+) -> (std::arch::x86_64::__m512d, std::arch::x86_64::__m512d) {
+    use std::arch::x86_64::*;
+    use std::f64::consts::FRAC_PI_2;
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    const PI_2_HI: f64 = FRAC_PI_2;
+    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+    let shifted = _mm512_fmadd_pd(x, _mm512_set1_pd(1.0 / FRAC_PI_2), _mm512_set1_pd(MAGIC));
+    let q = _mm512_sub_pd(shifted, _mm512_set1_pd(MAGIC));
+    let qbits = _mm512_castpd_si512(shifted);
+    let minus_q = _mm512_sub_pd(_mm512_setzero_pd(), q);
+    let r = _mm512_fmadd_pd(
+        minus_q,
+        _mm512_set1_pd(PI_2_LO),
+        _mm512_fmadd_pd(minus_q, _mm512_set1_pd(PI_2_HI), x),
+    );
+    let z = _mm512_mul_pd(r, r);
+    let mut ps = _mm512_set1_pd(SIN_COEFFICIENTS[0]);
+    for coefficient in &SIN_COEFFICIENTS[1..] {
+        ps = _mm512_fmadd_pd(ps, z, _mm512_set1_pd(*coefficient));
+    }
+    let s = _mm512_fmadd_pd(_mm512_mul_pd(r, z), ps, r);
+    let mut pc = _mm512_set1_pd(COS_COEFFICIENTS[0]);
+    for coefficient in &COS_COEFFICIENTS[1..] {
+        pc = _mm512_fmadd_pd(pc, z, _mm512_set1_pd(*coefficient));
+    }
+    let c = _mm512_fmadd_pd(
+        _mm512_mul_pd(z, z),
+        pc,
+        _mm512_fmadd_pd(_mm512_set1_pd(-0.5), z, _mm512_set1_pd(1.0)),
+    );
+    // Bit 0 of q set (odd quadrant) picks (c, s) over (s, c); bits 1 of q and of q + 1,
+    // shifted to the sign bit, are the signs of the sine and the cosine.
+    let odd = _mm512_test_epi64_mask(qbits, _mm512_set1_epi64(1));
+    let sin_sel = _mm512_castpd_si512(_mm512_mask_blend_pd(odd, s, c));
+    let cos_sel = _mm512_castpd_si512(_mm512_mask_blend_pd(odd, c, s));
+    let sign_bit = _mm512_set1_epi64(i64::MIN);
+    let sin_sign = _mm512_and_si512(_mm512_slli_epi64::<62>(qbits), sign_bit);
+    let cos_sign = _mm512_and_si512(
+        _mm512_slli_epi64::<62>(_mm512_add_epi64(qbits, _mm512_set1_epi64(1))),
+        sign_bit,
+    );
+    (
+        _mm512_castsi512_pd(_mm512_xor_si512(sin_sel, sin_sign)),
+        _mm512_castsi512_pd(_mm512_xor_si512(cos_sel, cos_sign)),
     )
 }
 
@@ -505,6 +572,57 @@ mod tests {
                 }
                 assert_eq!(s[l].to_bits(), ss.to_bits(), "sin {}", x4[l]);
                 assert_eq!(c[l].to_bits(), cc.to_bits(), "cos {}", x4[l]);
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_sin_cos_is_the_scalar_one_bit_for_bit() {
+        if !wide_vector_kernels_available() {
+            eprintln!("skipped: this CPU has no AVX-512F");
+            return;
+        }
+        use std::arch::x86_64::*;
+        let mut xs: Vec<f64> = (-50_000..50_000)
+            .map(|k| k as f64 * 0.0137 + 0.001 * (k % 7) as f64)
+            .collect();
+        xs.extend([
+            0.0,
+            -0.0,
+            123_456.789,
+            -9.8e5,
+            1e-300,
+            f64::NAN,
+            f64::INFINITY,
+            std::f64::consts::FRAC_PI_4,
+            -std::f64::consts::FRAC_PI_2,
+        ]);
+        while !xs.len().is_multiple_of(8) {
+            xs.push(0.5);
+        }
+        for x8 in xs.chunks_exact(8) {
+            let (mut s, mut c) = ([0.0; 8], [0.0; 8]);
+            // SAFETY: AVX-512F, AVX2 and FMA checked above; the arrays hold eight f64 each.
+            unsafe {
+                let (sv, cv) = fast_sin_cos_avx512(_mm512_loadu_pd(x8.as_ptr()));
+                _mm512_storeu_pd(s.as_mut_ptr(), sv);
+                _mm512_storeu_pd(c.as_mut_ptr(), cv);
+            }
+            for l in 0..8 {
+                let (ss, cc) = fast_sin_cos(x8[l]);
+                if !x8[l].is_finite() {
+                    // NaN in, NaN out; as in the AVX2 test, its sign and payload are not
+                    // specified by IEEE 754.
+                    assert!(s[l].is_nan() && ss.is_nan() && c[l].is_nan() && cc.is_nan());
+                    continue;
+                }
+                assert_eq!(
+                    (s[l].to_bits(), c[l].to_bits()),
+                    (ss.to_bits(), cc.to_bits()),
+                    "x = {}",
+                    x8[l]
+                );
             }
         }
     }
