@@ -301,9 +301,35 @@ impl GustRealisation {
             let count = (duration_s / SAMPLE_INTERVAL_S).ceil() as usize + 3;
             // Each cosine advanced by a complex rotation per sample (4 flops instead of a cos):
             // the rounding drift over 10⁵ samples is ~1e-11 rad, far below the interpolation
-            // error.
+            // error. The rotations of GROUP components run side by side, independent chains
+            // that the one-component loop would wait on; each sample still adds the components
+            // in their order, so the sums are those of one component after the other.
+            const GROUP: usize = 4;
             let mut samples = vec![0.0; count];
-            for &(omega, a, phase) in &g.components {
+            let mut groups = g.components.chunks_exact(GROUP);
+            for group in &mut groups {
+                let amplitude: [f64; GROUP] = std::array::from_fn(|k| group[k].1);
+                let step: [(f64, f64); GROUP] =
+                    std::array::from_fn(|k| (group[k].0 * SAMPLE_INTERVAL_S).sin_cos());
+                let start: [(f64, f64); GROUP] = std::array::from_fn(|k| group[k].2.sin_cos());
+                let mut re: [f64; GROUP] = std::array::from_fn(|k| start[k].1);
+                let mut im: [f64; GROUP] = std::array::from_fn(|k| start[k].0);
+                for sample in samples.iter_mut() {
+                    let mut sum = *sample;
+                    for k in 0..GROUP {
+                        sum += amplitude[k] * re[k];
+                    }
+                    *sample = sum;
+                    for k in 0..GROUP {
+                        let (step_im, step_re) = step[k];
+                        (re[k], im[k]) = (
+                            re[k] * step_re - im[k] * step_im,
+                            re[k] * step_im + im[k] * step_re,
+                        );
+                    }
+                }
+            }
+            for &(omega, a, phase) in groups.remainder() {
                 let (step_im, step_re) = (omega * SAMPLE_INTERVAL_S).sin_cos();
                 let (mut im, mut re) = phase.sin_cos();
                 for sample in samples.iter_mut() {
@@ -378,6 +404,28 @@ mod tests {
             worst = worst.max((g.speed_fluctuation(t) - g.direct_sum(t)).abs());
         }
         assert!(worst < 1e-3 * sigma, "worst {worst} against sigma {sigma}");
+    }
+
+    #[test]
+    fn the_grouped_rotations_give_the_samples_of_one_component_after_the_other() {
+        // The samples as the rotations of one component after the other add them, against the
+        // realisation's side-by-side groups: bit for bit, with a remainder after the groups.
+        for count in [200, 203] {
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let g = GustRealisation::realise(GustSpectrum::Npd, 20.0, 10.0, count, 600.0, &mut rng);
+            assert_eq!(g.components().len(), count);
+            let mut want = vec![0.0; g.samples.len()];
+            for &(omega, a, phase) in g.components() {
+                let (step_im, step_re) = (omega * SAMPLE_INTERVAL_S).sin_cos();
+                let (mut im, mut re) = phase.sin_cos();
+                for sample in want.iter_mut() {
+                    *sample += a * re;
+                    (re, im) = (re * step_re - im * step_im, re * step_im + im * step_re);
+                }
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&g.samples), bits(&want), "{count} components");
+        }
     }
 
     const DAVENPORT: GustSpectrum = GustSpectrum::Davenport {
