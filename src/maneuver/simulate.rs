@@ -470,6 +470,16 @@ impl Trajectory {
         hermite((a.t, &a.y, &a.dydt), (b.t, &b.y, &b.dydt), t)
     }
 
+    /// A reader of this trajectory for queries at nearby times, as a scan over a window makes
+    /// them: see [`TrajectoryCursor`].
+    pub fn cursor(&self) -> TrajectoryCursor<'_> {
+        TrajectoryCursor {
+            trajectory: self,
+            sample: 0,
+            steering: 0,
+        }
+    }
+
     /// Last recorded time [s].
     pub fn end_time(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.t)
@@ -481,6 +491,63 @@ impl Trajectory {
         self.samples
             .windows(2)
             .find_map(|w| crossing_in(&w[0], &w[1], index, level, rising))
+    }
+}
+
+/// [`Trajectory::state_at`] and [`Trajectory::controls_at`] for a sequence of queries at nearby
+/// times: each query walks from the step and the steering command of the last, where
+/// `Trajectory` searches all of them (a 1-h run has 3600 of each). The same step and command
+/// are found for any sequence of times, so the results are bit-identical.
+#[derive(Debug, Clone)]
+pub struct TrajectoryCursor<'a> {
+    trajectory: &'a Trajectory,
+    /// The index that `samples.partition_point(|x| x.t < t)` gave for the last query.
+    sample: usize,
+    /// The index that `steering.partition_point(|(start, _)| *start <= t)` gave for the last
+    /// query.
+    steering: usize,
+}
+
+impl TrajectoryCursor<'_> {
+    /// [`Trajectory::state_at`]`(t)`.
+    pub fn state_at(&mut self, t: f64) -> StateVector {
+        let s = &self.trajectory.samples;
+        if s.len() < 2 {
+            return s[0].y;
+        }
+        // The first index whose time is not below t (samples are in time order); a NaN t is
+        // below none, as in the search.
+        let before = |k: usize| s[k].t < t;
+        let mut i = self.sample.min(s.len());
+        while i > 0 && !before(i - 1) {
+            i -= 1;
+        }
+        while i < s.len() && before(i) {
+            i += 1;
+        }
+        self.sample = i;
+        let i = i.clamp(1, s.len() - 1);
+        let (a, b) = (&s[i - 1], &s[i]);
+        hermite((a.t, &a.y, &a.dydt), (b.t, &b.y, &b.dydt), t)
+    }
+
+    /// [`Trajectory::controls_at`]`(t)`.
+    pub fn controls_at(&mut self, t: f64) -> Controls {
+        let steering = &self.trajectory.steering;
+        // The first command that starts after t (commands are in time order).
+        let started = |k: usize| steering[k].0 <= t;
+        let mut i = self.steering.min(steering.len());
+        while i > 0 && !started(i - 1) {
+            i -= 1;
+        }
+        while i < steering.len() && started(i) {
+            i += 1;
+        }
+        self.steering = i;
+        Controls {
+            rudder_angle_rad: steering[i.saturating_sub(1)].1.angle_at(t),
+            commanded_rate_rps: self.trajectory.commanded_rate_rps,
+        }
     }
 }
 
@@ -857,6 +924,52 @@ pub(crate) fn yaw_rate_zeros(traj: &Trajectory, from: f64, to: f64) -> Vec<f64> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cursor_reads_the_trajectory_as_its_searches_do() {
+        // A 10-min storm run under an autopilot (a steering command every second), read at
+        // times forward, backward, repeated, between and on the steps, before the start, after
+        // the end and at NaN: the cursor's states and controls have the searches' bits.
+        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let ship = crate::shipfile::load(&repo.join("studies/ships/kvlcc2.toml")).unwrap();
+        let env =
+            crate::envfile::load(&repo.join("studies/environments/beam-sea-storm.toml")).unwrap();
+        let weather = env.weather_for(&ship, 0, 600.0).unwrap();
+        let mut sc = crate::scenario::Scenario::escape(&ship, 90f64.to_radians(), 0.0);
+        sc.duration_s = 600.0;
+        let full_ahead = sc.commanded_rate_rps(&ship).unwrap();
+        let traj = crate::scenario::run(&ship, &weather, env.weather_from_rad(), &sc, full_ahead)
+            .trajectory;
+        assert!(traj.samples.len() > 500 && traj.steering.len() > 500);
+        let mut times: Vec<f64> = (0..=1300).map(|k| k as f64 * 0.4619).collect();
+        times.extend((0..400).rev().map(|k| k as f64 * 1.37));
+        times.extend(traj.samples.iter().map(|s| s.t));
+        times.extend(traj.steering.iter().map(|(start, _)| *start));
+        times.extend([
+            -5.0,
+            0.0,
+            0.0,
+            599.0,
+            600.0,
+            650.0,
+            12.5,
+            12.5,
+            f64::NAN,
+            3.0,
+        ]);
+        let mut at = traj.cursor();
+        for &t in &times {
+            let bits = |y: StateVector| y.map(f64::to_bits);
+            assert_eq!(bits(at.state_at(t)), bits(traj.state_at(t)), "state at {t}");
+            let (got, want) = (at.controls_at(t), traj.controls_at(t));
+            assert_eq!(
+                got.rudder_angle_rad.to_bits(),
+                want.rudder_angle_rad.to_bits(),
+                "rudder at {t}"
+            );
+            assert_eq!(got.commanded_rate_rps, want.commanded_rate_rps);
+        }
+    }
     use crate::physics::resistance::Resistance;
     use crate::physics::state::MotionState;
 

@@ -185,9 +185,10 @@ pub(crate) fn evaluate(
     let error = |y: &StateVector| wrap_angle(target_heading_rad - y[IX_HEADING]).abs();
     let (mut sum_u, mut min_u, mut max_err, mut sum_rudder, mut max_rudder) =
         (0.0, f64::INFINITY, 0.0f64, 0.0, 0.0f64);
+    let mut at = traj.cursor();
     for &t in &times {
-        let y = traj.state_at(t);
-        let rudder = traj.controls_at(t).rudder_angle_rad.abs();
+        let y = at.state_at(t);
+        let rudder = at.controls_at(t).rudder_angle_rad.abs();
         sum_u += y[IX_SURGE];
         min_u = min_u.min(y[IX_SURGE]);
         max_err = max_err.max(error(&y));
@@ -270,7 +271,8 @@ fn max_abs_heel(traj: &Trajectory) -> f64 {
 /// The first time at which |ψ_ref − ψ| falls below `tolerance`, on the dense output (the
 /// error is piecewise smooth, so a 1-s scan refined by bisection finds the crossing).
 fn first_time_within(traj: &Trajectory, target: f64, tolerance: f64) -> Option<f64> {
-    let g = |t: f64| wrap_angle(target - traj.state_at(t)[IX_HEADING]).abs() - tolerance;
+    let mut at = traj.cursor();
+    let mut g = |t: f64| wrap_angle(target - at.state_at(t)[IX_HEADING]).abs() - tolerance;
     if g(0.0) <= 0.0 {
         return Some(0.0);
     }
@@ -301,9 +303,10 @@ fn engine_extremes(ship: &ShipModel, traj: &Trajectory) -> (Option<f64>, Option<
         return (None, None);
     };
     let (mut load, mut utilisation) = (0.0f64, 0.0f64);
+    let mut at = traj.cursor();
     for s in &traj.samples {
         let e = ship
-            .engine_point(&s.y, &traj.controls_at(s.t))
+            .engine_point(&s.y, &at.controls_at(s.t))
             .unwrap_or_default();
         load = load.max(e.brake_power_w / engine.mcr_w);
         if e.torque_limit_nm > 0.0 {
