@@ -1449,10 +1449,17 @@ const CHUNK: usize = 64;
 /// dependence is kept for u > 0, read at u (not U), so a drift angle does not raise it.
 #[inline]
 pub fn table_speed_mps(kinematics: &super::Kinematics) -> f64 {
+    table_speed_of_surge_mps(kinematics.u)
+}
+
+/// [`table_speed_mps`] of a motion with surge velocity `u_mps` [m/s]: the drift table is read
+/// at u alone, so a caller with only the state need not form the speed and drift angle.
+#[inline]
+pub(crate) fn table_speed_of_surge_mps(u_mps: f64) -> f64 {
     // `max` would turn a NaN u into 0 and hide a diverged state; keep NaN (the table lookup
     // propagates it to the loads, where the divergence check sees it).
-    if kinematics.u > 0.0 || kinematics.u.is_nan() {
-        kinematics.u
+    if u_mps > 0.0 || u_mps.is_nan() {
+        u_mps
     } else {
         0.0
     }

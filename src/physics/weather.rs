@@ -2,9 +2,8 @@
 //! prepared once per run (the wave model precomputes its per-component coefficients) and then
 //! evaluated like any other force model.
 
-use super::ship::ShipModel;
-use super::state::{IX_EAST, IX_HEADING, IX_NORTH, StateVector};
-use super::waves::{DriftCoefficientUpdate, DriftNode, WaveDrift, table_speed_mps};
+use super::state::{IX_EAST, IX_HEADING, IX_NORTH, IX_SURGE, StateVector};
+use super::waves::{DriftCoefficientUpdate, DriftNode, WaveDrift, table_speed_of_surge_mps};
 use super::wind::WindLoadModel;
 use super::{ForceInput, ForceModel, Loads};
 use crate::environment::wind_field::WindField;
@@ -77,8 +76,10 @@ impl Weather {
             DriftCoefficientUpdate::PerEvaluation => {}
             DriftCoefficientUpdate::PerStep => {
                 let middle = advanced(0.5);
-                let kinematics = ShipModel::kinematics(&middle);
-                w.hold_drift_coefficients(middle[IX_HEADING], table_speed_mps(&kinematics));
+                w.hold_drift_coefficients(
+                    middle[IX_HEADING],
+                    table_speed_of_surge_mps(middle[IX_SURGE]),
+                );
             }
             DriftCoefficientUpdate::InterpolatedInTime => {
                 let node = |t_s: f64, s: &StateVector| DriftNode {
@@ -86,7 +87,7 @@ impl Weather {
                     north_m: s[IX_NORTH],
                     east_m: s[IX_EAST],
                     heading_rad: s[IX_HEADING],
-                    table_speed_mps: table_speed_mps(&ShipModel::kinematics(s)),
+                    table_speed_mps: table_speed_of_surge_mps(s[IX_SURGE]),
                     north_rate_mps: dydt[IX_NORTH],
                     east_rate_mps: dydt[IX_EAST],
                 };
