@@ -181,7 +181,7 @@ fn horner(coefficients: &[f64; 6], z: f64) -> f64 {
 /// the drift synthesis needs one per wave component per node or evaluation. For |x| beyond
 /// about 1e9 the reduction loses accuracy as any f64 phase does. [`fast_sin_cos_avx2`] and
 /// [`fast_sin_cos_avx512`] are the same on four and eight lanes: the three change together
-/// (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit`, `the_avx512_sin_cos_is_the_scalar_one_bit_for_bit`).
+/// (`the_avx2_sin_cos_is_the_scalar_one_bit_for_bit` and its AVX-512 twin).
 /// Without hardware FMA, `mul_add` is a (correctly rounded, slower) library call.
 #[inline]
 pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {

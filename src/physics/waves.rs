@@ -254,6 +254,67 @@ struct QtfSums {
     matrices: Vec<[[f64; 2]; WAVE_DRIFT_DOF]>,
 }
 
+/// The body of [`WaveDrift::block_sin_cos_avx2`] and [`WaveDrift::block_sin_cos_avx512`]: the
+/// phases of `$lanes` components per vector and their sines and cosines by `$sin_cos`, two
+/// vectors in flight per iteration (the polynomials are chains of dependent operations whose
+/// latency a second independent vector hides), then vectors one at a time, then the scalar
+/// function for the rest. One body for both widths, so that they perform the same operations
+/// per component as the portable [`WaveDrift::block_sin_cos`]. A macro, as the intrinsics of
+/// the two widths have different names and a closure would not carry the target feature.
+#[cfg(target_arch = "x86_64")]
+macro_rules! block_sin_cos_in_vectors {
+    (
+        $self:ident, $range:ident, $t_s:ident, $north_m:ident, $east_m:ident, $sin:ident,
+        $cos:ident; $lanes:literal, $sin_cos:path, $setzero:ident, $set1:ident, $load:ident,
+        $store:ident, $mul:ident, $add:ident, $sub:ident
+    ) => {{
+        use std::arch::x86_64::*;
+        let (start, width) = ($range.start, $range.len());
+        let (omega, phase) = (&$self.omega[$range.clone()], &$self.phase[$range.clone()]);
+        let (kx, ky) = (&$self.kx[$range.clone()], &$self.ky[$range]);
+        let (t, north, east) = ($set1($t_s), $set1($north_m), $set1($east_m));
+        // The phases ω t − (k_x x₀ + k_y y₀) + φ of components l..l + $lanes.
+        macro_rules! theta {
+            ($l:expr) => {{
+                let l = $l;
+                let own = $mul($load(omega.as_ptr().add(l)), t);
+                let travel = $add(
+                    $mul($load(kx.as_ptr().add(l)), north),
+                    $mul($load(ky.as_ptr().add(l)), east),
+                );
+                $add($sub(own, travel), $load(phase.as_ptr().add(l)))
+            }};
+        }
+        const IN_FLIGHT: usize = 2;
+        let mut l = 0;
+        // SAFETY: every index l..l + $lanes loaded or stored is below `width`, the length of
+        // the four input slices, and width ≤ CHUNK, the length of `sin` and `cos`; the caller
+        // has the target features of the intrinsics.
+        unsafe {
+            while l + $lanes * IN_FLIGHT <= width {
+                let mut results = [($setzero(), $setzero()); IN_FLIGHT];
+                for (k, result) in results.iter_mut().enumerate() {
+                    *result = $sin_cos(theta!(l + $lanes * k));
+                }
+                for (k, (s, c)) in results.into_iter().enumerate() {
+                    $store($sin.as_mut_ptr().add(l + $lanes * k), s);
+                    $store($cos.as_mut_ptr().add(l + $lanes * k), c);
+                }
+                l += $lanes * IN_FLIGHT;
+            }
+            while l + $lanes <= width {
+                let (s, c) = $sin_cos(theta!(l));
+                $store($sin.as_mut_ptr().add(l), s);
+                $store($cos.as_mut_ptr().add(l), c);
+                l += $lanes;
+            }
+        }
+        for l in l..width {
+            ($sin[l], $cos[l]) = fast_sin_cos($self.phase_at(start + l, $t_s, $north_m, $east_m));
+        }
+    }};
+}
+
 impl WaveDrift {
     /// Builds the model. `qtf` is used only with [`WaveDriftMode::FullQtf`]; the caller ensures
     /// that the sea is long-crested in that case (the first component's direction is used).
@@ -853,58 +914,11 @@ impl WaveDrift {
         sin: &mut [f64; CHUNK],
         cos: &mut [f64; CHUNK],
     ) {
-        use std::arch::x86_64::*;
-        let (start, width) = (range.start, range.len());
-        let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
-        let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
-        let (t, north, east) = (
-            _mm256_set1_pd(t_s),
-            _mm256_set1_pd(north_m),
-            _mm256_set1_pd(east_m),
+        block_sin_cos_in_vectors!(
+            self, range, t_s, north_m, east_m, sin, cos;
+            4, fast_sin_cos_avx2, _mm256_setzero_pd, _mm256_set1_pd, _mm256_loadu_pd,
+            _mm256_storeu_pd, _mm256_mul_pd, _mm256_add_pd, _mm256_sub_pd
         );
-        // The phases of components l..l + 4 (used inside the unsafe block below), written as
-        // a macro rather than a closure, which would not carry the function's target feature.
-        macro_rules! theta {
-            ($l:expr) => {{
-                let l = $l;
-                let own = _mm256_mul_pd(_mm256_loadu_pd(omega.as_ptr().add(l)), t);
-                let travel = _mm256_add_pd(
-                    _mm256_mul_pd(_mm256_loadu_pd(kx.as_ptr().add(l)), north),
-                    _mm256_mul_pd(_mm256_loadu_pd(ky.as_ptr().add(l)), east),
-                );
-                _mm256_add_pd(
-                    _mm256_sub_pd(own, travel),
-                    _mm256_loadu_pd(phase.as_ptr().add(l)),
-                )
-            }};
-        }
-        // Vectors of four components in flight per iteration.
-        const IN_FLIGHT: usize = 2;
-        let mut l = 0;
-        // SAFETY: every index l..l + 4 loaded or stored is below `width`, the length of the
-        // four input slices, and width ≤ CHUNK, the length of `sin` and `cos`.
-        unsafe {
-            while l + 4 * IN_FLIGHT <= width {
-                let mut results = [(_mm256_setzero_pd(), _mm256_setzero_pd()); IN_FLIGHT];
-                for (k, result) in results.iter_mut().enumerate() {
-                    *result = fast_sin_cos_avx2(theta!(l + 4 * k));
-                }
-                for (k, (s, c)) in results.into_iter().enumerate() {
-                    _mm256_storeu_pd(sin.as_mut_ptr().add(l + 4 * k), s);
-                    _mm256_storeu_pd(cos.as_mut_ptr().add(l + 4 * k), c);
-                }
-                l += 4 * IN_FLIGHT;
-            }
-            while l + 4 <= width {
-                let (s0, c0) = fast_sin_cos_avx2(theta!(l));
-                _mm256_storeu_pd(sin.as_mut_ptr().add(l), s0);
-                _mm256_storeu_pd(cos.as_mut_ptr().add(l), c0);
-                l += 4;
-            }
-        }
-        for l in l..width {
-            (sin[l], cos[l]) = fast_sin_cos(self.phase_at(start + l, t_s, north_m, east_m));
-        }
     }
 
     /// [`WaveDrift::block_sin_cos_avx2`] in AVX-512 vectors of eight components, two in flight
@@ -924,55 +938,11 @@ impl WaveDrift {
         sin: &mut [f64; CHUNK],
         cos: &mut [f64; CHUNK],
     ) {
-        use std::arch::x86_64::*;
-        let (start, width) = (range.start, range.len());
-        let (omega, phase) = (&self.omega[range.clone()], &self.phase[range.clone()]);
-        let (kx, ky) = (&self.kx[range.clone()], &self.ky[range]);
-        let (t, north, east) = (
-            _mm512_set1_pd(t_s),
-            _mm512_set1_pd(north_m),
-            _mm512_set1_pd(east_m),
+        block_sin_cos_in_vectors!(
+            self, range, t_s, north_m, east_m, sin, cos;
+            8, crate::math::fast_sin_cos_avx512, _mm512_setzero_pd, _mm512_set1_pd,
+            _mm512_loadu_pd, _mm512_storeu_pd, _mm512_mul_pd, _mm512_add_pd, _mm512_sub_pd
         );
-        macro_rules! theta {
-            ($l:expr) => {{
-                let l = $l;
-                let own = _mm512_mul_pd(_mm512_loadu_pd(omega.as_ptr().add(l)), t);
-                let travel = _mm512_add_pd(
-                    _mm512_mul_pd(_mm512_loadu_pd(kx.as_ptr().add(l)), north),
-                    _mm512_mul_pd(_mm512_loadu_pd(ky.as_ptr().add(l)), east),
-                );
-                _mm512_add_pd(
-                    _mm512_sub_pd(own, travel),
-                    _mm512_loadu_pd(phase.as_ptr().add(l)),
-                )
-            }};
-        }
-        const IN_FLIGHT: usize = 2;
-        let mut l = 0;
-        // SAFETY: every index l..l + 8 loaded or stored is below `width`, the length of the
-        // four input slices, and width ≤ CHUNK, the length of `sin` and `cos`.
-        unsafe {
-            while l + 8 * IN_FLIGHT <= width {
-                let mut results = [(_mm512_setzero_pd(), _mm512_setzero_pd()); IN_FLIGHT];
-                for (k, result) in results.iter_mut().enumerate() {
-                    *result = crate::math::fast_sin_cos_avx512(theta!(l + 8 * k));
-                }
-                for (k, (s, c)) in results.into_iter().enumerate() {
-                    _mm512_storeu_pd(sin.as_mut_ptr().add(l + 8 * k), s);
-                    _mm512_storeu_pd(cos.as_mut_ptr().add(l + 8 * k), c);
-                }
-                l += 8 * IN_FLIGHT;
-            }
-            while l + 8 <= width {
-                let (s0, c0) = crate::math::fast_sin_cos_avx512(theta!(l));
-                _mm512_storeu_pd(sin.as_mut_ptr().add(l), s0);
-                _mm512_storeu_pd(cos.as_mut_ptr().add(l), c0);
-                l += 8;
-            }
-        }
-        for l in l..width {
-            (sin[l], cos[l]) = fast_sin_cos(self.phase_at(start + l, t_s, north_m, east_m));
-        }
     }
 
     /// Newman's approximation in Standing's form: per dof the sums Σ a√T± cos ϑ and
