@@ -213,6 +213,37 @@ pub(crate) fn fast_sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// The reduction and the polynomials of [`fast_sin_cos`] on a vector `x`, by the vector
+/// intrinsics given (those of [`fast_sin_cos_avx2`] or [`fast_sin_cos_avx512`], so that both
+/// run the same operations): the sine and cosine of the reduced argument and the shifted
+/// quadrant, whose low bits select and sign them. A macro, as the intrinsics of the two widths
+/// have different names.
+#[cfg(target_arch = "x86_64")]
+macro_rules! sin_cos_polynomials {
+    ($x:ident; $fmadd:ident, $mul:ident, $sub:ident, $set1:ident, $setzero:ident) => {{
+        use std::f64::consts::FRAC_PI_2;
+        const MAGIC: f64 = 6_755_399_441_055_744.0;
+        const PI_2_HI: f64 = FRAC_PI_2;
+        const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+        let shifted = $fmadd($x, $set1(1.0 / FRAC_PI_2), $set1(MAGIC));
+        let q = $sub(shifted, $set1(MAGIC));
+        let minus_q = $sub($setzero(), q);
+        let r = $fmadd(minus_q, $set1(PI_2_LO), $fmadd(minus_q, $set1(PI_2_HI), $x));
+        let z = $mul(r, r);
+        let mut ps = $set1(SIN_COEFFICIENTS[0]);
+        for coefficient in &SIN_COEFFICIENTS[1..] {
+            ps = $fmadd(ps, z, $set1(*coefficient));
+        }
+        let s = $fmadd($mul(r, z), ps, r);
+        let mut pc = $set1(COS_COEFFICIENTS[0]);
+        for coefficient in &COS_COEFFICIENTS[1..] {
+            pc = $fmadd(pc, z, $set1(*coefficient));
+        }
+        let c = $fmadd($mul(z, z), pc, $fmadd($set1(-0.5), z, $set1(1.0)));
+        (s, c, shifted)
+    }};
+}
+
 /// [`fast_sin_cos`] on the four lanes of an AVX2 vector: the same IEEE operations in the same
 /// order (fused multiply-adds where the scalar one has `mul_add`), so each lane is
 /// bit-identical to the scalar function.
@@ -226,35 +257,10 @@ pub(crate) unsafe fn fast_sin_cos_avx2(
     x: std::arch::x86_64::__m256d,
 ) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
     use std::arch::x86_64::*;
-    use std::f64::consts::FRAC_PI_2;
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    const PI_2_HI: f64 = FRAC_PI_2;
-    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
-    // Written out without closures, which would not carry the function's target feature.
-    let shifted = _mm256_fmadd_pd(x, _mm256_set1_pd(1.0 / FRAC_PI_2), _mm256_set1_pd(MAGIC));
-    let q = _mm256_sub_pd(shifted, _mm256_set1_pd(MAGIC));
-    let qbits = _mm256_castpd_si256(shifted);
-    let minus_q = _mm256_sub_pd(_mm256_setzero_pd(), q);
-    let r = _mm256_fmadd_pd(
-        minus_q,
-        _mm256_set1_pd(PI_2_LO),
-        _mm256_fmadd_pd(minus_q, _mm256_set1_pd(PI_2_HI), x),
+    let (s, c, qbits) = sin_cos_polynomials!(
+        x; _mm256_fmadd_pd, _mm256_mul_pd, _mm256_sub_pd, _mm256_set1_pd, _mm256_setzero_pd
     );
-    let z = _mm256_mul_pd(r, r);
-    let mut ps = _mm256_set1_pd(SIN_COEFFICIENTS[0]);
-    for coefficient in &SIN_COEFFICIENTS[1..] {
-        ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(*coefficient));
-    }
-    let s = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
-    let mut pc = _mm256_set1_pd(COS_COEFFICIENTS[0]);
-    for coefficient in &COS_COEFFICIENTS[1..] {
-        pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(*coefficient));
-    }
-    let c = _mm256_fmadd_pd(
-        _mm256_mul_pd(z, z),
-        pc,
-        _mm256_fmadd_pd(_mm256_set1_pd(-0.5), z, _mm256_set1_pd(1.0)),
-    );
+    let qbits = _mm256_castpd_si256(qbits);
     // The scalar selection in fewer operations: bit 0 of q, shifted to the sign bit that
     // `blendv` reads, picks (c, s) over (s, c); bits 1 of q and of q + 1, shifted to the sign
     // bit, are the signs of the sine and the cosine. The same bits as the scalar masks.
@@ -294,34 +300,10 @@ pub(crate) unsafe fn fast_sin_cos_avx512(
     x: std::arch::x86_64::__m512d,
 ) -> (std::arch::x86_64::__m512d, std::arch::x86_64::__m512d) {
     use std::arch::x86_64::*;
-    use std::f64::consts::FRAC_PI_2;
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    const PI_2_HI: f64 = FRAC_PI_2;
-    const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
-    let shifted = _mm512_fmadd_pd(x, _mm512_set1_pd(1.0 / FRAC_PI_2), _mm512_set1_pd(MAGIC));
-    let q = _mm512_sub_pd(shifted, _mm512_set1_pd(MAGIC));
-    let qbits = _mm512_castpd_si512(shifted);
-    let minus_q = _mm512_sub_pd(_mm512_setzero_pd(), q);
-    let r = _mm512_fmadd_pd(
-        minus_q,
-        _mm512_set1_pd(PI_2_LO),
-        _mm512_fmadd_pd(minus_q, _mm512_set1_pd(PI_2_HI), x),
+    let (s, c, qbits) = sin_cos_polynomials!(
+        x; _mm512_fmadd_pd, _mm512_mul_pd, _mm512_sub_pd, _mm512_set1_pd, _mm512_setzero_pd
     );
-    let z = _mm512_mul_pd(r, r);
-    let mut ps = _mm512_set1_pd(SIN_COEFFICIENTS[0]);
-    for coefficient in &SIN_COEFFICIENTS[1..] {
-        ps = _mm512_fmadd_pd(ps, z, _mm512_set1_pd(*coefficient));
-    }
-    let s = _mm512_fmadd_pd(_mm512_mul_pd(r, z), ps, r);
-    let mut pc = _mm512_set1_pd(COS_COEFFICIENTS[0]);
-    for coefficient in &COS_COEFFICIENTS[1..] {
-        pc = _mm512_fmadd_pd(pc, z, _mm512_set1_pd(*coefficient));
-    }
-    let c = _mm512_fmadd_pd(
-        _mm512_mul_pd(z, z),
-        pc,
-        _mm512_fmadd_pd(_mm512_set1_pd(-0.5), z, _mm512_set1_pd(1.0)),
-    );
+    let qbits = _mm512_castpd_si512(qbits);
     // Bit 0 of q set (odd quadrant) picks (c, s) over (s, c); bits 1 of q and of q + 1,
     // shifted to the sign bit, are the signs of the sine and the cosine.
     let odd = _mm512_test_epi64_mask(qbits, _mm512_set1_epi64(1));
