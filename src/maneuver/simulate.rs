@@ -447,25 +447,46 @@ fn record_settled_shaft(ship: &ShipModel, traj: &mut Trajectory) {
 impl Trajectory {
     /// The steering gear in force at time `t`.
     pub fn gear_at(&self, t: f64) -> &SteeringGear {
-        let i = self.steering.partition_point(|(start, _)| *start <= t);
-        &self.steering[i.saturating_sub(1)].1
+        self.gear_after(self.commands_by(t))
+    }
+
+    /// The number of steering commands issued by time `t`.
+    fn commands_by(&self, t: f64) -> usize {
+        self.steering.partition_point(|(start, _)| *start <= t)
+    }
+
+    /// The steering gear after the first `commands` commands (the first one's before any).
+    fn gear_after(&self, commands: usize) -> &SteeringGear {
+        &self.steering[commands.saturating_sub(1)].1
     }
 
     /// Controls at time `t`.
     pub fn controls_at(&self, t: f64) -> Controls {
+        self.controls_after(self.commands_by(t), t)
+    }
+
+    /// Controls at time `t`, given `commands`, the number of steering commands issued by `t`.
+    fn controls_after(&self, commands: usize, t: f64) -> Controls {
         Controls {
-            rudder_angle_rad: self.gear_at(t).angle_at(t),
+            rudder_angle_rad: self.gear_after(commands).angle_at(t),
             commanded_rate_rps: self.commanded_rate_rps,
         }
     }
 
     /// State at time `t` by cubic Hermite interpolation between the recorded steps.
     pub fn state_at(&self, t: f64) -> StateVector {
+        self.state_in_step(self.samples.partition_point(|x| x.t < t), t)
+    }
+
+    /// State at time `t`, given `earlier`, the number of samples before `t`: the Hermite
+    /// interpolant of the step that ends at the first sample not before `t` (the first or last
+    /// step outside the record).
+    fn state_in_step(&self, earlier: usize, t: f64) -> StateVector {
         let s = &self.samples;
         if s.len() < 2 {
             return s[0].y;
         }
-        let i = s.partition_point(|x| x.t < t).clamp(1, s.len() - 1);
+        let i = earlier.clamp(1, s.len() - 1);
         let (a, b) = (&s[i - 1], &s[i]);
         hermite((a.t, &a.y, &a.dydt), (b.t, &b.y, &b.dydt), t)
     }
@@ -512,43 +533,31 @@ impl TrajectoryCursor<'_> {
     /// [`Trajectory::state_at`]`(t)`.
     pub fn state_at(&mut self, t: f64) -> StateVector {
         let s = &self.trajectory.samples;
-        if s.len() < 2 {
-            return s[0].y;
-        }
-        // The first index whose time is not below t (samples are in time order); a NaN t is
-        // below none, as in the search.
-        let before = |k: usize| s[k].t < t;
-        let mut i = self.sample.min(s.len());
-        while i > 0 && !before(i - 1) {
-            i -= 1;
-        }
-        while i < s.len() && before(i) {
-            i += 1;
-        }
-        self.sample = i;
-        let i = i.clamp(1, s.len() - 1);
-        let (a, b) = (&s[i - 1], &s[i]);
-        hermite((a.t, &a.y, &a.dydt), (b.t, &b.y, &b.dydt), t)
+        // A NaN t is after no sample, as in the search.
+        self.sample = partition_point_near(self.sample, s.len(), |k| s[k].t < t);
+        self.trajectory.state_in_step(self.sample, t)
     }
 
     /// [`Trajectory::controls_at`]`(t)`.
     pub fn controls_at(&mut self, t: f64) -> Controls {
         let steering = &self.trajectory.steering;
-        // The first command that starts after t (commands are in time order).
-        let started = |k: usize| steering[k].0 <= t;
-        let mut i = self.steering.min(steering.len());
-        while i > 0 && !started(i - 1) {
-            i -= 1;
-        }
-        while i < steering.len() && started(i) {
-            i += 1;
-        }
-        self.steering = i;
-        Controls {
-            rudder_angle_rad: steering[i.saturating_sub(1)].1.angle_at(t),
-            commanded_rate_rps: self.trajectory.commanded_rate_rps,
-        }
+        self.steering = partition_point_near(self.steering, steering.len(), |k| steering[k].0 <= t);
+        self.trajectory.controls_after(self.steering, t)
     }
+}
+
+/// The partition point of `0..len` under `before` (true on a prefix, false after, as
+/// `slice::partition_point` takes it), found by walking from `hint` instead of bisecting: the
+/// same index, at a cost proportional to the distance from `hint`.
+fn partition_point_near(hint: usize, len: usize, before: impl Fn(usize) -> bool) -> usize {
+    let mut i = hint.min(len);
+    while i > 0 && !before(i - 1) {
+        i -= 1;
+    }
+    while i < len && before(i) {
+        i += 1;
+    }
+    i
 }
 
 /// Crossing of `level` by component `index` within one step, in the given direction, located
