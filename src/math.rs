@@ -513,59 +513,10 @@ mod tests {
         );
     }
 
+    /// Phases for the vector sine and cosine tests, padded to a multiple of `lanes`: a sweep of
+    /// a few thousand periods, signed zeros, large and tiny phases, NaN, ∞ and quadrant edges.
     #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn the_avx2_sin_cos_is_the_scalar_one_bit_for_bit() {
-        if !vector_kernels_available() {
-            eprintln!("skipped: this CPU has no AVX2 and FMA");
-            return;
-        }
-        use std::arch::x86_64::*;
-        let mut xs: Vec<f64> = (-50_000..50_000)
-            .map(|k| k as f64 * 0.0137 + 0.001 * (k % 7) as f64)
-            .collect();
-        xs.extend([
-            0.0,
-            -0.0,
-            123_456.789,
-            -9.8e5,
-            1e-300,
-            f64::NAN,
-            std::f64::consts::FRAC_PI_4,
-        ]);
-        while !xs.len().is_multiple_of(4) {
-            xs.push(0.5);
-        }
-        for x4 in xs.chunks_exact(4) {
-            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-            // SAFETY: AVX2 and FMA checked above; the arrays hold four f64 each.
-            unsafe {
-                let (sv, cv) = fast_sin_cos_avx2(_mm256_loadu_pd(x4.as_ptr()));
-                _mm256_storeu_pd(s.as_mut_ptr(), sv);
-                _mm256_storeu_pd(c.as_mut_ptr(), cv);
-            }
-            for l in 0..4 {
-                let (ss, cc) = fast_sin_cos(x4[l]);
-                if x4[l].is_nan() {
-                    // A NaN stays NaN; its sign and payload are not specified by IEEE 754 and
-                    // differ between the fused and the library multiply-add.
-                    assert!(s[l].is_nan() && ss.is_nan() && c[l].is_nan() && cc.is_nan());
-                    continue;
-                }
-                assert_eq!(s[l].to_bits(), ss.to_bits(), "sin {}", x4[l]);
-                assert_eq!(c[l].to_bits(), cc.to_bits(), "cos {}", x4[l]);
-            }
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn the_avx512_sin_cos_is_the_scalar_one_bit_for_bit() {
-        if !wide_vector_kernels_available() {
-            eprintln!("skipped: this CPU has no AVX-512F");
-            return;
-        }
-        use std::arch::x86_64::*;
+    fn vector_test_phases(lanes: usize) -> Vec<f64> {
         let mut xs: Vec<f64> = (-50_000..50_000)
             .map(|k| k as f64 * 0.0137 + 0.001 * (k % 7) as f64)
             .collect();
@@ -580,10 +531,57 @@ mod tests {
             std::f64::consts::FRAC_PI_4,
             -std::f64::consts::FRAC_PI_2,
         ]);
-        while !xs.len().is_multiple_of(8) {
+        while !xs.len().is_multiple_of(lanes) {
             xs.push(0.5);
         }
-        for x8 in xs.chunks_exact(8) {
+        xs
+    }
+
+    /// Each lane of a vector build's (`sin`, `cos`) of `x` against [`fast_sin_cos`], bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    fn assert_lanes_are_the_scalar_ones(x: &[f64], sin: &[f64], cos: &[f64]) {
+        for l in 0..x.len() {
+            let (s, c) = fast_sin_cos(x[l]);
+            if !x[l].is_finite() {
+                // A NaN stays NaN; its sign and payload are not specified by IEEE 754 and
+                // differ between the fused and the library multiply-add.
+                assert!(sin[l].is_nan() && s.is_nan() && cos[l].is_nan() && c.is_nan());
+                continue;
+            }
+            assert_eq!(sin[l].to_bits(), s.to_bits(), "sin {}", x[l]);
+            assert_eq!(cos[l].to_bits(), c.to_bits(), "cos {}", x[l]);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_sin_cos_is_the_scalar_one_bit_for_bit() {
+        if !vector_kernels_available() {
+            eprintln!("skipped: this CPU has no AVX2 and FMA");
+            return;
+        }
+        use std::arch::x86_64::*;
+        for x4 in vector_test_phases(4).chunks_exact(4) {
+            let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+            // SAFETY: AVX2 and FMA checked above; the arrays hold four f64 each.
+            unsafe {
+                let (sv, cv) = fast_sin_cos_avx2(_mm256_loadu_pd(x4.as_ptr()));
+                _mm256_storeu_pd(s.as_mut_ptr(), sv);
+                _mm256_storeu_pd(c.as_mut_ptr(), cv);
+            }
+            assert_lanes_are_the_scalar_ones(x4, &s, &c);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_sin_cos_is_the_scalar_one_bit_for_bit() {
+        if !wide_vector_kernels_available() {
+            eprintln!("skipped: this CPU has no AVX-512F");
+            return;
+        }
+        use std::arch::x86_64::*;
+        for x8 in vector_test_phases(8).chunks_exact(8) {
             let (mut s, mut c) = ([0.0; 8], [0.0; 8]);
             // SAFETY: AVX-512F, AVX2 and FMA checked above; the arrays hold eight f64 each.
             unsafe {
@@ -591,21 +589,7 @@ mod tests {
                 _mm512_storeu_pd(s.as_mut_ptr(), sv);
                 _mm512_storeu_pd(c.as_mut_ptr(), cv);
             }
-            for l in 0..8 {
-                let (ss, cc) = fast_sin_cos(x8[l]);
-                if !x8[l].is_finite() {
-                    // NaN in, NaN out; as in the AVX2 test, its sign and payload are not
-                    // specified by IEEE 754.
-                    assert!(s[l].is_nan() && ss.is_nan() && c[l].is_nan() && cc.is_nan());
-                    continue;
-                }
-                assert_eq!(
-                    (s[l].to_bits(), c[l].to_bits()),
-                    (ss.to_bits(), cc.to_bits()),
-                    "x = {}",
-                    x8[l]
-                );
-            }
+            assert_lanes_are_the_scalar_ones(x8, &s, &c);
         }
     }
 

@@ -1857,34 +1857,30 @@ mod tests {
         let t = table_with_speeds();
         let comps = components(203, 1.0);
         let w = WaveDrift::new(&t, None, &comps, WaveDriftMode::Newman);
-        let wide = crate::math::wide_vector_kernels_available();
-        if !wide {
+        type Block = unsafe fn(
+            &WaveDrift,
+            std::ops::Range<usize>,
+            f64,
+            f64,
+            f64,
+            &mut [f64; CHUNK],
+            &mut [f64; CHUNK],
+        );
+        let mut kernels: Vec<Block> = vec![WaveDrift::block_sin_cos_avx2];
+        if crate::math::wide_vector_kernels_available() {
+            kernels.push(WaveDrift::block_sin_cos_avx512);
+        } else {
             eprintln!("AVX-512 part skipped: this CPU has no AVX-512F");
         }
+        let bits = |a: &[f64; CHUNK]| a.map(f64::to_bits);
         for range in [0..CHUNK, CHUNK..2 * CHUNK - 1, 150..203, 190..203, 200..203] {
             for (time, north, east) in [(0.0, 0.0, 0.0), (3599.7, -2300.0, 770.5)] {
                 let mut want = ([0.0; CHUNK], [0.0; CHUNK]);
                 w.block_sin_cos(range.clone(), time, north, east, &mut want.0, &mut want.1);
-                let mut got = ([0.0; CHUNK], [0.0; CHUNK]);
-                // SAFETY: AVX2 and FMA checked above.
-                unsafe {
-                    w.block_sin_cos_avx2(range.clone(), time, north, east, &mut got.0, &mut got.1)
-                };
-                let bits = |a: &[f64; CHUNK]| a.map(f64::to_bits);
-                assert_eq!((bits(&got.0), bits(&got.1)), (bits(&want.0), bits(&want.1)));
-                if wide {
+                for kernel in &kernels {
                     let mut got = ([0.0; CHUNK], [0.0; CHUNK]);
-                    // SAFETY: AVX-512F, AVX2 and FMA checked above.
-                    unsafe {
-                        w.block_sin_cos_avx512(
-                            range.clone(),
-                            time,
-                            north,
-                            east,
-                            &mut got.0,
-                            &mut got.1,
-                        )
-                    };
+                    // SAFETY: the features of each kernel in the list were checked above.
+                    unsafe { kernel(&w, range.clone(), time, north, east, &mut got.0, &mut got.1) };
                     assert_eq!((bits(&got.0), bits(&got.1)), (bits(&want.0), bits(&want.1)));
                 }
             }
