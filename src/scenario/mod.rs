@@ -43,8 +43,8 @@ pub const SCENARIO_RTOL: f64 = 1e-5;
 /// more slowly: there, without it, rtol 1e-5 took steps of up to the sample interval and ended
 /// the escape in the beam storm with T_p 7 s and 3-s samples 0.21 % (per-step drift) and
 /// 0.73 % (per-evaluation drift) of the distance run off, beyond the 0.1 % budget; with it
-/// 0.077 % (per-step). (The per-step drift hold is less accurate under a
-/// slow autopilot whatever the step: 0.5 % at 10-s samples.)
+/// 0.077 % (per-step). (The per-step drift hold is less accurate under a slow autopilot
+/// whatever the step: 0.5 % at 10-s samples.)
 pub const SCENARIO_MAX_STEP_S: f64 = 1.0;
 
 /// The integrator a scenario runs with unless told otherwise: Dormand–Prince 5(4) at
